@@ -1,0 +1,1 @@
+"""The micromouse emulator: maze model, planners, robot physics, controller, device-side protocol."""

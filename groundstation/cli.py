@@ -1,0 +1,51 @@
+"""The `gs` command: a thin dispatcher.
+
+Each subcommand lives in its own module exposing `register(subparsers)`, which adds its parser
+and sets `func` (called with the parsed args, returning an exit code). To add a command, write
+such a module and list it in COMMAND_MODULES.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from groundstation import __version__
+
+COMMAND_MODULES = [
+]
+
+
+class UserError(Exception):
+    """An error the user can fix; printed as one line, exit code 2."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="gs",
+        description="Micromouse ground station, emulator and hardware-in-the-loop tester.",
+    )
+    parser.add_argument("--version", action="version", version=f"gs {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for module_name in COMMAND_MODULES:
+        importlib.import_module(module_name).register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return int(args.func(args) or 0)
+    except UserError as error:
+        print(f"gs {args.command}: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

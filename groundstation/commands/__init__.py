@@ -1,0 +1,1 @@
+"""One module per `gs` subcommand, each with `register(subparsers)`."""

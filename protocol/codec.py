@@ -1,0 +1,282 @@
+"""The Python codec: typed messages built from the schema, frame encoding and a streaming decoder.
+
+A frame on the wire is `0x00, COBS(type u8, seq u8, payload, crc16 LE), 0x00`. The CRC is
+CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor) over type, seq and
+payload. The leading 0x00 ends any garbage before the frame, so garbage costs only itself.
+"""
+from __future__ import annotations
+
+import math
+import struct
+from binascii import crc_hqx
+from collections import Counter, deque, namedtuple
+from typing import NamedTuple
+
+from cobs import cobs
+
+from protocol import schema
+from protocol.schema import ENUM_BY_NAME, FIELD_TYPES, MAX_PAYLOAD_BYTES, MESSAGES
+
+DELIMITER = b"\x00"
+MAX_RAW_FRAME_BYTES = 2 + MAX_PAYLOAD_BYTES + 2            # type, seq, payload, crc
+MAX_ENCODED_FRAME_BYTES = MAX_RAW_FRAME_BYTES + 1 + (MAX_RAW_FRAME_BYTES // 254)
+MIN_RAW_FRAME_BYTES = 4
+F32_MAX = 3.4028234663852886e38
+
+
+class EncodeError(ValueError):
+    """A value cannot be encoded; the message says which message, field and value."""
+
+
+class DecodeError(ValueError):
+    """A frame cannot be decoded; `reason` is one of DROP_REASONS."""
+
+    def __init__(self, reason: str, detail: str = ""):
+        super().__init__(f"{reason}: {detail}" if detail else reason)
+        self.reason = reason
+        self.detail = detail
+
+
+DROP_REASONS = ("cobs", "too_short", "oversize", "crc", "unknown_type", "bad_length")
+
+
+def crc16(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE; crc16(b"123456789") == 0x29B1."""
+    return crc_hqx(data, 0xFFFF)
+
+
+def class_name(message_name: str) -> str:
+    return "".join(part.capitalize() for part in message_name.split("_"))
+
+
+# ---------------------------------------------------------------------------------------------
+# Typed message classes, one per schema message, built once at import.
+
+
+def _struct_format(fields) -> str:
+    parts = []
+    for f in fields:
+        if f.text_length:
+            parts.append(f"{f.text_length}s")
+        else:
+            code = FIELD_TYPES[f.type][0]
+            parts.append(f"{f.count}{code}" if f.count > 1 else code)
+    return "<" + "".join(parts)
+
+
+def _default(f):
+    if f.base_type == "char":
+        return ""
+    if f.base_type == "bytes":
+        return bytes(f.text_length)
+    zero = 0.0 if f.type == "f32" else 0
+    return (zero,) * f.count if f.count > 1 else zero
+
+
+def _check_scalar(msg_name: str, f, value, where: str) -> None:
+    if f.type == "f32":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise EncodeError(f"{msg_name}.{where}: {value!r} is not a number")
+        if not math.isfinite(value) or abs(value) > F32_MAX:
+            raise EncodeError(f"{msg_name}.{where}: {value!r} is not a finite f32")
+        low, high = f.min, f.max
+    else:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise EncodeError(f"{msg_name}.{where}: {value!r} is not an integer ({f.type})")
+        _, _, low, high = FIELD_TYPES[f.type]
+        low = low if f.min is None else max(low, f.min)
+        high = high if f.max is None else min(high, f.max)
+    if (low is not None and value < low) or (high is not None and value > high):
+        raise EncodeError(f"{msg_name}.{where}: {value!r} is outside {low}..{high}")
+    if f.enum is not None:
+        enum = ENUM_BY_NAME[f.enum]
+        if value not in {v for _, v, _ in enum.members}:
+            raise EncodeError(f"{msg_name}.{where}: {value!r} is not a {f.enum} value")
+
+
+def _text_from_bytes(data: bytes) -> str:
+    return data.split(b"\x00", 1)[0].decode("utf-8", "replace")
+
+
+def _build_class(msg: schema.Message):
+    names = [f.name for f in msg.fields]
+    base = namedtuple(class_name(msg.name), names, defaults=[_default(f) for f in msg.fields])
+    packer = struct.Struct(_struct_format(msg.fields))
+    regroup = [(f, f.count) for f in msg.fields]
+    has_groups = any(f.count > 1 or f.text_length for f in msg.fields)
+    new = tuple.__new__
+
+    def pack(self) -> bytes:
+        """The payload bytes, after checking every field against the schema."""
+        flat = []
+        for f, value in zip(msg.fields, self):
+            if f.base_type == "char":
+                if not isinstance(value, str):
+                    raise EncodeError(f"{msg.name}.{f.name}: {value!r} is not text")
+                data = value.encode("utf-8", "replace")
+                if len(data) > f.text_length or b"\x00" in data:
+                    raise EncodeError(f"{msg.name}.{f.name}: {value!r} is longer than "
+                                      f"{f.text_length} bytes or holds a NUL")
+                flat.append(data)
+            elif f.base_type == "bytes":
+                if not isinstance(value, (bytes, bytearray)) or len(value) > f.text_length:
+                    raise EncodeError(f"{msg.name}.{f.name}: needs at most {f.text_length} bytes")
+                flat.append(bytes(value))
+            elif f.count > 1:
+                if not isinstance(value, (tuple, list)) or len(value) != f.count:
+                    raise EncodeError(f"{msg.name}.{f.name}: {value!r} is not {f.count} values")
+                for i, item in enumerate(value):
+                    _check_scalar(msg.name, f, item, f"{f.name}[{i}]")
+                flat.extend(value)
+            else:
+                _check_scalar(msg.name, f, value, f.name)
+                flat.append(value)
+        return packer.pack(*flat)
+
+    if has_groups:
+        # Regroup the flat struct values into arrays and texts with one generated expression.
+        terms, i = [], 0
+        for f, count in regroup:
+            if f.base_type == "char":
+                terms.append(f"_text(v[{i}])")
+                i += 1
+            elif count > 1:
+                terms.append(f"v[{i}:{i + count}]")
+                i += count
+            else:
+                terms.append(f"v[{i}]")
+                i += 1
+        expression = f"lambda v: ({', '.join(terms)},)"
+        regrouper = eval(expression, {"_text": _text_from_bytes})  # built from the schema only
+
+        def unpack(payload: bytes):
+            return new(cls, regrouper(packer.unpack(payload)))
+    else:
+        def unpack(payload: bytes):
+            return new(cls, packer.unpack(payload))
+
+    cls = type(base.__name__, (base,), {
+        "__slots__": (), "TYPE_ID": msg.id, "SCHEMA": msg, "PAYLOAD_BYTES": packer.size,
+        "pack": pack, "unpack": staticmethod(unpack),
+        "__doc__": msg.doc,
+    })
+    return cls
+
+
+MESSAGE_CLASSES = {m.id: _build_class(m) for m in MESSAGES}
+CLASS_BY_NAME = {m.name: MESSAGE_CLASSES[m.id] for m in MESSAGES}
+
+
+# ---------------------------------------------------------------------------------------------
+# Frames.
+
+
+def encode_frame(type_id: int, seq: int, payload: bytes) -> bytes:
+    """A complete frame on the wire, delimiters included, without checking the payload."""
+    raw = bytes((type_id & 0xFF, seq & 0xFF)) + payload
+    raw += crc16(raw).to_bytes(2, "little")
+    return DELIMITER + cobs.encode(raw) + DELIMITER
+
+
+def encode(message, seq: int) -> bytes:
+    """Encode a typed message as a frame; raises EncodeError naming a bad field and value."""
+    if not 0 <= seq <= 0xFF:
+        raise EncodeError(f"{message.SCHEMA.name}: sequence number {seq!r} is outside 0..255")
+    return encode_frame(message.TYPE_ID, seq, message.pack())
+
+
+class Packet(NamedTuple):
+    """One decoded frame: its sequence number, the typed message and the COBS bytes it came from."""
+    seq: int
+    message: tuple
+    frame: bytes
+
+
+_new_packet = tuple.__new__
+
+
+def decode_frame(encoded: bytes) -> Packet:
+    """Decode one frame's COBS bytes (no delimiters); raises DecodeError with the reason."""
+    if len(encoded) > MAX_ENCODED_FRAME_BYTES:
+        raise DecodeError("oversize", f"{len(encoded)} bytes")
+    try:
+        raw = cobs.decode(encoded)
+    except cobs.DecodeError as error:
+        raise DecodeError("cobs", str(error)) from None
+    if len(raw) < MIN_RAW_FRAME_BYTES:
+        raise DecodeError("too_short", f"{len(raw)} bytes")
+    if crc_hqx(raw[:-2], 0xFFFF) != raw[-2] | raw[-1] << 8:
+        raise DecodeError("crc")
+    cls = MESSAGE_CLASSES.get(raw[0])
+    if cls is None:
+        raise DecodeError("unknown_type", f"type {raw[0]:#04x}")
+    payload = raw[2:-2]
+    if len(payload) != cls.PAYLOAD_BYTES:
+        raise DecodeError("bad_length", f"{cls.SCHEMA.name} needs {cls.PAYLOAD_BYTES} bytes, "
+                                        f"got {len(payload)}")
+    return _new_packet(Packet, (raw[1], cls.unpack(payload), encoded))
+
+
+class StreamDecoder:
+    """Feed it byte chunks of any size; it returns the packets completed by each chunk.
+
+    Counts what it dropped and why (`dropped`, a Counter by reason, and `bytes_dropped`) and keeps
+    the last few drops with their details in `recent_drops`. Never raises on bad input.
+    """
+
+    def __init__(self, keep_recent_drops: int = 16) -> None:
+        self._pending = b""
+        self._discarding = False
+        self.frames_ok = 0
+        self.bytes_in = 0
+        self.bytes_dropped = 0
+        self.dropped: Counter[str] = Counter()
+        self.recent_drops: deque[DecodeError] = deque(maxlen=keep_recent_drops)
+
+    def feed(self, data: bytes) -> list[Packet]:
+        self.bytes_in += len(data)
+        if DELIMITER not in data:
+            if not self._discarding:
+                self._pending += data
+                if len(self._pending) > MAX_ENCODED_FRAME_BYTES:
+                    self._drop(DecodeError("oversize", f"more than {MAX_ENCODED_FRAME_BYTES} "
+                                                       "bytes without a delimiter"),
+                               len(self._pending))
+                    self._pending = b""
+                    self._discarding = True
+            else:
+                self.bytes_dropped += len(data)
+            return []
+        parts = data.split(DELIMITER)
+        if self._discarding:
+            self.bytes_dropped += len(parts[0]) + 1
+            parts[0] = b""
+            self._discarding = False
+        elif self._pending:
+            parts[0] = self._pending + parts[0]
+        tail = parts.pop()
+        if len(tail) > MAX_ENCODED_FRAME_BYTES:
+            self._drop(DecodeError("oversize", f"{len(tail)} bytes without a delimiter"), len(tail))
+            self._pending = b""
+            self._discarding = True
+        else:
+            self._pending = tail
+        packets = []
+        append = packets.append
+        for part in parts:
+            if part:
+                try:
+                    append(decode_frame(part))
+                except DecodeError as error:
+                    self._drop(error, len(part) + 1)
+        self.frames_ok += len(packets)
+        return packets
+
+    def _drop(self, error: DecodeError, byte_count: int) -> None:
+        self.dropped[error.reason] += 1
+        self.bytes_dropped += byte_count
+        self.recent_drops.append(error)
+
+    @property
+    def frames_dropped(self) -> int:
+        return sum(self.dropped.values())
