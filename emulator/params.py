@@ -1,0 +1,86 @@
+"""The board's parameters, as the firmware keeps them: values by schema index, checked on set.
+
+Names, types, ranges, units and defaults come from `protocol.schema.PARAMS`. `ParamStore` is
+used by the emulator's device side (PARAM_* messages) and read by the controller each tick
+(`store["kp_straight"]`). `save(path)`/`load(path)` stand in for the EEPROM.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+from protocol.schema import PARAM_BY_NAME, PARAMS
+
+INTEGER_TYPES = ("U8", "U16", "I16")
+
+
+class ParamStore:
+    def __init__(self, overrides: dict[str, float] | None = None) -> None:
+        self._values = [float(p.default) for p in PARAMS]
+        self._index = {p.name: i for i, p in enumerate(PARAMS)}
+        for name, value in (overrides or {}).items():
+            result, _ = self.set(self.index_of(name), value)
+            if result != "OK":
+                raise ValueError(f"parameter {name}: {value!r} refused ({result}); "
+                                 f"range {PARAM_BY_NAME[name].min}..{PARAM_BY_NAME[name].max}")
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def __getitem__(self, name: str) -> float:
+        return self._values[self._index[name]]
+
+    def index_of(self, name: str) -> int:
+        if name not in self._index:
+            raise KeyError(f"no parameter named {name!r}")
+        return self._index[name]
+
+    def value(self, index: int) -> float:
+        return self._values[index]
+
+    def set(self, index: int, value: float) -> tuple[str, int]:
+        """Set by index. Returns (Result name, detail): "OK", "UNKNOWN_PARAM", "NOT_A_NUMBER" or
+        "OUT_OF_RANGE"; on anything but "OK" nothing changes."""
+        if not 0 <= index < len(PARAMS):
+            return "UNKNOWN_PARAM", index
+        param = PARAMS[index]
+        value = float(value)
+        if not math.isfinite(value):
+            return "NOT_A_NUMBER", index
+        if not param.min <= value <= param.max:
+            return "OUT_OF_RANGE", index
+        if param.type in INTEGER_TYPES:
+            value = float(round(value))
+        self._values[index] = value
+        return "OK", index
+
+    def reset(self) -> None:
+        self._values = [float(p.default) for p in PARAMS]
+
+    def as_dict(self) -> dict[str, float]:
+        return {p.name: v for p, v in zip(PARAMS, self._values)}
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write atomically (like the firmware's EEPROM write with its CRC: all or nothing)."""
+        path = Path(path)
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(self.as_dict(), indent=1))
+        os.replace(tmp, path)
+
+    def load(self, path: str | os.PathLike) -> list[str]:
+        """Load saved values; unknown names or refused values are skipped and reported."""
+        problems = []
+        try:
+            saved = json.loads(Path(path).read_text())
+        except (OSError, ValueError) as error:
+            return [f"{path}: {error}; defaults kept"]
+        for name, value in saved.items():
+            if name not in self._index:
+                problems.append(f"{path}: unknown parameter {name!r} skipped")
+                continue
+            result, _ = self.set(self._index[name], value)
+            if result != "OK":
+                problems.append(f"{path}: {name} = {value!r} refused ({result})")
+        return problems
