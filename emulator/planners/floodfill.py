@@ -1,0 +1,101 @@
+"""Flood fill (the paper's section E): BFS distances to the goal over the known map.
+
+Mirrors the firmware: a flat distance array, a circular queue of fixed capacity (one slot per
+cell, enough because BFS enqueues each cell at most once), every cell starts UNREACHABLE and
+each goal cell at 0. A neighbour is updated when its value exceeds the current value plus one.
+"""
+from __future__ import annotations
+
+from emulator.planners.known_map import (
+    DIRECTION_NONE, DX, DY, KNOWN_BITS, WALL_BITS, KnownMap, opposite, turn_left, turn_right,
+)
+
+UNREACHABLE_U8 = 255  # the firmware's u8 "unreachable" (mazes up to 16x16 = 256 cells)
+UNREACHABLE_WIDE = 0xFFFF  # larger mazes: the host keeps ints, a 32x32 path exceeds 254
+
+
+def unreachable_for(cell_count: int) -> int:
+    """The distance value meaning "unreachable" for a maze of that many cells."""
+    return UNREACHABLE_U8 if cell_count <= 256 else UNREACHABLE_WIDE
+
+
+def side_is_blocked(cell_byte: int, d: int, unknown_is_wall: bool) -> bool:
+    """A side blocks the flood when it is a known wall, or unknown while unknown counts as wall."""
+    if cell_byte & WALL_BITS[d]:
+        return True
+    return unknown_is_wall and not (cell_byte & KNOWN_BITS[d])
+
+
+class FloodFill:
+    """Distances (`dist[y * width + x]`) to a set of goal cells; `flood()` recomputes them."""
+
+    def __init__(self, width: int, height: int) -> None:
+        self.width = width
+        self.height = height
+        self.cell_count = width * height
+        self.unreachable = unreachable_for(self.cell_count)
+        self.dist = [self.unreachable] * self.cell_count
+        self.queue = [0] * self.cell_count  # circular; capacity = cell count
+        self.flood_count = 0  # how many times flood() ran (the simulator reports it per phase)
+
+    def flood(self, known_map: KnownMap, goal_cells, unknown_is_wall: bool = False) -> None:
+        """BFS from `goal_cells` (cell indices) through sides that are not blocked.
+
+        While searching, unknown sides count as open (`unknown_is_wall=False`); the proof of the
+        shortest path and the speed run use `unknown_is_wall=True` (known-open sides only).
+        """
+        self.flood_count += 1
+        width, capacity, unreachable = self.width, self.cell_count, self.unreachable
+        cells, dist, queue = known_map.cells, self.dist, self.queue
+        step = (width, 1, -width, -1)  # index offset of the N, E, S, W neighbour
+        for i in range(capacity):
+            dist[i] = unreachable
+        head = tail = count = 0
+        for goal in goal_cells:
+            if dist[goal] != 0:
+                dist[goal] = 0
+                queue[tail] = goal
+                tail = (tail + 1) % capacity
+                count += 1
+        while count:
+            current = queue[head]
+            head = (head + 1) % capacity
+            count -= 1
+            byte = cells[current]
+            if unknown_is_wall:
+                byte = (byte & 0x0F) | ((~byte >> 4) & 0x0F)  # unknown sides become walls
+            next_value = dist[current] + 1
+            for d in range(4):
+                if byte & WALL_BITS[d]:
+                    continue
+                neighbour = current + step[d]
+                if dist[neighbour] > next_value:
+                    dist[neighbour] = next_value
+                    queue[tail] = neighbour
+                    tail = (tail + 1) % capacity
+                    count += 1
+
+    def distance(self, x: int, y: int) -> int:
+        return self.dist[y * self.width + x]
+
+
+def choose_next_direction(known_map: KnownMap, dist, x: int, y: int, heading: int,
+                          unknown_is_wall: bool = False) -> int:
+    """The open side of (x, y) leading to the lowest distance, or DIRECTION_NONE.
+
+    Ties go to the first in the order forward, right, left, back (relative to `heading`).
+    DIRECTION_NONE is returned when the cell is unreachable or no open neighbour is lower.
+    """
+    width = known_map.width
+    index = y * width + x
+    byte = known_map.cells[index]
+    best_direction = DIRECTION_NONE
+    best_value = dist[index]
+    for d in (heading, turn_right(heading), turn_left(heading), opposite(heading)):
+        if side_is_blocked(byte, d, unknown_is_wall):
+            continue
+        value = dist[(y + DY[d]) * width + x + DX[d]]
+        if value < best_value:
+            best_value = value
+            best_direction = d
+    return best_direction
