@@ -5,7 +5,7 @@ x grows east, y grows north; N=0, E=1, S=2, W=3.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import IntEnum
 
 MAX_SIDE_CELLS = 32
@@ -31,6 +31,13 @@ WALL_BIT = {Direction.N: 1, Direction.E: 2, Direction.S: 4, Direction.W: 8}
 STEP = {Direction.N: (0, 1), Direction.E: (1, 0), Direction.S: (0, -1), Direction.W: (-1, 0)}
 
 
+def centre_goal(width: int, height: int) -> frozenset[tuple[int, int]]:
+    """The default goal: the 2x2 centre (one or two cells wide on an odd side)."""
+    xs = (width // 2 - 1, width // 2) if width % 2 == 0 and width > 1 else (width // 2,)
+    ys = (height // 2 - 1, height // 2) if height % 2 == 0 and height > 1 else (height // 2,)
+    return frozenset((x, y) for x in xs for y in ys)
+
+
 @dataclass
 class Maze:
     """Walls stored once: `horizontal[y][x]` is the wall on the south side of row y (y in 0..height),
@@ -43,7 +50,11 @@ class Maze:
     goal: frozenset[tuple[int, int]] = field(default_factory=frozenset)
     horizontal: list[list[bool]] = field(default_factory=list)
     vertical: list[list[bool]] = field(default_factory=list)
-    name: str = ""
+    name: str = field(default="", compare=False)
+    # How the text file spelled it, so a maze re-writes as it was read (not part of equality).
+    post_char: str = field(default="o", compare=False)
+    start_marked: bool = field(default=True, compare=False)
+    goal_marked: bool = field(default=True, compare=False)
 
     def __post_init__(self) -> None:
         if not (1 <= self.width <= MAX_SIDE_CELLS and 1 <= self.height <= MAX_SIDE_CELLS):
@@ -52,6 +63,8 @@ class Maze:
             self.horizontal = [[False] * self.width for _ in range(self.height + 1)]
         if not self.vertical:
             self.vertical = [[False] * (self.width + 1) for _ in range(self.height)]
+        if not self.goal:
+            self.goal = centre_goal(self.width, self.height)
 
     @classmethod
     def bordered(cls, width: int, height: int, **kwargs) -> "Maze":
@@ -62,6 +75,14 @@ class Maze:
         for y in range(height):
             maze.vertical[y][0] = maze.vertical[y][width] = True
         return maze
+
+    def copy(self) -> "Maze":
+        return replace(self, horizontal=[row[:] for row in self.horizontal],
+                       vertical=[row[:] for row in self.vertical])
+
+    def goal_indices(self) -> list[int]:
+        """Goal cells as flat indices (y * width + x), sorted: the planners' form."""
+        return sorted(y * self.width + x for x, y in self.goal)
 
     def in_bounds(self, x: int, y: int) -> bool:
         return 0 <= x < self.width and 0 <= y < self.height

@@ -1,0 +1,114 @@
+"""Cell-level simulator: runs the contest strategy in a true maze, one move per cell.
+
+In every cell it stands in, the simulated robot senses the left, front and right walls from the
+true maze (as the robot's IR sensors do), hands them to the planner and executes the returned
+direction as one move. It counts moves, turns and floods per phase and refuses a move through
+a wall (MoveThroughWallError), so a planner bug cannot go unnoticed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from emulator.maze.model import Maze
+from emulator.planners.floodfill import FloodFill
+from emulator.planners.known_map import DIRECTION_NONE, DX, DY, KnownMap, sensed_sides_mask
+from emulator.planners.strategy import ALGORITHM_NAMES, ContestStrategy, Phase
+
+PHASE_NAMES = ("search", "explore", "return", "speed_run")
+MOVE_LIMIT_PER_CELL = 40  # a run longer than this many moves per cell is a planner bug
+
+
+class MoveThroughWallError(RuntimeError):
+    """The planner asked for a move through a wall of the true maze."""
+
+
+@dataclass
+class PhaseStats:
+    cells: int = 0  # moves, one cell each
+    turns: int = 0  # moves whose direction differs from the heading (a U-turn counts once)
+    floods: int = 0
+
+
+@dataclass
+class CellSimResult:
+    maze: str
+    width: int
+    height: int
+    algorithm: str
+    reached_goal: bool
+    returned_to_start: bool
+    proven: bool
+    optimal_cells: int | None
+    phases: dict[str, PhaseStats] = field(default_factory=dict)
+    trail: list[tuple[int, int, int, str]] = field(default_factory=list)  # (x, y, heading, phase)
+
+    @property
+    def turns(self) -> int:
+        return sum(stats.turns for stats in self.phases.values())
+
+    def to_record(self) -> dict:
+        """The flat row `gs solve --json` prints."""
+        record = {"maze": self.maze, "width": self.width, "height": self.height,
+                  "algorithm": self.algorithm, "reached_goal": self.reached_goal,
+                  "returned_to_start": self.returned_to_start}
+        for name in PHASE_NAMES:
+            record[f"{name}_cells"] = self.phases[name].cells
+        record["proven"] = self.proven
+        record["optimal_cells"] = self.optimal_cells
+        record["turns"] = self.turns
+        for name in PHASE_NAMES:
+            record[f"{name}_turns"] = self.phases[name].turns
+            record[f"{name}_floods"] = self.phases[name].floods
+        return record
+
+
+def optimal_cells(maze: Maze, goal_cells) -> int | None:
+    """The true shortest path (moves) from the start to the goal cells, None if unreachable."""
+    flood = FloodFill(maze.width, maze.height)
+    flood.flood(KnownMap.from_maze(maze), goal_cells)
+    value = flood.distance(*maze.start)
+    return None if value == flood.unreachable else value
+
+
+def simulate(maze: Maze, algorithm: str = "floodfill", target: tuple[int, int] | None = None,
+             explore: bool = True, record_trail: bool = False, label: str | None = None) -> CellSimResult:
+    """Run search, exploration, return and speed run; `target` replaces the maze's goal."""
+    if algorithm not in ALGORITHM_NAMES:
+        raise ValueError(f"unknown algorithm {algorithm!r}; choose from {sorted(ALGORITHM_NAMES)}")
+    goal_cells = [target[1] * maze.width + target[0]] if target else maze.goal_indices()
+    x, y = maze.start
+    heading = int(maze.start_heading)
+    strategy = ContestStrategy(maze.width, maze.height, x, y, goal_cells,
+                               ALGORITHM_NAMES[algorithm], explore, heading)
+    phases = {name: PhaseStats() for name in PHASE_NAMES}
+    result = CellSimResult(label or maze.name, maze.width, maze.height, algorithm, False, False,
+                           False, optimal_cells(maze, goal_cells), phases)
+    speed_run_start = None
+    for _ in range(MOVE_LIMIT_PER_CELL * maze.width * maze.height):
+        seen = sensed_sides_mask(heading)
+        direction = strategy.step(x, y, heading, seen, maze.cell_walls(x, y) & seen)
+        if strategy.phase == Phase.SPEED_RUN and speed_run_start is None:
+            speed_run_start = (x, y)
+        if direction == DIRECTION_NONE:
+            break
+        if maze.has_wall(x, y, direction):
+            raise MoveThroughWallError(f"{result.maze}: the planner moved {'NESW'[direction]} "
+                                       f"from ({x},{y}) through a wall in phase "
+                                       f"{strategy.phase.name}")
+        stats = phases[PHASE_NAMES[strategy.phase]]
+        stats.cells += 1
+        stats.turns += direction != heading
+        heading = direction
+        x, y = x + DX[direction], y + DY[direction]
+        if record_trail:
+            result.trail.append((x, y, heading, PHASE_NAMES[strategy.phase]))
+    else:
+        raise RuntimeError(f"{result.maze}: the planner did not finish within "
+                           f"{MOVE_LIMIT_PER_CELL} moves per cell")
+    for index, name in enumerate(PHASE_NAMES):
+        phases[name].floods = strategy.flood_counts[index]
+    result.reached_goal = strategy.reached_goal
+    result.proven = strategy.proven
+    result.returned_to_start = speed_run_start == tuple(maze.start) or (
+        not strategy.reached_goal and (x, y) == tuple(maze.start))
+    return result

@@ -1,0 +1,1 @@
+"""Built-in mazes shipped with the package (text format), loaded by name via load_maze()."""

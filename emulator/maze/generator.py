@@ -1,0 +1,126 @@
+"""Random contest mazes: a spanning tree (the goal area as one node) plus extra openings.
+
+Contest rules kept: closed border; the start corner (0, 0) open only to the north; the goal
+area (the 2x2 centre, one cell on odd sizes) open inside and entered by exactly one opening;
+every cell reachable; every post but the goal's centre keeps at least one wall; loops, so that
+neither wall follower finds the shortest path. Deterministic for a given size and seed.
+"""
+from __future__ import annotations
+
+import random
+
+from emulator.maze.model import Direction, Maze, STEP, centre_goal
+from emulator.maze.validate import contest_problems
+
+MIN_SIDE_CELLS = 4
+LOOP_OPENINGS_PER_CELL = 0.08  # extra walls removed after the tree, as a share of the cells
+MAX_ATTEMPTS = 50  # trees tried before giving up on the wall-follower rule (tiny mazes)
+
+
+def generate_maze(size: int, seed: int) -> Maze:
+    """A valid contest maze; tries a few trees until no wall follower finds the shortest path."""
+    if not MIN_SIDE_CELLS <= size <= 32:
+        raise ValueError(f"maze size {size} is outside {MIN_SIDE_CELLS}..32")
+    maze = None
+    for attempt in range(MAX_ATTEMPTS):
+        maze = _generate_once(size, random.Random(f"{size}-{seed}-{attempt}"))
+        if not contest_problems(maze):
+            break
+    maze.name = f"generated-{size}x{size}-seed{seed}"
+    return maze
+
+
+def _generate_once(size: int, rng: random.Random) -> Maze:
+    maze = _all_walls(size)
+    _open_goal_interior(maze)
+    _carve_tree(maze, rng)
+    maze.set_wall(0, 0, Direction.N, False)
+    _open_loops(maze, rng, max(2, int(size * size * LOOP_OPENINGS_PER_CELL)))
+    return maze
+
+
+def _all_walls(size: int) -> Maze:
+    maze = Maze(size, size)
+    maze.horizontal = [[True] * size for _ in range(size + 1)]
+    maze.vertical = [[True] * (size + 1) for _ in range(size)]
+    maze.goal = centre_goal(size, size)
+    return maze
+
+
+def _open_goal_interior(maze: Maze) -> None:
+    for x, y in maze.goal:
+        for d in (Direction.N, Direction.E):
+            if maze.neighbour(x, y, d) in maze.goal:
+                maze.set_wall(x, y, d, False)
+
+
+def _node(maze: Maze, cell):
+    return "goal" if cell in maze.goal else cell
+
+
+def _carve_tree(maze: Maze, rng: random.Random) -> None:
+    """Randomised depth-first spanning tree over every cell but the start; the goal area is a
+    leaf, so the tree enters it exactly once."""
+    first = (0, 1)
+    visited = {first}
+    stack = [first]
+    while stack:
+        x, y = stack[-1]
+        options = []
+        for d in Direction:
+            cell = maze.neighbour(x, y, d)
+            if maze.in_bounds(*cell) and cell != (0, 0) and _node(maze, cell) not in visited:
+                options.append((d, cell))
+        if not options:
+            stack.pop()
+            continue
+        d, cell = rng.choice(options)
+        maze.set_wall(x, y, d, False)
+        visited.add(_node(maze, cell))
+        if cell not in maze.goal:
+            stack.append(cell)
+
+
+def _post_wall_count(maze: Maze, px: int, py: int) -> int:
+    count = 0
+    if px > 0 and maze.horizontal[py][px - 1]:
+        count += 1
+    if px < maze.width and maze.horizontal[py][px]:
+        count += 1
+    if py > 0 and maze.vertical[py - 1][px]:
+        count += 1
+    if py < maze.height and maze.vertical[py][px]:
+        count += 1
+    return count
+
+
+def _removable_walls(maze: Maze):
+    """Interior walls that may go: not touching the start or goal, each end post keeps a wall."""
+    for y in range(maze.height):
+        for x in range(maze.width):
+            for d in (Direction.N, Direction.E):
+                if _still_removable(maze, x, y, d):
+                    yield x, y, d
+
+
+def _still_removable(maze: Maze, x: int, y: int, d: Direction) -> bool:
+    nx, ny = x + STEP[d][0], y + STEP[d][1]
+    if not maze.in_bounds(nx, ny) or not maze.has_wall(x, y, d):
+        return False
+    if (x, y) in maze.goal or (nx, ny) in maze.goal or (0, 0) in ((x, y), (nx, ny)):
+        return False
+    posts = ((x, y + 1), (x + 1, y + 1)) if d == Direction.N else ((x + 1, y), (x + 1, y + 1))
+    return all(_post_wall_count(maze, px, py) >= 2 for px, py in posts)
+
+
+def _open_loops(maze: Maze, rng: random.Random, count: int) -> int:
+    candidates = list(_removable_walls(maze))
+    rng.shuffle(candidates)
+    opened = 0
+    for x, y, d in candidates:
+        if opened == count:
+            break
+        if _still_removable(maze, x, y, d):
+            maze.set_wall(x, y, d, False)
+            opened += 1
+    return opened

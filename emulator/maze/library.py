@@ -1,0 +1,77 @@
+"""Find and read mazes: built-in names, text / num / .MAZ files; one entry point, load_maze()."""
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from emulator.maze.errors import MazeFormatError, MazeNotFoundError
+from emulator.maze.maz_format import MAZ_SIZE_BYTES, format_maz, parse_maz
+from emulator.maze.model import Maze
+from emulator.maze.num_format import format_num, parse_num
+from emulator.maze.text_format import format_text, parse_text
+
+BUILTIN_PACKAGE = "emulator.maze.builtin"
+FORMATS = ("text", "num", "maz")
+
+
+def builtin_names() -> list[str]:
+    """Names of the mazes shipped in the package (file stems of emulator/maze/builtin/*.txt)."""
+    folder = resources.files(BUILTIN_PACKAGE)
+    return sorted(item.name[:-4] for item in folder.iterdir() if item.name.endswith(".txt"))
+
+
+def load_builtin(name: str) -> Maze:
+    text = resources.files(BUILTIN_PACKAGE).joinpath(name + ".txt").read_text()
+    maze = parse_text(text, name)
+    maze.name = name
+    return maze
+
+
+def format_of(path: Path, data: bytes) -> str:
+    """The format from the suffix (.num, .maz), else .MAZ-sized binary, else text."""
+    suffix = path.suffix.lower()
+    if suffix == ".num":
+        return "num"
+    if suffix == ".maz":
+        return "maz"
+    if len(data) == MAZ_SIZE_BYTES and any(byte < 9 for byte in data):
+        return "maz"
+    return "text"
+
+
+def read_maze_file(path: str | Path) -> Maze:
+    path = Path(path)
+    data = path.read_bytes()
+    kind = format_of(path, data)
+    if kind == "maz":
+        maze = parse_maz(data, str(path))
+    else:
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as error:
+            raise MazeFormatError(str(path), f"not text (byte {error.start} is "
+                                  f"0x{data[error.start]:02x}) and not a 256-byte .MAZ") from None
+        maze = parse_num(text, str(path)) if kind == "num" else parse_text(text, str(path))
+    maze.name = str(path)
+    return maze
+
+
+def load_maze(name_or_path: str | Path) -> Maze:
+    """A built-in maze by name (see builtin_names()) or a maze file in any supported format."""
+    text = str(name_or_path)
+    if text in builtin_names():
+        return load_builtin(text)
+    path = Path(text)
+    if path.is_file():
+        return read_maze_file(path)
+    raise MazeNotFoundError(f"{text}: no such maze file and no built-in maze of that name "
+                            f"(built-in: {', '.join(builtin_names())})")
+
+
+def maze_bytes(maze: Maze, kind: str = "text") -> bytes:
+    """The maze in one of FORMATS, as the bytes of a file."""
+    if kind == "num":
+        return format_num(maze).encode()
+    if kind == "maz":
+        return format_maz(maze)
+    return format_text(maze).encode()
