@@ -1,0 +1,324 @@
+"""Generate the sketch's protocol header (arduino/micromouse/protocol_generated.h) from the schema.
+
+The header holds everything the firmware shares with the host: PROTOCOL_VERSION, SCHEMA_HASH,
+the enums, the message ids and payload sizes, the byte offset of every field, one plain struct
+per message with explicit little-endian pack/unpack functions (no packed structs, so neither
+alignment nor the host's byte order matters: the native g++ build runs the same code), and the
+parameter table (name, unit, type, min, max, default) in PROGMEM.
+
+`python -m protocol.gen_c_header` (or `python -m protocol.generate`) rewrites the file;
+`python -m protocol.gen_c_header --check` exits 1 when the committed header is stale.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+from pathlib import Path
+
+from protocol import schema
+
+HEADER_PATH = Path(__file__).resolve().parent.parent / "arduino" / "micromouse" / "protocol_generated.h"
+
+C_TYPES = {"u8": "uint8_t", "u16": "uint16_t", "u32": "uint32_t", "i8": "int8_t",
+           "i16": "int16_t", "i32": "int32_t", "f32": "float"}
+PUT_GET = {"u8": "u8", "u16": "u16", "u32": "u32", "i8": "i8", "i16": "i16", "i32": "i32",
+           "f32": "f32"}
+
+
+C_KEYWORDS = {"default", "switch", "case", "int", "char", "float", "class", "new", "delete",
+              "register", "signed", "unsigned", "struct", "union", "const", "static", "return",
+              "for", "while", "do", "if", "else", "goto", "auto", "volatile", "long", "short",
+              "double", "void", "enum", "typedef", "sizeof", "break", "continue", "extern",
+              "inline", "operator", "template", "this", "private", "public", "protected"}
+
+
+def c_field(name: str) -> str:
+    """The struct member name of a field: the schema's name, with `_` after a C/C++ keyword."""
+    return name + "_" if name in C_KEYWORDS else name
+
+
+def upper_snake(camel: str) -> str:
+    """RobotState -> ROBOT_STATE; HIL_SENSOR stays HIL_SENSOR."""
+    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "_", camel).upper()
+
+
+def struct_name(message_name: str) -> str:
+    """HIL_SENSOR -> HilSensorMsg (the Python class name plus Msg)."""
+    return "".join(part.capitalize() for part in message_name.split("_")) + "Msg"
+
+
+def function_prefix(message_name: str) -> str:
+    return message_name.lower()
+
+
+def c_float(value: float) -> str:
+    if not math.isfinite(value):
+        raise ValueError(f"parameter value {value!r} is not finite")
+    text = repr(float(value))
+    if "e" not in text and "." not in text:
+        text += ".0"
+    return text + "f"
+
+
+def c_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _comment(text: str) -> str:
+    return text.replace("*/", "* /")
+
+
+def _preamble() -> list[str]:
+    return [
+        "/* protocol_generated.h: GENERATED from protocol/schema.py by protocol/gen_c_header.py.",
+        " * Do not edit: change the schema and run `python -m protocol.generate`",
+        " * (or `python -m protocol.gen_c_header`). A test fails when this file is stale.",
+        " *",
+        " * Frames: 0x00, COBS(type u8, seq u8, payload, crc16 LE), 0x00; CRC-16/CCITT-FALSE",
+        " * (poly 0x1021, init 0xFFFF) over type, seq and payload. Payload fields are",
+        " * little-endian at the offsets below; the pack/unpack functions do the byte order. */",
+        "#ifndef MICROMOUSE_PROTOCOL_GENERATED_H",
+        "#define MICROMOUSE_PROTOCOL_GENERATED_H",
+        "",
+        "#include <stdint.h>",
+        "#include <string.h>",
+        "",
+        "#if defined(__AVR__)",
+        "#include <avr/pgmspace.h>",
+        "#else",
+        "#ifndef PROGMEM",
+        "#define PROGMEM",
+        "#endif",
+        "#ifndef pgm_read_byte",
+        "#define pgm_read_byte(address) (*(const uint8_t *)(address))",
+        "#endif",
+        "#ifndef pgm_read_ptr",
+        "#define pgm_read_ptr(address) (*(const void * const *)(address))",
+        "#endif",
+        "#ifndef memcpy_P",
+        "#define memcpy_P memcpy",
+        "#endif",
+        "#endif",
+        "",
+        f"#define PROTOCOL_VERSION {schema.PROTOCOL_VERSION}",
+        f"#define SCHEMA_HASH 0x{schema.SCHEMA_HASH:08X}UL",
+        f"#define MAX_PAYLOAD_BYTES {schema.MAX_PAYLOAD_BYTES}",
+        "/* type + seq + payload + crc */",
+        "#define MAX_RAW_FRAME_BYTES (2 + MAX_PAYLOAD_BYTES + 2)",
+        "/* COBS adds one byte per 254 (one here); the two 0x00 delimiters come on top */",
+        "#define MAX_ENCODED_FRAME_BYTES (MAX_RAW_FRAME_BYTES + 1)",
+        "",
+    ]
+
+
+def _helpers() -> list[str]:
+    return [
+        "/* Little-endian field access, the same on the AVR and on the host. */",
+        "static inline void pg_put_u8(uint8_t *p, uint8_t v) { p[0] = v; }",
+        "static inline void pg_put_i8(uint8_t *p, int8_t v) { p[0] = (uint8_t)v; }",
+        "static inline void pg_put_u16(uint8_t *p, uint16_t v) { p[0] = (uint8_t)v; "
+        "p[1] = (uint8_t)(v >> 8); }",
+        "static inline void pg_put_i16(uint8_t *p, int16_t v) { pg_put_u16(p, (uint16_t)v); }",
+        "static inline void pg_put_u32(uint8_t *p, uint32_t v) {",
+        "  p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); p[2] = (uint8_t)(v >> 16); "
+        "p[3] = (uint8_t)(v >> 24);",
+        "}",
+        "static inline void pg_put_i32(uint8_t *p, int32_t v) { pg_put_u32(p, (uint32_t)v); }",
+        "static inline void pg_put_f32(uint8_t *p, float v) {",
+        "  uint32_t bits; memcpy(&bits, &v, 4); pg_put_u32(p, bits);",
+        "}",
+        "static inline uint8_t pg_get_u8(const uint8_t *p) { return p[0]; }",
+        "static inline int8_t pg_get_i8(const uint8_t *p) { return (int8_t)p[0]; }",
+        "static inline uint16_t pg_get_u16(const uint8_t *p) { "
+        "return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }",
+        "static inline int16_t pg_get_i16(const uint8_t *p) { return (int16_t)pg_get_u16(p); }",
+        "static inline uint32_t pg_get_u32(const uint8_t *p) {",
+        "  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | "
+        "((uint32_t)p[3] << 24);",
+        "}",
+        "static inline int32_t pg_get_i32(const uint8_t *p) { return (int32_t)pg_get_u32(p); }",
+        "static inline float pg_get_f32(const uint8_t *p) {",
+        "  uint32_t bits = pg_get_u32(p); float v; memcpy(&v, &bits, 4); return v;",
+        "}",
+        "",
+    ]
+
+
+def _enums() -> list[str]:
+    lines = ["/* ---- enums ---- */"]
+    for enum in schema.ENUMS:
+        prefix = upper_snake(enum.name)
+        lines.append(f"/* {enum.name}: {_comment(enum.doc)} */")
+        lines.append(f"typedef uint8_t {enum.name};")
+        for name, value, doc in enum.members:
+            comment = f"  /* {_comment(doc)} */" if doc else ""
+            lines.append(f"#define {prefix}_{name} {value}{comment}")
+        lines.append(f"#define {prefix}_COUNT {len(enum.members)}")
+        lines.append("")
+    return lines
+
+
+def _message(msg: schema.Message) -> list[str]:
+    name = msg.name
+    sname = struct_name(name)
+    fprefix = function_prefix(name)
+    lines = [f"/* 0x{msg.id:02X} {name} ({msg.direction}{', acked' if msg.acked else ''}): "
+             f"{_comment(msg.doc)} */",
+             f"#define MSG_{name} 0x{msg.id:02X}",
+             f"#define MSG_{name}_PAYLOAD_BYTES {msg.payload_bytes}"]
+    offset = 0
+    for f in msg.fields:
+        lines.append(f"#define {name}_OFFSET_{f.name.upper()} {offset}")
+        offset += f.size_bytes
+    # struct
+    lines.append(f"typedef struct {sname} {{")
+    for f in msg.fields:
+        doc = " ".join(x for x in (f.unit and f"[{f.unit}]", f.enum and f"({f.enum})", f.doc) if x)
+        comment = f"  /* {_comment(doc)} */" if doc else ""
+        if f.base_type == "char":
+            lines.append(f"  char {c_field(f.name)}[{f.text_length}];{comment}")
+        elif f.base_type == "bytes":
+            lines.append(f"  uint8_t {c_field(f.name)}[{f.text_length}];{comment}")
+        elif f.count > 1:
+            lines.append(f"  {C_TYPES[f.type]} {c_field(f.name)}[{f.count}];{comment}")
+        else:
+            lines.append(f"  {C_TYPES[f.type]} {c_field(f.name)};{comment}")
+    if not msg.fields:
+        lines.append("  uint8_t unused_;  /* no fields */")
+    lines.append(f"}} {sname};")
+    # pack
+    lines.append(f"static inline void {fprefix}_pack(const {sname} *m, uint8_t *out) {{")
+    if not msg.fields:
+        lines.append("  (void)m; (void)out;")
+    offset = 0
+    for f in msg.fields:
+        if f.base_type in ("char", "bytes"):
+            lines.append(f"  memcpy(out + {offset}, m->{c_field(f.name)}, {f.text_length});")
+        elif f.count > 1:
+            size = schema.FIELD_TYPES[f.type][1]
+            for i in range(f.count):
+                lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {offset + i * size}, "
+                             f"m->{c_field(f.name)}[{i}]);")
+        else:
+            lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {offset}, m->{c_field(f.name)});")
+        offset += f.size_bytes
+    lines.append("}")
+    # unpack
+    lines.append(f"static inline void {fprefix}_unpack(const uint8_t *in, {sname} *m) {{")
+    if not msg.fields:
+        lines.append("  (void)in; m->unused_ = 0;")
+    offset = 0
+    for f in msg.fields:
+        if f.base_type in ("char", "bytes"):
+            lines.append(f"  memcpy(m->{c_field(f.name)}, in + {offset}, {f.text_length});")
+        elif f.count > 1:
+            size = schema.FIELD_TYPES[f.type][1]
+            for i in range(f.count):
+                lines.append(f"  m->{c_field(f.name)}[{i}] = pg_get_{PUT_GET[f.type]}"
+                             f"(in + {offset + i * size});")
+        else:
+            lines.append(f"  m->{c_field(f.name)} = pg_get_{PUT_GET[f.type]}(in + {offset});")
+        offset += f.size_bytes
+    lines.append("}")
+    lines.append("")
+    return lines
+
+
+def _messages() -> list[str]:
+    lines = ["/* ---- messages ---- */",
+             f"#define MESSAGE_COUNT {len(schema.MESSAGES)}"]
+    for msg in schema.MESSAGES:
+        lines += _message(msg)
+    lines.append("/* The payload size of a message type, or -1 when there is no such type. */")
+    lines.append("static inline int16_t message_payload_bytes(uint8_t type_id) {")
+    lines.append("  switch (type_id) {")
+    for msg in schema.MESSAGES:
+        lines.append(f"    case MSG_{msg.name}: return MSG_{msg.name}_PAYLOAD_BYTES;")
+    lines.append("    default: return -1;")
+    lines.append("  }")
+    lines.append("}")
+    lines.append("")
+    return lines
+
+
+def _params() -> list[str]:
+    lines = ["/* ---- board parameters (index = position; every one travels as f32) ---- */",
+             f"#define PARAM_COUNT {len(schema.PARAMS)}"]
+    for i, p in enumerate(schema.PARAMS):
+        lines.append(f"#define PARAM_{p.name.upper()} {i}  /* [{p.unit}] {_comment(p.doc)} */")
+    lines += [
+        "",
+        "/* One row of the parameter table, in flash. name and unit point to flash strings. */",
+        "typedef struct ParamInfo {",
+        "  const char *name;     /* <= 24 chars, NUL-terminated, PROGMEM (PARAM_VALUE.name) */",
+        "  const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */",
+        "  uint8_t type;         /* ParamType */",
+        "  float min_value;",
+        "  float max_value;",
+        "  float default_value;",
+        "} ParamInfo;",
+        "",
+    ]
+    for i, p in enumerate(schema.PARAMS):
+        if len(p.name.encode()) > 24 or len(p.unit.encode()) > 8:
+            raise ValueError(f"parameter {p.name!r}: name > 24 or unit > 8 bytes (PARAM_VALUE)")
+        lines.append(f"static const char PARAM_NAME_{i}[] PROGMEM = {c_string(p.name)};")
+        lines.append(f"static const char PARAM_UNIT_{i}[] PROGMEM = {c_string(p.unit)};")
+    lines.append("static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {")
+    for i, p in enumerate(schema.PARAMS):
+        type_value = schema.ENUM_BY_NAME["ParamType"].value(p.type)
+        lines.append(f"  {{PARAM_NAME_{i}, PARAM_UNIT_{i}, {type_value}, {c_float(p.min)}, "
+                     f"{c_float(p.max)}, {c_float(p.default)}}},  /* {i} {p.name} */")
+    lines.append("};")
+    lines += [
+        "",
+        "/* Copy row `index` of PARAM_TABLE out of flash. */",
+        "static inline void param_info(uint8_t index, ParamInfo *out) {",
+        "  memcpy_P(out, &PARAM_TABLE[index], sizeof(ParamInfo));",
+        "}",
+        "",
+    ]
+    return lines
+
+
+def render() -> str:
+    """The complete text of protocol_generated.h."""
+    lines = _preamble() + _helpers() + _enums() + _messages() + _params()
+    lines.append("#endif  /* MICROMOUSE_PROTOCOL_GENERATED_H */")
+    return "\n".join(lines) + "\n"
+
+
+def is_stale(path: Path = HEADER_PATH) -> bool:
+    return not path.exists() or path.read_text() != render()
+
+
+def write(path: Path = HEADER_PATH) -> Path:
+    """Write the header; returns its path."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = render()
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m protocol.gen_c_header",
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true",
+                        help="exit 1 (and write nothing) when the committed header is stale")
+    parser.add_argument("--output", type=Path, default=HEADER_PATH)
+    args = parser.parse_args(argv)
+    if args.check:
+        if is_stale(args.output):
+            print(f"{args.output} is stale: run `python -m protocol.generate` "
+                  "(or `python -m protocol.gen_c_header`)", file=sys.stderr)
+            return 1
+        return 0
+    print(write(args.output))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
