@@ -129,7 +129,7 @@ typedef uint8_t Command;
 #define COMMAND_RETURN_TO_START 4  /* drive back to the start cell over known cells */
 #define COMMAND_SPEED_RUN 5  /* run the proven shortest path to the goal (needs an exploration) */
 #define COMMAND_RESET_MAZE 6  /* forget every learned wall */
-#define COMMAND_CALIBRATE_SAMPLE 7  /* stream arg_value (1..255) CALIBRATION samples of all IR sensors */
+#define COMMAND_CALIBRATE_SAMPLE 7  /* stream arg_value (1..255) CALIBRATION samples of all IR sensors; arg_b (emulator only, 0 = off): a bench rig puts a target arg_b mm in front of every sensor, as the user would with a ruler */
 #define COMMAND_SET_TELEMETRY_RATE 8  /* arg_value = telemetry frames per second (0 = off, max 1000) */
 #define COMMAND_SET_MODE 9  /* arg_a = BoardMode */
 #define COMMAND_SET_POSE 10  /* arg_a/arg_b = cell x/y, arg_c = Heading: the robot was placed there */
