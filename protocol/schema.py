@@ -356,14 +356,15 @@ class Param:
 
 
 def _ir_cal_params() -> list[Param]:
-    # The IR distance model: distance_mm = a / (raw - b) + c (docs/PHYSICS.md). The defaults are
-    # the uncalibrated, nominal conversion the paper's firmware used (reads low, Table 1).
+    # The IR distance model: distance_mm = a * raw ** -b + c (docs/PHYSICS.md). The defaults are
+    # the uncalibrated, nominal conversion the paper's firmware used (reads low, Table 1):
+    # emulator.physics.ir_model.FIRMWARE_DEFAULT_CALIBRATION.
     params = []
     for sensor in range(4):
         params += [
-            Param(f"ir{sensor}_cal_a", "F32", 26000.0, -1e7, 1e7, "mm*adc", f"IR {sensor} model a"),
-            Param(f"ir{sensor}_cal_b", "F32", 0.0, -1023.0, 1023.0, "adc", f"IR {sensor} model b"),
-            Param(f"ir{sensor}_cal_c", "F32", 0.0, -500.0, 500.0, "mm", f"IR {sensor} model c"),
+            Param(f"ir{sensor}_cal_a", "F32", 660.0, 0.0, 1e7, "mm", f"IR {sensor} model: scale a"),
+            Param(f"ir{sensor}_cal_b", "F32", 0.5, 0.01, 5.0, "", f"IR {sensor} model: exponent b"),
+            Param(f"ir{sensor}_cal_c", "F32", -14.0, -500.0, 500.0, "mm", f"IR {sensor} model: offset c"),
         ]
     return params
 

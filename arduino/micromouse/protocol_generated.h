@@ -29,7 +29,7 @@
 #endif
 
 #define PROTOCOL_VERSION 1
-#define SCHEMA_HASH 0x15FF0585UL
+#define SCHEMA_HASH 0x5396C5E8UL
 #define MAX_PAYLOAD_BYTES 56
 /* type + seq + payload + crc */
 #define MAX_RAW_FRAME_BYTES (2 + MAX_PAYLOAD_BYTES + 2)
@@ -946,18 +946,18 @@ static inline int16_t message_payload_bytes(uint8_t type_id) {
 #define PARAM_EXPLORE_UNTIL_PROVEN 27  /* [] 1: keep exploring until the shortest path is proven, then return (the contest strategy); 0: the paper's run to the target */
 #define PARAM_HIL_TIMEOUT_MS 28  /* [ms] HIL mode: motors stop after this long without a HIL_SENSOR frame */
 #define PARAM_BATTERY_LOW_MV 29  /* [mV] warn below this battery voltage */
-#define PARAM_IR0_CAL_A 30  /* [mm*adc] IR 0 model a */
-#define PARAM_IR0_CAL_B 31  /* [adc] IR 0 model b */
-#define PARAM_IR0_CAL_C 32  /* [mm] IR 0 model c */
-#define PARAM_IR1_CAL_A 33  /* [mm*adc] IR 1 model a */
-#define PARAM_IR1_CAL_B 34  /* [adc] IR 1 model b */
-#define PARAM_IR1_CAL_C 35  /* [mm] IR 1 model c */
-#define PARAM_IR2_CAL_A 36  /* [mm*adc] IR 2 model a */
-#define PARAM_IR2_CAL_B 37  /* [adc] IR 2 model b */
-#define PARAM_IR2_CAL_C 38  /* [mm] IR 2 model c */
-#define PARAM_IR3_CAL_A 39  /* [mm*adc] IR 3 model a */
-#define PARAM_IR3_CAL_B 40  /* [adc] IR 3 model b */
-#define PARAM_IR3_CAL_C 41  /* [mm] IR 3 model c */
+#define PARAM_IR0_CAL_A 30  /* [mm] IR 0 model: scale a */
+#define PARAM_IR0_CAL_B 31  /* [] IR 0 model: exponent b */
+#define PARAM_IR0_CAL_C 32  /* [mm] IR 0 model: offset c */
+#define PARAM_IR1_CAL_A 33  /* [mm] IR 1 model: scale a */
+#define PARAM_IR1_CAL_B 34  /* [] IR 1 model: exponent b */
+#define PARAM_IR1_CAL_C 35  /* [mm] IR 1 model: offset c */
+#define PARAM_IR2_CAL_A 36  /* [mm] IR 2 model: scale a */
+#define PARAM_IR2_CAL_B 37  /* [] IR 2 model: exponent b */
+#define PARAM_IR2_CAL_C 38  /* [mm] IR 2 model: offset c */
+#define PARAM_IR3_CAL_A 39  /* [mm] IR 3 model: scale a */
+#define PARAM_IR3_CAL_B 40  /* [] IR 3 model: exponent b */
+#define PARAM_IR3_CAL_C 41  /* [mm] IR 3 model: offset c */
 
 /* One row of the parameter table, in flash. name and unit point to flash strings. */
 typedef struct ParamInfo {
@@ -1030,27 +1030,27 @@ static const char PARAM_UNIT_28[] PROGMEM = "ms";
 static const char PARAM_NAME_29[] PROGMEM = "battery_low_mv";
 static const char PARAM_UNIT_29[] PROGMEM = "mV";
 static const char PARAM_NAME_30[] PROGMEM = "ir0_cal_a";
-static const char PARAM_UNIT_30[] PROGMEM = "mm*adc";
+static const char PARAM_UNIT_30[] PROGMEM = "mm";
 static const char PARAM_NAME_31[] PROGMEM = "ir0_cal_b";
-static const char PARAM_UNIT_31[] PROGMEM = "adc";
+static const char PARAM_UNIT_31[] PROGMEM = "";
 static const char PARAM_NAME_32[] PROGMEM = "ir0_cal_c";
 static const char PARAM_UNIT_32[] PROGMEM = "mm";
 static const char PARAM_NAME_33[] PROGMEM = "ir1_cal_a";
-static const char PARAM_UNIT_33[] PROGMEM = "mm*adc";
+static const char PARAM_UNIT_33[] PROGMEM = "mm";
 static const char PARAM_NAME_34[] PROGMEM = "ir1_cal_b";
-static const char PARAM_UNIT_34[] PROGMEM = "adc";
+static const char PARAM_UNIT_34[] PROGMEM = "";
 static const char PARAM_NAME_35[] PROGMEM = "ir1_cal_c";
 static const char PARAM_UNIT_35[] PROGMEM = "mm";
 static const char PARAM_NAME_36[] PROGMEM = "ir2_cal_a";
-static const char PARAM_UNIT_36[] PROGMEM = "mm*adc";
+static const char PARAM_UNIT_36[] PROGMEM = "mm";
 static const char PARAM_NAME_37[] PROGMEM = "ir2_cal_b";
-static const char PARAM_UNIT_37[] PROGMEM = "adc";
+static const char PARAM_UNIT_37[] PROGMEM = "";
 static const char PARAM_NAME_38[] PROGMEM = "ir2_cal_c";
 static const char PARAM_UNIT_38[] PROGMEM = "mm";
 static const char PARAM_NAME_39[] PROGMEM = "ir3_cal_a";
-static const char PARAM_UNIT_39[] PROGMEM = "mm*adc";
+static const char PARAM_UNIT_39[] PROGMEM = "mm";
 static const char PARAM_NAME_40[] PROGMEM = "ir3_cal_b";
-static const char PARAM_UNIT_40[] PROGMEM = "adc";
+static const char PARAM_UNIT_40[] PROGMEM = "";
 static const char PARAM_NAME_41[] PROGMEM = "ir3_cal_c";
 static const char PARAM_UNIT_41[] PROGMEM = "mm";
 static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
@@ -1084,18 +1084,18 @@ static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
   {PARAM_NAME_27, PARAM_UNIT_27, 0, 0.0f, 1.0f, 1.0f},  /* 27 explore_until_proven */
   {PARAM_NAME_28, PARAM_UNIT_28, 1, 20.0f, 5000.0f, 250.0f},  /* 28 hil_timeout_ms */
   {PARAM_NAME_29, PARAM_UNIT_29, 1, 0.0f, 20000.0f, 6400.0f},  /* 29 battery_low_mv */
-  {PARAM_NAME_30, PARAM_UNIT_30, 3, -10000000.0f, 10000000.0f, 26000.0f},  /* 30 ir0_cal_a */
-  {PARAM_NAME_31, PARAM_UNIT_31, 3, -1023.0f, 1023.0f, 0.0f},  /* 31 ir0_cal_b */
-  {PARAM_NAME_32, PARAM_UNIT_32, 3, -500.0f, 500.0f, 0.0f},  /* 32 ir0_cal_c */
-  {PARAM_NAME_33, PARAM_UNIT_33, 3, -10000000.0f, 10000000.0f, 26000.0f},  /* 33 ir1_cal_a */
-  {PARAM_NAME_34, PARAM_UNIT_34, 3, -1023.0f, 1023.0f, 0.0f},  /* 34 ir1_cal_b */
-  {PARAM_NAME_35, PARAM_UNIT_35, 3, -500.0f, 500.0f, 0.0f},  /* 35 ir1_cal_c */
-  {PARAM_NAME_36, PARAM_UNIT_36, 3, -10000000.0f, 10000000.0f, 26000.0f},  /* 36 ir2_cal_a */
-  {PARAM_NAME_37, PARAM_UNIT_37, 3, -1023.0f, 1023.0f, 0.0f},  /* 37 ir2_cal_b */
-  {PARAM_NAME_38, PARAM_UNIT_38, 3, -500.0f, 500.0f, 0.0f},  /* 38 ir2_cal_c */
-  {PARAM_NAME_39, PARAM_UNIT_39, 3, -10000000.0f, 10000000.0f, 26000.0f},  /* 39 ir3_cal_a */
-  {PARAM_NAME_40, PARAM_UNIT_40, 3, -1023.0f, 1023.0f, 0.0f},  /* 40 ir3_cal_b */
-  {PARAM_NAME_41, PARAM_UNIT_41, 3, -500.0f, 500.0f, 0.0f},  /* 41 ir3_cal_c */
+  {PARAM_NAME_30, PARAM_UNIT_30, 3, 0.0f, 10000000.0f, 660.0f},  /* 30 ir0_cal_a */
+  {PARAM_NAME_31, PARAM_UNIT_31, 3, 0.01f, 5.0f, 0.5f},  /* 31 ir0_cal_b */
+  {PARAM_NAME_32, PARAM_UNIT_32, 3, -500.0f, 500.0f, -14.0f},  /* 32 ir0_cal_c */
+  {PARAM_NAME_33, PARAM_UNIT_33, 3, 0.0f, 10000000.0f, 660.0f},  /* 33 ir1_cal_a */
+  {PARAM_NAME_34, PARAM_UNIT_34, 3, 0.01f, 5.0f, 0.5f},  /* 34 ir1_cal_b */
+  {PARAM_NAME_35, PARAM_UNIT_35, 3, -500.0f, 500.0f, -14.0f},  /* 35 ir1_cal_c */
+  {PARAM_NAME_36, PARAM_UNIT_36, 3, 0.0f, 10000000.0f, 660.0f},  /* 36 ir2_cal_a */
+  {PARAM_NAME_37, PARAM_UNIT_37, 3, 0.01f, 5.0f, 0.5f},  /* 37 ir2_cal_b */
+  {PARAM_NAME_38, PARAM_UNIT_38, 3, -500.0f, 500.0f, -14.0f},  /* 38 ir2_cal_c */
+  {PARAM_NAME_39, PARAM_UNIT_39, 3, 0.0f, 10000000.0f, 660.0f},  /* 39 ir3_cal_a */
+  {PARAM_NAME_40, PARAM_UNIT_40, 3, 0.01f, 5.0f, 0.5f},  /* 40 ir3_cal_b */
+  {PARAM_NAME_41, PARAM_UNIT_41, 3, -500.0f, 500.0f, -14.0f},  /* 41 ir3_cal_c */
 };
 
 /* Copy row `index` of PARAM_TABLE out of flash. */

@@ -1,0 +1,1 @@
+"""The Textual TUI: dashboard, maze view, plots, parameter editor, calibration, replay."""

@@ -1,0 +1,275 @@
+"""The ground station's Textual app: one screen of tabs fed by a board source.
+
+The source is a live board client (groundstation link) or a replay; it calls `on_message` from
+its reader thread. Messages are queued there and folded into the `RobotView` by a timer at most
+REFRESH_HZ times a second (coalesced), and only the widgets whose data changed are redrawn.
+Every command runs in a worker thread, so a slow or lost link never freezes the keyboard.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+
+from textual import work
+from textual.app import App, ComposeResult
+from textual.binding import Binding
+from textual.command import Hit, Hits, Provider
+from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.widgets import Footer, Header, Log, TabbedContent, TabPane
+
+from groundstation.tui.model import RobotView, event_text, log_text
+from groundstation.tui.source import BoardSource
+from groundstation.tui.widgets.ir_bars import IrBars
+from groundstation.tui.widgets.maze_view import MazeView
+from groundstation.tui.widgets.plot import Plot
+from groundstation.tui.widgets.state_panel import StatePanel
+from groundstation.tui.widgets.telemetry_panel import TelemetryPanel
+
+REFRESH_HZ = 20
+MAX_MESSAGES_PER_REFRESH = 20000
+
+COMMANDS = (
+    # (palette text, help, action)
+    ("Explore with flood fill", "start exploration (flood fill) to the target", "explore(0)"),
+    ("Explore with DFS backtracking", "start exploration (DFS) to the target", "explore(1)"),
+    ("Stop", "stop the run and brake", "stop"),
+    ("EMERGENCY STOP", "brake the motors at once (latched)", "estop"),
+    ("Return to start", "drive back to the start cell", "return_to_start"),
+    ("Speed run", "run the proven shortest path", "speed_run"),
+    ("Reset maze memory", "forget every learned wall", "reset_maze"),
+    ("Telemetry rate up", "double the telemetry rate", "telemetry_rate(2.0)"),
+    ("Telemetry rate down", "halve the telemetry rate", "telemetry_rate(0.5)"),
+    ("Toggle flood values", "show the flood distances in the maze", "toggle_flood"),
+    ("Toggle true maze", "show the true maze beneath (emulator, HIL)", "toggle_truth"),
+    ("Set target cell", "explore to one cell instead of the goal area", "ask_target"),
+    ("Parameters", "open the parameter editor", "show_tab('params')"),
+    ("Calibration", "open the IR calibration (Table 1)", "show_tab('calibration')"),
+    ("Download map", "fetch walls, flood values and visited cells", "download_map"),
+)
+
+
+class BoardCommands(Provider):
+    """Every control of the TUI, in the command palette."""
+
+    async def search(self, query: str) -> Hits:
+        matcher = self.matcher(query)
+        app = self.app
+        for text, help_text, action in COMMANDS:
+            score = matcher.match(text)
+            if score > 0:
+                yield Hit(score, matcher.highlight(text),
+                          lambda action=action: app.run_action(action), help=help_text)
+
+
+class GroundStationApp(App):
+    TITLE = "micromouse ground station"
+    COMMANDS = App.COMMANDS | {BoardCommands}
+    CSS = """
+    #run-left { width: auto; }
+    #run-right { width: 1fr; min-width: 34; }
+    #events { height: 1fr; border: round $primary; }
+    #plots Plot { height: 1fr; }
+    """
+    BINDINGS = [
+        Binding("space", "estop", "ESTOP", priority=True),
+        Binding("e", "explore(0)", "Explore FF"),
+        Binding("d", "explore(1)", "Explore DFS"),
+        Binding("s", "stop", "Stop"),
+        Binding("r", "return_to_start", "Return"),
+        Binding("f", "speed_run", "Speed run"),
+        Binding("m", "reset_maze", "Reset maze", show=False),
+        Binding("t", "ask_target", "Target", show=False),
+        Binding("plus", "telemetry_rate(2.0)", "Rate+", show=False),
+        Binding("minus", "telemetry_rate(0.5)", "Rate-", show=False),
+        Binding("w", "toggle_flood", "Flood"),
+        Binding("g", "toggle_truth", "Truth", show=False),
+        Binding("1", "show_tab('run')", "Run", show=False),
+        Binding("2", "show_tab('plots')", "Plots", show=False),
+        Binding("3", "show_tab('params')", "Params", show=False),
+        Binding("4", "show_tab('calibration')", "Calib", show=False),
+        Binding("q", "quit", "Quit"),
+    ]
+
+    def __init__(self, source: BoardSource, view: RobotView | None = None,
+                 refresh_hz: float = REFRESH_HZ) -> None:
+        super().__init__()
+        self.source = source
+        self.view = view or RobotView()
+        self.refresh_hz = refresh_hz
+        self.target: tuple[int, int] | None = None
+        self._inbox: deque = deque()
+        self._seen_versions: dict[str, int] = {}
+        self.messages_applied = 0
+        self.last_status = ""
+        self._events_shown = 0
+        self._logs_shown = 0
+
+    # -- layout --------------------------------------------------------------------------
+
+    def compose(self) -> ComposeResult:
+        from groundstation.tui.screens.calibration import CalibrationPane
+        from groundstation.tui.screens.params import ParamsPane
+
+        view = self.view
+        yield Header(show_clock=False)
+        with TabbedContent(initial="run"):
+            with TabPane("Run", id="run"):
+                with Horizontal():
+                    with VerticalScroll(id="run-left"):
+                        yield MazeView(view, id="maze")
+                    with Vertical(id="run-right"):
+                        yield StatePanel(view, id="state")
+                        yield TelemetryPanel(view, self.source.link_status, id="telemetry")
+                        yield IrBars(view, self.source.ir_thresholds_adc, id="ir")
+                        yield Log(id="events", max_lines=500)
+            with TabPane("Plots", id="plots"):
+                with Vertical():
+                    yield Plot("speed (mm/s) and profile target (pwm)", lambda: [
+                        (s.name, s.points, None) for s in view.speed.values()], id="plot-speed")
+                    yield Plot("PD error (counts)", lambda: [
+                        (view.pd_error.name, view.pd_error.points, None)], id="plot-pd")
+                    yield Plot("IR readings (adc)", lambda: [
+                        (s.name, s.points, None) for s in view.ir], y_range=(0, 1023),
+                        id="plot-ir")
+            with TabPane("Params", id="params"):
+                yield ParamsPane(self.source, view, id="params-pane")
+            with TabPane("Calibration", id="calibration"):
+                yield CalibrationPane(self.source, view, id="calibration-pane")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self.query_one("#events", Log).border_title = "Events"
+        self.source.start(self.on_message)
+        self.set_interval(1.0 / self.refresh_hz, self.drain_inbox)
+
+    def on_unmount(self) -> None:
+        self.source.close()
+
+    # -- data path -----------------------------------------------------------------------
+
+    def on_message(self, message) -> None:
+        """Called from the source's thread: queue only (deque.append is thread-safe)."""
+        self._inbox.append(message)
+
+    def drain_inbox(self) -> None:
+        view = self.view
+        inbox = self._inbox
+        for _ in range(min(len(inbox), MAX_MESSAGES_PER_REFRESH)):
+            view.apply(inbox.popleft())
+            self.messages_applied += 1
+        self._refresh_changed()
+
+    @property
+    def backlog(self) -> int:
+        return len(self._inbox)
+
+    def _changed(self, key: str, version: int) -> bool:
+        if self._seen_versions.get(key) != version:
+            self._seen_versions[key] = version
+            return True
+        return False
+
+    def _refresh_changed(self) -> None:
+        view = self.view
+        telemetry_version = view.version_telemetry
+        if self._changed("map", view.version_map) | self._changed("cell", self._robot_cell()):
+            self.query_one(MazeView).refresh(layout=True)
+        if self._changed("telemetry", telemetry_version):
+            for widget_id in ("#state", "#telemetry", "#ir"):
+                self.query_one(widget_id).refresh()
+            if self.query_one(TabbedContent).active == "plots":
+                for plot in self.query(Plot):
+                    plot.refresh()
+        if self._changed("events", view.version_events):
+            log = self.query_one("#events", Log)
+            events = list(view.events)[self._events_shown - len(view.events):] \
+                if self._events_shown else list(view.events)
+            for event in events[-50:]:
+                log.write_line(event_text(event))
+            self._events_shown = len(view.events)
+            new_logs = list(view.logs)[self._logs_shown - len(view.logs):] \
+                if self._logs_shown else list(view.logs)
+            for line in new_logs[-50:]:
+                log.write_line(log_text(line))
+            self._logs_shown = len(view.logs)
+
+    def _robot_cell(self) -> int:
+        m = self.view.telemetry
+        return hash((m.cell_x, m.cell_y, m.heading)) if m else 0
+
+    # -- actions -------------------------------------------------------------------------
+
+    def status(self, text: str) -> None:
+        self.last_status = text
+        self.sub_title = text
+
+    @work(thread=True, exclusive=False, group="commands")
+    def _run_command(self, label: str, function, *args) -> None:
+        started = time.monotonic()
+        try:
+            result = function(*args)
+        except Exception as error:  # a failed command is reported, never fatal
+            self.call_from_thread(self.status, f"{label}: {error}")
+            return
+        elapsed_ms = (time.monotonic() - started) * 1000
+        text = f"{label}: {result}" if result not in (None, True) else f"{label}: ok"
+        self.call_from_thread(self.status, f"{text} ({elapsed_ms:.0f} ms)")
+
+    def action_estop(self) -> None:
+        # the one key that must always work: sent from its own thread at once
+        self.status("EMERGENCY STOP sent")
+        threading.Thread(target=self._send_estop, daemon=True).start()
+
+    def _send_estop(self) -> None:
+        try:
+            result = self.source.estop()
+            self.call_from_thread(self.status, f"EMERGENCY STOP: {result or 'ok'}")
+        except Exception as error:
+            self.call_from_thread(self.status, f"EMERGENCY STOP: {error}")
+
+    def action_explore(self, algorithm: int) -> None:
+        name = "flood fill" if algorithm == 0 else "DFS"
+        target = self.target
+        label = f"explore ({name}" + (f", target {target})" if target else ")")
+        self._run_command(label, self.source.explore, algorithm, target)
+
+    def action_stop(self) -> None:
+        self._run_command("stop", self.source.stop)
+
+    def action_return_to_start(self) -> None:
+        self._run_command("return to start", self.source.return_to_start)
+
+    def action_speed_run(self) -> None:
+        self._run_command("speed run", self.source.speed_run)
+
+    def action_reset_maze(self) -> None:
+        self.view.reset_map()
+        self._run_command("reset maze", self.source.reset_maze)
+
+    def action_telemetry_rate(self, factor: float) -> None:
+        rate = max(1, min(1000, round(self.source.telemetry_rate_hz * factor)))
+        self._run_command(f"telemetry {rate} Hz", self.source.set_telemetry_rate, rate)
+
+    def action_download_map(self) -> None:
+        self._run_command("download map", self.source.download_map)
+
+    def action_toggle_flood(self) -> None:
+        maze = self.query_one(MazeView)
+        maze.show_flood = not maze.show_flood
+
+    def action_toggle_truth(self) -> None:
+        maze = self.query_one(MazeView)
+        maze.show_truth = not maze.show_truth
+
+    def action_show_tab(self, tab: str) -> None:
+        self.query_one(TabbedContent).active = tab
+
+    def action_ask_target(self) -> None:
+        from groundstation.tui.screens.target import TargetDialog
+
+        def chosen(target) -> None:
+            self.target = target
+            self.status(f"target {target}" if target else "target: the maze goal")
+
+        self.push_screen(TargetDialog(self.view.width, self.view.height), chosen)

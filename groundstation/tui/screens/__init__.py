@@ -1,0 +1,1 @@
+"""Panes and dialogs of the TUI beyond the run view: parameters, calibration, target choice."""

@@ -1,0 +1,51 @@
+"""A small dialog asking for the target cell of an exploration ("X,Y", empty = the goal area)."""
+from __future__ import annotations
+
+from textual.app import ComposeResult
+from textual.containers import Vertical
+from textual.screen import ModalScreen
+from textual.widgets import Input, Label
+
+
+def parse_target(text: str, width: int, height: int) -> tuple[int, int] | None:
+    """'3,2' -> (3, 2); '' -> None; raises ValueError saying what is wrong."""
+    text = text.strip()
+    if not text:
+        return None
+    parts = text.replace(" ", "").split(",")
+    if len(parts) != 2 or not all(p.lstrip("-").isdigit() for p in parts):
+        raise ValueError(f"{text!r}: give the target as X,Y (two whole numbers)")
+    x, y = int(parts[0]), int(parts[1])
+    if not (0 <= x < width and 0 <= y < height):
+        raise ValueError(f"({x},{y}) is outside the {width}x{height} maze")
+    return x, y
+
+
+class TargetDialog(ModalScreen):
+    DEFAULT_CSS = """
+    TargetDialog { align: center middle; }
+    TargetDialog > Vertical { width: 50; height: auto; border: thick $primary; padding: 1 2;
+                              background: $surface; }
+    """
+    BINDINGS = [("escape", "dismiss_unchanged", "Cancel")]
+
+    def __init__(self, width: int, height: int) -> None:
+        super().__init__()
+        self.maze_width, self.maze_height = width, height
+
+    def compose(self) -> ComposeResult:
+        with Vertical():
+            yield Label("Target cell X,Y (empty: the maze goal)")
+            yield Input(placeholder="e.g. 3,2", id="target-input")
+            yield Label("", id="target-error")
+
+    def on_input_submitted(self, event: Input.Submitted) -> None:
+        try:
+            target = parse_target(event.value, self.maze_width, self.maze_height)
+        except ValueError as error:
+            self.query_one("#target-error", Label).update(str(error))
+            return
+        self.dismiss(target)
+
+    def action_dismiss_unchanged(self) -> None:
+        self.dismiss(None)

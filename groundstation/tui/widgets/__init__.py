@@ -1,0 +1,1 @@
+"""One widget per module; each renders from a `RobotView` (groundstation/tui/model.py)."""
