@@ -124,3 +124,20 @@ def _open_loops(maze: Maze, rng: random.Random, count: int) -> int:
             maze.set_wall(x, y, d, False)
             opened += 1
     return opened
+
+
+def random_walls_maze(width: int, height: int, seed: int, wall_share: float = 0.4,
+                      goal: tuple[int, int] | None = None) -> Maze:
+    """An arbitrary maze (not a contest one) for property tests and fuzzing: closed border,
+    each interior wall present with probability `wall_share`; the goal may be unreachable."""
+    rng = random.Random(f"walls-{width}x{height}-{seed}")
+    maze = Maze.bordered(width, height)
+    for y in range(height):
+        for x in range(width):
+            for d in (Direction.N, Direction.E):
+                if maze.in_bounds(*maze.neighbour(x, y, d)) and rng.random() < wall_share:
+                    maze.set_wall(x, y, d, True)
+    if goal is not None:
+        maze.goal = frozenset([goal])
+    maze.name = f"random-{width}x{height}-seed{seed}"
+    return maze

@@ -173,7 +173,10 @@ class ContestStrategy:
             self._enter(Phase.DONE)
             return
         self._enter(Phase.SPEED_RUN)
-        self._flood(self.goal_cells, True)
+        if self.explore:
+            self._flood(self.goal_cells, True)
+        else:  # without exploration the known path may still happen to be the shortest
+            self.proven = self.is_proven()
         self.flood_stale = False
         self.speed_run_directions = speed_run_path(
             self.known_map, self.flood.dist, self.start_x, self.start_y, self.start_heading)

@@ -1,0 +1,144 @@
+"""`gs solve`: run the cell-level simulation of a planner on many mazes, as a table or JSON lines.
+
+Each maze (a path, a glob or a built-in name) gets one row; a maze that cannot be read or whose
+goal cannot be reached is reported in its row and the batch goes on; the exit code is 1 at the
+end if any row failed.
+"""
+from __future__ import annotations
+
+import glob
+import json
+import sys
+from multiprocessing import Pool
+
+from emulator.cellsim import simulate
+from emulator.maze import MazeError, builtin_names, check_solvable, load_maze
+
+PROGRESS_MIN_MAZES = 10  # smaller batches finish before a bar would help
+TABLE_COLUMNS = (("search", "search_cells"), ("explore", "explore_cells"),
+                 ("return", "return_cells"), ("speed", "speed_run_cells"),
+                 ("optimal", "optimal_cells"), ("turns", "turns"))
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "solve", help="simulate a planner on mazes cell by cell and report moves",
+        description="Run search, explore-until-proven, return and speed run on each maze.")
+    parser.add_argument("mazes", nargs="+", metavar="MAZE",
+                        help="maze file, glob or built-in name (" + ", ".join(builtin_names()) + ")")
+    parser.add_argument("--algorithm", choices=("floodfill", "dfs"), default="floodfill",
+                        help="search algorithm (default floodfill)")
+    parser.add_argument("--target", metavar="X,Y", type=parse_target,
+                        help="explore to this single cell instead of the maze's goal")
+    parser.add_argument("--no-explore", dest="explore", action="store_false",
+                        help="go back as soon as the goal is reached (the paper's runs)")
+    parser.add_argument("--jobs", type=int, default=1, metavar="N",
+                        help="mazes solved in parallel (default 1)")
+    parser.add_argument("--json", action="store_true", help="one JSON object per maze per line")
+    parser.set_defaults(func=run)
+
+
+def parse_target(text: str) -> tuple[int, int]:
+    from argparse import ArgumentTypeError
+    parts = text.split(",")
+    if len(parts) != 2 or not all(part.strip().isdigit() for part in parts):
+        raise ArgumentTypeError(f"target {text!r} is not of the form X,Y (two cell numbers)")
+    return int(parts[0]), int(parts[1])
+
+
+def expand_mazes(specs: list[str]) -> list[str]:
+    """Globs expanded (sorted); names and paths kept as given (a glob matching nothing too,
+    so its row says so)."""
+    expanded = []
+    builtins = set(builtin_names())
+    for spec in specs:
+        matches = sorted(glob.glob(spec)) if spec not in builtins and glob.has_magic(spec) else []
+        expanded.extend(matches or [spec])
+    return expanded
+
+
+def solve_one(job: tuple) -> dict:
+    """One row: the simulation record, or {"maze", "error"} when the maze cannot be solved."""
+    spec, algorithm, target, explore = job
+    try:
+        maze = load_maze(spec)
+        if target and not maze.in_bounds(*target):
+            raise MazeError(f"{spec}: target ({target[0]},{target[1]}) is outside the "
+                            f"{maze.width}x{maze.height} maze")
+        if target:
+            maze.goal = frozenset([target])
+        error = None
+        try:
+            check_solvable(maze)
+        except MazeError as unsolvable:
+            error = str(unsolvable)
+        record = simulate(maze, algorithm, target, explore, label=spec).to_record()
+        if error:
+            record["error"] = error
+        return record
+    except (MazeError, OSError) as problem:
+        return {"maze": spec, "algorithm": algorithm, "error": str(problem)}
+
+
+def format_row(record: dict) -> str:
+    if "width" not in record:
+        return f"{record['maze']}  ERROR: {record['error']}"
+    cells = [f"{record['width']}x{record['height']}".ljust(6), record["algorithm"][:5].ljust(5),
+             "yes " if record["reached_goal"] else "NO  ", "yes  " if record["proven"] else "no   "]
+    cells += [str(record[key] if record[key] is not None else "-").rjust(len(title))
+              for title, key in TABLE_COLUMNS]
+    row = "  ".join(cells) + f"  {record['maze']}"
+    return row + (f"  ERROR: {record['error']}" if "error" in record else "")
+
+
+def table_header() -> str:
+    titles = ["size  ", "alg  ", "goal", "proof"] + [title for title, _ in TABLE_COLUMNS]
+    return "  ".join(titles) + "  maze"
+
+
+class ProgressBar:
+    """A one-line bar on stderr, drawn only on a terminal and for long batches."""
+
+    def __init__(self, total: int, stream=sys.stderr) -> None:
+        self.total = total
+        self.stream = stream
+        self.enabled = total >= PROGRESS_MIN_MAZES and stream.isatty()
+
+    def update(self, done: int) -> None:
+        if self.enabled:
+            filled = 30 * done // self.total
+            self.stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {done}/{self.total}")
+            self.stream.flush()
+
+    def clear(self) -> None:
+        if self.enabled:
+            self.stream.write("\r" + " " * 50 + "\r")
+            self.stream.flush()
+
+
+def run(args) -> int:
+    from groundstation.cli import UserError
+    if args.jobs < 1:
+        raise UserError(f"--jobs must be at least 1, not {args.jobs}")
+    specs = expand_mazes(args.mazes)
+    jobs = [(spec, args.algorithm, args.target, args.explore) for spec in specs]
+    progress = ProgressBar(len(jobs))
+    failures = 0
+    if not args.json:
+        print(table_header(), flush=True)
+    pool = Pool(args.jobs) if args.jobs > 1 and len(jobs) > 1 else None
+    try:
+        rows = pool.imap(solve_one, jobs) if pool else map(solve_one, jobs)
+        for done, record in enumerate(rows, start=1):
+            failures += "error" in record
+            progress.clear()
+            print(json.dumps(record) if args.json else format_row(record), flush=True)
+            progress.update(done)
+    finally:
+        progress.clear()
+        if pool:
+            pool.close()
+            pool.join()
+    if failures:
+        print(f"gs solve: {failures} of {len(jobs)} mazes failed", file=sys.stderr)
+    return 1 if failures else 0
