@@ -13,6 +13,8 @@ import sys
 from groundstation import __version__
 
 COMMAND_MODULES = [
+    "groundstation.commands.solve",
+    "groundstation.commands.maze",
 ]
 
 
