@@ -15,12 +15,14 @@ from typing import NamedTuple
 from cobs import cobs
 
 from protocol import schema
+from protocol.framing import (  # noqa: F401  (DROP_REASONS, DecodeError: part of this API)
+    DROP_REASONS, MIN_RAW_FRAME_BYTES, DecodeError, FrameSplitter, check_frame,
+)
 from protocol.schema import ENUM_BY_NAME, FIELD_TYPES, MAX_PAYLOAD_BYTES, MESSAGES
 
 DELIMITER = b"\x00"
 MAX_RAW_FRAME_BYTES = 2 + MAX_PAYLOAD_BYTES + 2            # type, seq, payload, crc
 MAX_ENCODED_FRAME_BYTES = MAX_RAW_FRAME_BYTES + 1 + (MAX_RAW_FRAME_BYTES // 254)
-MIN_RAW_FRAME_BYTES = 4
 F32_MAX = 3.4028234663852886e38
 
 
@@ -28,16 +30,6 @@ class EncodeError(ValueError):
     """A value cannot be encoded; the message says which message, field and value."""
 
 
-class DecodeError(ValueError):
-    """A frame cannot be decoded; `reason` is one of DROP_REASONS."""
-
-    def __init__(self, reason: str, detail: str = ""):
-        super().__init__(f"{reason}: {detail}" if detail else reason)
-        self.reason = reason
-        self.detail = detail
-
-
-DROP_REASONS = ("cobs", "too_short", "oversize", "crc", "unknown_type", "bad_length")
 
 
 def crc16(data: bytes) -> int:
@@ -155,9 +147,14 @@ def _build_class(msg: schema.Message):
         def unpack(payload: bytes):
             return new(cls, packer.unpack(payload))
 
+    groups = None
+    if has_groups:
+        groups = tuple(0 if f.base_type == "char" else f.count for f in msg.fields)
     cls = type(base.__name__, (base,), {
         "__slots__": (), "TYPE_ID": msg.id, "SCHEMA": msg, "PAYLOAD_BYTES": packer.size,
         "pack": pack, "unpack": staticmethod(unpack),
+        # For protocol.framing: the flat struct values and how they group into fields.
+        "unpack_values": staticmethod(packer.unpack), "GROUPS": groups,
         "__doc__": msg.doc,
     })
     return cls
@@ -193,89 +190,47 @@ class Packet(NamedTuple):
 
 
 _new_packet = tuple.__new__
+_CLASS_TABLE = tuple(MESSAGE_CLASSES.get(type_id) for type_id in range(256))
 
 
 def decode_frame(encoded: bytes) -> Packet:
     """Decode one frame's COBS bytes (no delimiters); raises DecodeError with the reason."""
-    if len(encoded) > MAX_ENCODED_FRAME_BYTES:
-        raise DecodeError("oversize", f"{len(encoded)} bytes")
-    try:
-        raw = cobs.decode(encoded)
-    except cobs.DecodeError as error:
-        raise DecodeError("cobs", str(error)) from None
-    if len(raw) < MIN_RAW_FRAME_BYTES:
-        raise DecodeError("too_short", f"{len(raw)} bytes")
-    if crc_hqx(raw[:-2], 0xFFFF) != raw[-2] | raw[-1] << 8:
-        raise DecodeError("crc")
-    cls = MESSAGE_CLASSES.get(raw[0])
-    if cls is None:
-        raise DecodeError("unknown_type", f"type {raw[0]:#04x}")
-    payload = raw[2:-2]
-    if len(payload) != cls.PAYLOAD_BYTES:
-        raise DecodeError("bad_length", f"{cls.SCHEMA.name} needs {cls.PAYLOAD_BYTES} bytes, "
-                                        f"got {len(payload)}")
-    return _new_packet(Packet, (raw[1], cls.unpack(payload), encoded))
+    cls, raw = check_frame(encoded, _CLASS_TABLE, MAX_ENCODED_FRAME_BYTES)
+    return _new_packet(Packet, (raw[1], cls.unpack(raw[2:-2]), bytes(encoded)))
 
 
 class StreamDecoder:
     """Feed it byte chunks of any size; it returns the packets completed by each chunk.
 
     Counts what it dropped and why (`dropped`, a Counter by reason, and `bytes_dropped`) and keeps
-    the last few drops with their details in `recent_drops`. Never raises on bad input.
+    the last few drops with their details in `recent_drops`. Never raises on bad input. The work
+    is done by protocol.framing.FrameSplitter (the C extension when it is built).
     """
 
-    def __init__(self, keep_recent_drops: int = 16) -> None:
-        self._pending = b""
-        self._discarding = False
+    def __init__(self, keep_recent_drops: int = 16, splitter_type=None) -> None:
+        self._splitter = (splitter_type or FrameSplitter)(_CLASS_TABLE, Packet,
+                                                          MAX_ENCODED_FRAME_BYTES)
+        self._drops = self._splitter.drops
         self.frames_ok = 0
         self.bytes_in = 0
-        self.bytes_dropped = 0
         self.dropped: Counter[str] = Counter()
         self.recent_drops: deque[DecodeError] = deque(maxlen=keep_recent_drops)
 
     def feed(self, data: bytes) -> list[Packet]:
         self.bytes_in += len(data)
-        if DELIMITER not in data:
-            if not self._discarding:
-                self._pending += data
-                if len(self._pending) > MAX_ENCODED_FRAME_BYTES:
-                    self._drop(DecodeError("oversize", f"more than {MAX_ENCODED_FRAME_BYTES} "
-                                                       "bytes without a delimiter"),
-                               len(self._pending))
-                    self._pending = b""
-                    self._discarding = True
-            else:
-                self.bytes_dropped += len(data)
-            return []
-        parts = data.split(DELIMITER)
-        if self._discarding:
-            self.bytes_dropped += len(parts[0]) + 1
-            parts[0] = b""
-            self._discarding = False
-        elif self._pending:
-            parts[0] = self._pending + parts[0]
-        tail = parts.pop()
-        if len(tail) > MAX_ENCODED_FRAME_BYTES:
-            self._drop(DecodeError("oversize", f"{len(tail)} bytes without a delimiter"), len(tail))
-            self._pending = b""
-            self._discarding = True
-        else:
-            self._pending = tail
-        packets = []
-        append = packets.append
-        for part in parts:
-            if part:
-                try:
-                    append(decode_frame(part))
-                except DecodeError as error:
-                    self._drop(error, len(part) + 1)
+        packets = self._splitter.feed(data)
         self.frames_ok += len(packets)
+        if self._drops:
+            for reason, detail in self._drops:
+                self.dropped[reason] += 1
+                self.recent_drops.append(DecodeError(reason, detail))
+            self._drops.clear()
         return packets
 
-    def _drop(self, error: DecodeError, byte_count: int) -> None:
-        self.dropped[error.reason] += 1
-        self.bytes_dropped += byte_count
-        self.recent_drops.append(error)
+    @property
+    def bytes_dropped(self) -> int:
+        """Bytes that were not part of a good frame (garbage, bad frames and their delimiters)."""
+        return self._splitter.bytes_dropped
 
     @property
     def frames_dropped(self) -> int:
