@@ -78,7 +78,7 @@ class RobotConfig:
     ir_mounts: tuple[IrMount, IrMount, IrMount, IrMount] = field(default_factory=_default_ir_mounts)
     ir_max_range_mm: float = 300.0  # beyond this no reflection is seen
     ir_gain_factors: tuple[float, float, float, float] = (1.0, 1.04, 0.96, 1.03)  # per-sensor bias
-    ir_distance_jitter_mm: float = 2.2  # random target-distance jitter per reading (1 sigma)
+    ir_distance_jitter_mm: float = 2.0  # random target-distance jitter per reading (1 sigma)
     ir_adc_noise_counts: float = 1.0  # electrical noise per ADC conversion (1 sigma)
     ir_ambient_counts: float = 0.0  # ambient light seen by the photodiode, in ADC counts
     ir_difference_enabled: bool = True  # report emitter-on minus emitter-off (else emitter-on)
