@@ -1,7 +1,7 @@
 """Cell-level simulator: runs the contest strategy in a true maze, one move per cell.
 
 In every cell it stands in, the simulated robot senses the left, front and right walls from the
-true maze (as the robot's IR sensors do), hands them to the planner and executes the returned
+true maze (as the robot's IR sensors do; in the start cell all four), hands them to the planner and executes the returned
 direction as one move. It counts moves, turns and floods per phase and refuses a move through
 a wall (MoveThroughWallError), so a planner bug cannot go unnoticed.
 """
@@ -83,12 +83,13 @@ def simulate(maze: Maze, algorithm: str = "floodfill", target: tuple[int, int] |
     phases = {name: PhaseStats() for name in PHASE_NAMES}
     result = CellSimResult(label or maze.name, maze.width, maze.height, algorithm, False, False,
                            False, optimal_cells(maze, goal_cells), phases)
-    speed_run_start = None
+    home_cell = None  # where the robot stood when the return (or a failed search) ended
+    seen = 0x0F  # placed by hand in the start cell, the robot knows all four of its walls
     for _ in range(MOVE_LIMIT_PER_CELL * maze.width * maze.height):
-        seen = sensed_sides_mask(heading)
+        seen = seen | sensed_sides_mask(heading)
         direction = strategy.step(x, y, heading, seen, maze.cell_walls(x, y) & seen)
-        if strategy.phase == Phase.SPEED_RUN and speed_run_start is None:
-            speed_run_start = (x, y)
+        if strategy.phase in (Phase.SPEED_RUN, Phase.DONE) and home_cell is None:
+            home_cell = (x, y)
         if direction == DIRECTION_NONE:
             break
         if maze.has_wall(x, y, direction):
@@ -100,6 +101,7 @@ def simulate(maze: Maze, algorithm: str = "floodfill", target: tuple[int, int] |
         stats.turns += direction != heading
         heading = direction
         x, y = x + DX[direction], y + DY[direction]
+        seen = 0  # from here on: left, front and right only (behind is where it came from)
         if record_trail:
             result.trail.append((x, y, heading, PHASE_NAMES[strategy.phase]))
     else:
@@ -109,6 +111,5 @@ def simulate(maze: Maze, algorithm: str = "floodfill", target: tuple[int, int] |
         phases[name].floods = strategy.flood_counts[index]
     result.reached_goal = strategy.reached_goal
     result.proven = strategy.proven
-    result.returned_to_start = speed_run_start == tuple(maze.start) or (
-        not strategy.reached_goal and (x, y) == tuple(maze.start))
+    result.returned_to_start = home_cell == tuple(maze.start)
     return result

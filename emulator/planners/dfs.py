@@ -101,9 +101,11 @@ class DfsExplorer:
         return self.pop_direction()
 
     def select_direction(self, x: int, y: int, heading: int) -> int:
-        """Left, Forward, Right: the first side seen open into an unvisited cell."""
+        """Left, Forward, Right (and Back, only while the stack is empty, i.e. in the start cell
+        facing a wall): the first side seen open into an unvisited cell."""
         byte = self.known_map.cells[y * self.width + x]
-        for d in (turn_left(heading), heading, turn_right(heading)):
+        order = (turn_left(heading), heading, turn_right(heading), opposite(heading))
+        for d in order if self.depth == 0 else order[:3]:
             if not byte & KNOWN_BITS[d] or byte & WALL_BITS[d]:
                 continue
             if not self.is_visited(x + DX[d], y + DY[d]):

@@ -78,6 +78,8 @@ def solve_one(job: tuple) -> dict:
         return record
     except (MazeError, OSError) as problem:
         return {"maze": spec, "algorithm": algorithm, "error": str(problem)}
+    except RuntimeError as planner_bug:  # a move through a wall or a run that never ends
+        return {"maze": spec, "algorithm": algorithm, "error": f"planner error: {planner_bug}"}
 
 
 def format_row(record: dict) -> str:
