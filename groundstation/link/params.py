@@ -1,0 +1,143 @@
+"""The board's parameters through the client: list, get, set (checked locally, read back), save, reset.
+
+The board is the authority on names, ranges and units: `list()` reads every PARAM_VALUE and
+caches the table; `set()` checks the value against that table before sending, then compares the
+value the board reports back, and raises ParamError saying why a set failed.
+"""
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+
+from protocol import ParamGet, ParamList, ParamReset, ParamSave, ParamSet, ParamValue
+from protocol.schema import ENUM_BY_NAME
+from groundstation.link.errors import BoardRefused, ParamError
+
+INTEGER_TYPES = ("U8", "U16", "I16")
+LIST_TIMEOUT_S = 1.0
+
+
+@dataclass(frozen=True)
+class ParamInfo:
+    index: int
+    name: str
+    type: str          # U8, U16, I16, F32
+    value: float
+    min: float
+    max: float
+    default: float
+    unit: str
+
+    @classmethod
+    def from_message(cls, message) -> "ParamInfo":
+        return cls(message.index, message.name, ENUM_BY_NAME["ParamType"].name_of(message.type),
+                   message.value, message.min, message.max, message.default, message.unit)
+
+    def format_value(self, value: float | None = None) -> str:
+        value = self.value if value is None else value
+        return f"{value:.0f}" if self.type in INTEGER_TYPES else f"{value:g}"
+
+    def range_text(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{self.format_value(self.min)}..{self.format_value(self.max)}{unit}"
+
+
+def as_f32(value: float) -> float:
+    return struct.unpack("<f", struct.pack("<f", value))[0]
+
+
+class Params:
+    def __init__(self, client) -> None:
+        self._client = client
+        self._table: dict[str, ParamInfo] = {}
+
+    def list(self) -> list[ParamInfo]:
+        """Every parameter as the board has it now, in index order."""
+        _, replies = self._client.exchange(ParamList(), LIST_TIMEOUT_S, collect=ParamValue)
+        by_index = {m.index: ParamInfo.from_message(m) for m in replies}
+        expected = replies[0].count if replies else 0
+        missing = [i for i in range(expected) if i not in by_index]
+        for index in missing:                       # a frame lost in the list: ask for it alone
+            by_index[index] = self._get_index(index)
+        table = [by_index[i] for i in sorted(by_index)]
+        self._table = {p.name: p for p in table}
+        return table
+
+    def info(self, name: str) -> ParamInfo:
+        """The cached metadata of `name` (the table is read once); ParamError if unknown."""
+        if not self._table:
+            self.list()
+        info = self._table.get(name)
+        if info is None:
+            close = [n for n in self._table if name.lower() in n.lower()]
+            hint = f"; did you mean {', '.join(close[:4])}?" if close else \
+                " (gs params PORT list shows them)"
+            raise ParamError(f"unknown parameter {name!r}{hint}")
+        return info
+
+    def get(self, name: str) -> float:
+        """The value of `name` now on the board."""
+        info = self._get_index(self.info(name).index)
+        self._table[info.name] = info
+        return info.value
+
+    def _get_index(self, index: int) -> ParamInfo:
+        try:
+            _, replies = self._client.exchange(ParamGet(index=index), collect=ParamValue)
+        except BoardRefused as error:
+            raise ParamError(f"the board refused to read parameter {index}: "
+                             f"{error.result_name}") from None
+        replies = [r for r in replies if r.index == index]
+        if not replies:
+            raise ParamError(f"the board acknowledged reading parameter {index} but sent no value")
+        return ParamInfo.from_message(replies[-1])
+
+    def check(self, name: str, value: float) -> float:
+        """The value as it will be sent, or ParamError saying why it cannot be."""
+        info = self.info(name)
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise ParamError(f"{name}: {value!r} is not a number") from None
+        if math.isnan(number) or math.isinf(number):
+            raise ParamError(f"{name}: {value!r} is not a finite number")
+        if not info.min <= number <= info.max:
+            raise ParamError(f"{name}: {value!r} is out of range {info.range_text()}")
+        if info.type in INTEGER_TYPES and number != round(number):
+            raise ParamError(f"{name} is a whole number ({info.type}): {value!r} is not")
+        return number
+
+    def set(self, name: str, value: float) -> float:
+        """Set `name`, read it back and return the value now in force."""
+        number = self.check(name, value)
+        info = self._table[name]
+        try:
+            _, replies = self._client.exchange(ParamSet(index=info.index, value=number),
+                                               collect=ParamValue)
+        except BoardRefused as error:
+            raise ParamError(f"the board refused {name} = {value!r}: {error.result_name} "
+                             f"(range {info.range_text()})") from None
+        replies = [r for r in replies if r.index == info.index]
+        now = ParamInfo.from_message(replies[-1]) if replies else self._get_index(info.index)
+        self._table[name] = now
+        if now.value != as_f32(number):
+            raise ParamError(f"{name}: set to {value!r} but the board reads back "
+                             f"{now.format_value()}")
+        return now.value
+
+    def save(self) -> None:
+        """Write every parameter to the board's EEPROM."""
+        try:
+            self._client.request(ParamSave(), LIST_TIMEOUT_S)
+        except BoardRefused as error:
+            raise ParamError(f"the board could not save its parameters: "
+                             f"{error.result_name}") from None
+
+    def reset(self) -> list[ParamInfo]:
+        """Every parameter back to its default (in RAM; save() to keep it); returns the table."""
+        self._client.request(ParamReset())
+        return self.list()
+
+    def as_dict(self) -> dict[str, float]:
+        return {p.name: p.value for p in self.list()}
