@@ -457,8 +457,11 @@ static void run_command(harness_t *h, char *line)
 /* Reads what stdin has (waiting at most timeout_ms) and runs every complete line. */
 static void read_commands(harness_t *h, int timeout_ms)
 {
-	if (!h->stdin_open)
+	if (!h->stdin_open) {
+		if (timeout_ms > 0)
+			poll(NULL, 0, timeout_ms); /* nothing to read: just wait */
 		return;
+	}
 	struct pollfd fds[2] = {{.fd = STDIN_FILENO, .events = POLLIN}, {.fd = h->pty.master_fd, .events = POLLOUT}};
 	int nfds = pty_bridge_has_output(&h->pty) ? 2 : 1;
 	if (poll(fds, nfds, timeout_ms) <= 0)
@@ -608,6 +611,14 @@ int main(int argc, char **argv)
 		if (h->mcu_stopped) {
 			fprintf(stderr, "mmsim: the simulation cannot continue\n");
 			break;
+		}
+		if (h->options.reset_on_open && (!h->pty.client_connected || h->open_reset_due_s > 0)) {
+			/* held in reset while no client has the pty open, and for a moment after one opens
+			 * it (its open() flushes input): then the sketch starts from reset, as a Nano does
+			 * after the DTR pulse, and the client sees its output from the first byte */
+			service(h);
+			read_commands(h, 1);
+			continue;
 		}
 		avr_cycle_count_t target = h->avr->cycle + 16 * SERVICE_CYCLES;
 		advance(h, target < stop_cycle ? target : stop_cycle);

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/inotify.h>
 #include <pty.h>
 #include <string.h>
 #include <termios.h>
@@ -75,10 +76,18 @@ int pty_bridge_open(pty_bridge_t *bridge, avr_t *avr, char uart, int watch_clien
 	fcntl(bridge->master_fd, F_SETFL, fcntl(bridge->master_fd, F_GETFL) | O_NONBLOCK);
 	fcntl(bridge->master_fd, F_SETFD, FD_CLOEXEC);
 	fcntl(bridge->slave_fd, F_SETFD, FD_CLOEXEC);
+	bridge->inotify_fd = -1;
 	if (watch_clients) {
-		/* with no slave open, the master polls POLLHUP: that is how a client's open shows */
+		/* inotify reports every open and close of the slave, even a close and reopen faster
+		 * than our polling; without it, the master's POLLHUP (no slave open) is the sign */
 		close(bridge->slave_fd);
 		bridge->slave_fd = -1;
+		bridge->inotify_fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+		if (bridge->inotify_fd >= 0 &&
+		    inotify_add_watch(bridge->inotify_fd, bridge->slave_name, IN_OPEN | IN_CLOSE) < 0) {
+			close(bridge->inotify_fd);
+			bridge->inotify_fd = -1;
+		}
 	}
 
 	/* the USART's console echo would print the firmware's bytes on our stdout: turn it off, and
@@ -147,15 +156,52 @@ static void write_to_host(pty_bridge_t *bridge)
 	}
 }
 
-static void watch_client(pty_bridge_t *bridge)
+static void client_opened(pty_bridge_t *bridge)
+{
+	bridge->client_opened = 1;
+	tcflush(bridge->master_fd, TCIOFLUSH); /* nothing from before the open reaches the client */
+}
+
+static void watch_client_events(pty_bridge_t *bridge)
+{
+	char events[4096] __attribute__((aligned(__alignof__(struct inotify_event))));
+	ssize_t got;
+	while ((got = read(bridge->inotify_fd, events, sizeof(events))) > 0) {
+		for (char *cursor = events; cursor < events + got;) {
+			const struct inotify_event *event = (const struct inotify_event *)cursor;
+			if (event->mask & IN_OPEN) {
+				bridge->open_count++;
+				client_opened(bridge);
+			}
+			if ((event->mask & IN_CLOSE) && bridge->open_count > 0)
+				bridge->open_count--;
+			cursor += sizeof(*event) + event->len;
+		}
+	}
+	bridge->client_connected = bridge->open_count > 0;
+}
+
+static void watch_client_hangup(pty_bridge_t *bridge)
 {
 	struct pollfd master = {.fd = bridge->master_fd, .events = POLLIN};
 	if (poll(&master, 1, 0) < 0)
 		return;
 	int connected = !(master.revents & POLLHUP);
 	if (connected && !bridge->client_connected)
-		bridge->client_opened = 1;
+		client_opened(bridge);
 	bridge->client_connected = connected;
+}
+
+static void watch_client(pty_bridge_t *bridge)
+{
+	if (bridge->inotify_fd >= 0)
+		watch_client_events(bridge);
+	else
+		watch_client_hangup(bridge);
+	if (!bridge->client_connected) {
+		/* nobody listens: the firmware's bytes go nowhere, as on an unplugged serial line */
+		bridge->to_host_start = bridge->to_host_count = 0;
+	}
 }
 
 void pty_bridge_service(pty_bridge_t *bridge)

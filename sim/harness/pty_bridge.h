@@ -15,6 +15,8 @@ typedef struct pty_bridge_t {
 	int slave_fd;              /* kept open so the master never reads EIO when a client closes;
 	                              -1 when watching for clients (pty_bridge_open's watch_clients) */
 	int client_connected;      /* watching: a client has the pty open */
+	int inotify_fd;            /* watching: open/close events of the slave, -1 = use POLLHUP */
+	int open_count;            /* watching with inotify: opens minus closes of the slave */
 	int client_opened;         /* watching: set when a client opened it; the caller clears it */
 	char slave_name[128];
 	avr_irq_t *uart_input_irq; /* bytes from the host go in here */
