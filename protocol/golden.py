@@ -37,7 +37,7 @@ def _integer(msg: schema.Message, index: int, field: schema.Field, element: int)
 
 def _float(msg: schema.Message, index: int, field: schema.Field, element: int) -> float:
     sign = -1.0 if (msg.id + index + element) % 2 else 1.0
-    value = sign * ((index + 1) * 1.25 + element * 0.5) * 2.0 ** (index % 4 * 3)
+    value = sign * ((index + 1) * 1.25 + element * 0.5) * 2.0 ** (index % 4 * 3 - 4)
     low = -codec.F32_MAX if field.min is None else field.min
     high = codec.F32_MAX if field.max is None else field.max
     for candidate in (value, low, high, (low + high) / 2):
