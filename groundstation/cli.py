@@ -13,6 +13,7 @@ import sys
 from groundstation import __version__
 
 COMMAND_MODULES = [
+    "groundstation.commands.sim",
     "groundstation.commands.bench",
     "groundstation.commands.solve",
     "groundstation.commands.maze",
