@@ -46,6 +46,10 @@ COMMANDS = (
     ("Parameters", "open the parameter editor", "show_tab('params')"),
     ("Calibration", "open the IR calibration (Table 1)", "show_tab('calibration')"),
     ("Download map", "fetch walls, flood values and visited cells", "download_map"),
+    ("Replay: pause / resume", "pause or resume a replay", "replay('pause')"),
+    ("Replay: step one frame", "deliver the next recorded frame", "replay('step')"),
+    ("Replay: faster", "double the replay speed", "replay('faster')"),
+    ("Replay: slower", "halve the replay speed", "replay('slower')"),
 )
 
 
@@ -88,6 +92,10 @@ class GroundStationApp(App):
         Binding("2", "show_tab('plots')", "Plots", show=False),
         Binding("3", "show_tab('params')", "Params", show=False),
         Binding("4", "show_tab('calibration')", "Calib", show=False),
+        Binding("p", "replay('pause')", "Pause", show=False),
+        Binding("n", "replay('step')", "Step", show=False),
+        Binding("right_square_bracket", "replay('faster')", "Faster", show=False),
+        Binding("left_square_bracket", "replay('slower')", "Slower", show=False),
         Binding("q", "quit", "Quit"),
     ]
 
@@ -253,6 +261,12 @@ class GroundStationApp(App):
 
     def action_download_map(self) -> None:
         self._run_command("download map", self.source.download_map)
+
+    def action_replay(self, action: str) -> None:
+        try:
+            self.status(f"replay: {self.source.replay_control(action)}")
+        except Exception as error:
+            self.status(str(error))
 
     def action_toggle_flood(self) -> None:
         maze = self.query_one(MazeView)

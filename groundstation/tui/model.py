@@ -175,6 +175,15 @@ class RobotView:
     def _on_param_value(self, m) -> None:
         self.params[m.index] = m
         self.version_params += 1
+        by_name = {p.name: p.value for p in self.params.values()}
+        if m.name in ("maze_width", "maze_height"):
+            width = int(by_name.get("maze_width", self.width))
+            height = int(by_name.get("maze_height", self.height))
+            if 1 <= width <= 32 and 1 <= height <= 32:
+                self.resize(width, height)
+        elif m.name.startswith("goal_") and all(f"goal_{k}" in by_name for k in
+                                                ("x", "y", "width", "height")):
+            self.set_goal(*(int(by_name[f"goal_{k}"]) for k in ("x", "y", "width", "height")))
 
     # -- queries -----------------------------------------------------------------------------
 
