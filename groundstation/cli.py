@@ -17,6 +17,8 @@ COMMAND_MODULES = [
     "groundstation.commands.bench",
     "groundstation.commands.solve",
     "groundstation.commands.maze",
+    "groundstation.commands.emulate",
+    "groundstation.commands.experiment",
 ]
 
 

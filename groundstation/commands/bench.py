@@ -27,6 +27,8 @@ def register(subparsers) -> None:
     codec.add_argument("--frames", type=int, default=100_000, help="frames per repetition")
     codec.add_argument("--repeat", type=int, default=5, help="repetitions (the best one counts)")
     codec.set_defaults(func=run_codec)
+    from emulator.device.bench import register_bench   # gs bench emulator (issue 4)
+    register_bench(targets)
 
 
 def _chunks(stream: bytes) -> list[bytes]:

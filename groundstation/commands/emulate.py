@@ -1,0 +1,118 @@
+"""`gs emulate`: run the emulated board behind a pty, headless or with the TUI attached.
+
+With `--headless` the first line of output is `PTY /dev/pts/N` and it runs until interrupted; each
+time the port comes back after an unplug (`--faults unplug:...`) another `PTY ...` line follows.
+Without `--headless` the TUI is opened on the pty (`groundstation.tui.run(port, true_maze=...)`);
+until the TUI exists it says so and runs headless. docs/EMULATOR.md has the details.
+"""
+from __future__ import annotations
+
+import importlib.util
+import signal
+import sys
+import threading
+
+from groundstation.cli import UserError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "emulate", help="run the emulated board behind a pty (the robot in a maze, full physics)",
+        description=__doc__.splitlines()[0])
+    parser.add_argument("--maze", default="paper-4x4", metavar="NAME|FILE",
+                        help="built-in maze name or maze file (default paper-4x4)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (sensor noise, faults)")
+    clock = parser.add_mutually_exclusive_group()
+    clock.add_argument("--speed", type=float, default=1.0, metavar="X",
+                       help="simulated seconds per wall second (default 1 = real time)")
+    clock.add_argument("--fast", action="store_true",
+                       help="run the robot as fast as possible while it is busy")
+    parser.add_argument("--baud", type=int, default=None, metavar="N",
+                        help="pace bytes like a UART at N baud (10 bits per byte); default: unpaced")
+    parser.add_argument("--headless", action="store_true", help="no TUI: print the pty and serve")
+    parser.add_argument("--faults", default="", metavar="SPEC",
+                        help="link faults, e.g. drop:5,corrupt:0.001,delay:20,skip-first-ack,"
+                             "reboot:30,silent:10@60,unplug:20/1 (see docs/EMULATOR.md)")
+    parser.add_argument("--eeprom", default=None, metavar="FILE",
+                        help="EEPROM image file (default: ~/.cache/micromouse-gs/emulator-eeprom.json)")
+    parser.add_argument("--link", default=None, metavar="PATH",
+                        help="keep a symlink at PATH pointed at the current pty (stable across unplugs)")
+    parser.add_argument("--telemetry-rate", type=float, default=None, metavar="HZ",
+                        help="telemetry frames per second at boot (0..1000; default: the parameter)")
+    parser.set_defaults(func=run)
+
+
+def _options(args):
+    from emulator.device.eeprom import default_eeprom_path
+    from emulator.device.server import EmulatorOptions
+
+    if not args.fast and not args.speed > 0:
+        raise UserError(f"--speed {args.speed}: must be positive")
+    if args.baud is not None and args.baud <= 0:
+        raise UserError(f"--baud {args.baud}: must be positive")
+    return EmulatorOptions(maze=args.maze, seed=args.seed, speed=args.speed, fast=args.fast,
+                           baud=args.baud, faults=args.faults,
+                           eeprom=args.eeprom or str(default_eeprom_path()),
+                           telemetry_rate_hz=args.telemetry_rate)
+
+
+def build(args, on_replug=None):
+    """The emulator for these arguments, on a new pty (not started)."""
+    from emulator.device.faults import FaultSpecError
+    from emulator.device.pty_port import PtyPort
+    from emulator.device.server import Emulator
+    from emulator.maze import MazeError, load_maze
+
+    options = _options(args)
+    try:
+        maze = load_maze(options.maze)
+    except MazeError as error:
+        raise UserError(str(error)) from None
+    try:
+        port = PtyPort(args.link)
+    except OSError as error:
+        raise UserError(f"cannot open a pty{' or the link ' + args.link if args.link else ''}: "
+                        f"{error}") from None
+    try:
+        return Emulator(options, port, maze=maze, on_replug=on_replug)
+    except (FaultSpecError, ValueError) as error:
+        port.close()
+        raise UserError(str(error)) from None
+
+
+def announce(port) -> None:
+    print(f"PTY {port.path}", flush=True)
+
+
+def run_tui(port_url: str, true_maze) -> bool:
+    """Open the TUI on the port if groundstation.tui exists; False when it does not (yet)."""
+    if importlib.util.find_spec("groundstation.tui") is None:
+        return False
+    from groundstation import tui
+    tui.run(port_url, true_maze=true_maze)
+    return True
+
+
+def run(args) -> int:
+    emulator = build(args, on_replug=announce)
+    stop = threading.Event()
+    previous = signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    try:
+        announce(emulator.port)
+        if args.link:
+            print(f"link {args.link} -> {emulator.port.path}", file=sys.stderr, flush=True)
+        emulator.start()
+        if not args.headless:
+            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze):
+                return 0
+            print("gs emulate: the TUI is not installed yet; running headless "
+                  "(Ctrl-C to stop)", file=sys.stderr, flush=True)
+        while not stop.wait(0.2):
+            if emulator.runner.error is not None:
+                raise UserError(f"the emulator loop failed: {emulator.runner.error!r}")
+        return 0
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        emulator.stop()
+        signal.signal(signal.SIGTERM, previous)
