@@ -61,11 +61,14 @@ class ActuatorFrame:
     mode_right: int = MotorMode.DRIVE
 
     def __post_init__(self) -> None:
-        for name in ("pwm_left", "pwm_right"):
-            value = getattr(self, name)
-            if not -PWM_MAX <= value <= PWM_MAX:
-                raise ValueError(f"ActuatorFrame.{name} = {value} is outside -{PWM_MAX}..{PWM_MAX}")
-        for name in ("mode_left", "mode_right"):
-            value = getattr(self, name)
-            if value not in (MotorMode.DRIVE, MotorMode.SHORT_BRAKE, MotorMode.STOP):
-                raise ValueError(f"ActuatorFrame.{name} = {value} is not a MotorMode (0, 1 or 2)")
+        if not (-PWM_MAX <= self.pwm_left <= PWM_MAX and -PWM_MAX <= self.pwm_right <= PWM_MAX):
+            name, value = ("pwm_left", self.pwm_left) if not -PWM_MAX <= self.pwm_left <= PWM_MAX else (
+                "pwm_right", self.pwm_right)
+            raise ValueError(f"ActuatorFrame.{name} = {value} is outside -{PWM_MAX}..{PWM_MAX}")
+        if self.mode_left not in _MODES or self.mode_right not in _MODES:
+            name, value = ("mode_left", self.mode_left) if self.mode_left not in _MODES else (
+                "mode_right", self.mode_right)
+            raise ValueError(f"ActuatorFrame.{name} = {value} is not a MotorMode (0, 1 or 2)")
+
+
+_MODES = frozenset((0, 1, 2))

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import bisect
 import math
-import random
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
@@ -136,25 +135,43 @@ class IrReadingModel:
     difference_enabled: bool = True
     max_range_mm: float = 300.0
 
-    def read(self, distance_mm: float, rng: random.Random) -> int:
-        """One reading (ADC counts 0..1023) of a wall `distance_mm` ahead along the beam."""
+    def read(self, distance_mm: float, rng) -> int:
+        """One reading (ADC counts 0..1023) of a wall `distance_mm` ahead along the beam.
+        `rng` is anything with `gauss(mu, sigma)`: random.Random or a NormalStream."""
+        gauss = rng.gauss
         signal = 0.0
         if distance_mm < self.max_range_mm:
-            jittered = distance_mm + rng.gauss(0.0, self.distance_jitter_mm) if self.distance_jitter_mm else distance_mm
-            signal = self.gain * signal_counts(jittered)
+            if self.distance_jitter_mm:
+                distance_mm += gauss(0.0, self.distance_jitter_mm)
+            signal = self.gain * signal_counts(distance_mm)
         ambient = self.ambient_counts
+        noise_sq = self.adc_noise_counts * self.adc_noise_counts
         on_level = ambient + signal
-        on = _adc(on_level, self.adc_noise_counts, rng)
+        on = round(on_level + gauss(0.0, math.sqrt(noise_sq + SHOT_NOISE_COUNTS_PER_COUNT * on_level)))
+        on = 0 if on < 0 else (ADC_MAX_COUNTS if on > ADC_MAX_COUNTS else on)
         if not self.difference_enabled:
             return on
-        off = _adc(ambient, self.adc_noise_counts, rng)
-        return max(on - off, 0)
+        off = round(ambient + gauss(0.0, math.sqrt(noise_sq + SHOT_NOISE_COUNTS_PER_COUNT * ambient)))
+        off = 0 if off < 0 else (ADC_MAX_COUNTS if off > ADC_MAX_COUNTS else off)
+        return on - off if on > off else 0
 
 
-def _adc(level_counts: float, noise_counts: float, rng: random.Random) -> int:
-    sigma = math.sqrt(noise_counts * noise_counts + SHOT_NOISE_COUNTS_PER_COUNT * max(level_counts, 0.0))
-    value = round(level_counts + rng.gauss(0.0, sigma))
-    return min(max(value, 0), ADC_MAX_COUNTS)
+class NormalStream:
+    """Gaussian numbers from a seeded numpy generator, drawn in batches (fast and deterministic)."""
+
+    BATCH = 4096
+
+    def __init__(self, seed: int) -> None:
+        import numpy as np
+
+        self._generator = np.random.default_rng(seed)
+        self._batch: list[float] = []
+
+    def gauss(self, mu: float, sigma: float) -> float:
+        batch = self._batch
+        if not batch:
+            batch.extend(self._generator.standard_normal(self.BATCH).tolist())
+        return mu + sigma * batch.pop()
 
 
 # --- calibration fit ------------------------------------------------------------------------
@@ -211,7 +228,7 @@ def fit_calibration(raw_samples: Sequence[float], distances_mm: Sequence[float])
 
 
 def calibration_samples(model: IrReadingModel, distances_mm: Iterable[float], readings_each: int,
-                        rng: random.Random) -> tuple[list[int], list[float]]:
+                        rng) -> tuple[list[int], list[float]]:
     """Readings of a wall placed at each distance (what the calibration screen collects)."""
     raws, dists = [], []
     for d in distances_mm:

@@ -19,14 +19,13 @@ Model and defaults: docs/PHYSICS.md.
 from __future__ import annotations
 
 import math
-import random
 from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 from emulator.physics.battery import Battery
 from emulator.physics.config import STANDARD_GRAVITY_M_S2, IrMount, RobotConfig
 from emulator.physics.frames import PWM_MAX, ActuatorFrame, MotorMode, SensorFrame
-from emulator.physics.ir_model import IrReadingModel
+from emulator.physics.ir_model import IrReadingModel, NormalStream
 from emulator.physics.walls import (CELL_MM, WallGeometry, point_box_distance_mm,
                                     rectangle_overlaps_box)
 
@@ -89,7 +88,7 @@ class RobotPhysics:
         self.maze = maze
         self.config = config
         self.seed = seed
-        self._rng = random.Random(seed)
+        self._rng = NormalStream(seed)
         cfg = config
         self.walls = WallGeometry(maze, reach_mm=cfg.bounding_radius_mm + 20.0)
         self.collisions: list[Collision] = []
@@ -250,6 +249,14 @@ class RobotPhysics:
 
     def _stop_at_contact(self, x0, y0, t0, x1, y1, t1) -> None:
         """(x0, y0, t0) is free, (x1, y1, t1) overlaps: hold the robot at the last free pose."""
+        previous = self._contact_pose
+        impact_speed_mm_s = self.forward_speed_mm_s
+        v = impact_speed_mm_s / 1000.0
+        self.collision_loss_j += 0.5 * (self._mass * v * v + self._inertia * self.yaw_rate_rad_s ** 2)
+        self.forward_speed_mm_s = 0.0
+        self.yaw_rate_rad_s = 0.0
+        if previous is not None and math.hypot(x0 - previous.x_mm, y0 - previous.y_mm) < 0.5:
+            return  # still pressed against the same obstacle: stay put
         lo, hi = 0.0, 1.0
         for _ in range(_BISECTION_STEPS):
             mid = (lo + hi) / 2
@@ -259,135 +266,152 @@ class RobotPhysics:
                 hi = mid
         box = self._overlapping_box(x0 + hi * (x1 - x0), y0 + hi * (y1 - y0), t0 + hi * (t1 - t0))
         self._x, self._y, self._theta = x0 + lo * (x1 - x0), y0 + lo * (y1 - y0), t0 + lo * (t1 - t0)
-        v = self.forward_speed_mm_s / 1000.0
-        self.collision_loss_j += 0.5 * (self._mass * v * v + self._inertia * self.yaw_rate_rad_s ** 2)
         pose = Pose(self._x, self._y, self._theta)
-        previous = self._contact_pose
         if previous is None or math.hypot(pose.x_mm - previous.x_mm, pose.y_mm - previous.y_mm) > _CONTACT_RELEASE_MM:
             label = box[4] if box is not None else "wall"
             box_mm = tuple(box[:4]) if box is not None else (0.0, 0.0, 0.0, 0.0)
-            self.collisions.append(Collision(self.time_s, pose, self.forward_speed_mm_s, label, box_mm))
+            self.collisions.append(Collision(self.time_s, pose, impact_speed_mm_s, label, box_mm))
         self._contact_pose = pose
-        self.forward_speed_mm_s = 0.0
-        self.yaw_rate_rad_s = 0.0
 
     # --- dynamics -------------------------------------------------------------------------------
     def step(self, actuators: ActuatorFrame, dt_s: float) -> None:
         """Hold `actuators` for `dt_s` seconds (any dt >= 0: substepped internally)."""
-        if dt_s < 0 or not math.isfinite(dt_s):
+        if not dt_s >= 0 or not math.isfinite(dt_s):
             raise ValueError(f"step(dt_s={dt_s}): dt_s must be a finite number >= 0")
         if dt_s == 0:
             return
         substeps = max(1, math.ceil(dt_s / self.config.substep_s - 1e-9))
         h = dt_s / substeps
-        left_cmd = _channel(actuators.mode_left, actuators.pwm_left)
-        right_cmd = _channel(actuators.mode_right, actuators.pwm_right)
-        for _ in range(substeps):
-            self._substep(h, left_cmd, right_cmd)
-
-    def _substep(self, h: float, left_cmd, right_cmd) -> None:
-        res, kw, eff, tf = self._res, self._ke_wheel, self._eff, self._friction_nm
-        lw, rw = self.left, self.right
-        # 1. battery and driver: battery current = logic + sum(duty * (Vb - sign * emf) / R)
-        (l_conn, l_duty, l_sign), (r_conn, r_duty, r_sign) = left_cmd, right_cmd
-        l_emf, r_emf = kw * lw.speed_rad_s, kw * rw.speed_rad_s
-        rint = self.config.battery_internal_resistance_ohm
-        logic = self.config.logic_current_a
-        vb = ((self.battery.open_circuit_v - rint * logic + rint * (l_duty * l_sign * l_emf + r_duty * r_sign * r_emf) / res)
-              / (1.0 + rint * (l_duty + r_duty) / res))
-        # 2. motors: average armature current over the PWM period, battery current, losses
-        torques = []
-        for wheel, conn, duty, sign, emf in ((lw, l_conn, l_duty, l_sign, l_emf), (rw, r_conn, r_duty, r_sign, r_emf)):
-            if conn:
-                i_on = (sign * vb - emf) / res
-                i_off = -emf / res
-                current = duty * i_on + (1.0 - duty) * i_off
-                battery_current = duty * sign * i_on
-                wheel.copper_loss_j += res * (duty * i_on * i_on + (1.0 - duty) * i_off * i_off) * h
-            else:
-                current = battery_current = 0.0
-            wheel.motor_current_a = current
-            wheel.battery_current_a = battery_current
-            wheel.battery_energy_j += vb * battery_current * h
-            shaft_nm = self._torque_per_amp_wheel * current  # at the wheel, lossless
-            omega = wheel.speed_rad_s
-            shaft_power = shaft_nm * omega
-            torque = shaft_nm * eff if shaft_power >= 0 else shaft_nm / eff
-            wheel.gear_loss_j += abs(shaft_power - torque * omega) * h
-            if abs(omega) > _STATIC_FRICTION_BAND_RAD_S:
-                torque -= tf if omega > 0 else -tf
-            else:
-                hold = torque + self._static_inertia * omega / h
-                torque -= min(max(hold, -tf), tf)
-            torques.append(torque)
-        tau_l, tau_r = torques
-        # 3. tyres: traction that brings each slip to its creep value, then the friction limit
-        r = self._r
-        jw = self._jw
-        half_base = self._half_base_m
-        v = self.forward_speed_mm_s / 1000.0
-        yaw = self.yaw_rate_rad_s
-        slip_l = lw.speed_rad_s * r - (v - yaw * half_base)
-        slip_r = rw.speed_rad_s * r - (v + yaw * half_base)
+        l_conn, l_duty, l_sign = _channel(actuators.mode_left, actuators.pwm_left)
+        r_conn, r_duty, r_sign = _channel(actuators.mode_right, actuators.pwm_right)
+        # The hot loop keeps the state in locals and writes it back at the end.
+        res, kw, tpa, eff, tf = self._res, self._ke_wheel, self._torque_per_amp_wheel, self._eff, self._friction_nm
+        r, jw, half_base, mass, inertia = self._r, self._jw, self._half_base_m, self._mass, self._inertia
+        static_inertia, f_max = self._static_inertia, self._traction_max_n
         alpha = h * (self._a_coef + self._p_coef + self._q_coef) + self._creep
         beta = h * (self._p_coef - self._q_coef)
-        g_l = slip_l + h * r * tau_l / jw
-        g_r = slip_r + h * r * tau_r / jw
         det = alpha * alpha - beta * beta
-        f_l = (alpha * g_l - beta * g_r) / det
-        f_r = (alpha * g_r - beta * g_l) / det
-        f_max = self._traction_max_n
-        if abs(f_l) > f_max or abs(f_r) > f_max:
-            if abs(f_l) >= abs(f_r):
-                f_l = math.copysign(f_max, f_l)
-                f_r = min(max((g_r - beta * f_l) / alpha, -f_max), f_max)
+        rint = self.config.battery_internal_resistance_ohm
+        logic = self.config.logic_current_a
+        battery = self.battery
+        lw, rw = self.left, self.right
+        wl, wr = lw.speed_rad_s, rw.speed_rad_s
+        v, yaw = self.forward_speed_mm_s / 1000.0, self.yaw_rate_rad_s
+        x, y, theta = self._x, self._y, self._theta
+        duty_sum = (l_duty + r_duty) / res
+        angle_l, angle_r = lw.angle_rad, rw.angle_rad
+        # energies (J) L/R: battery, copper, gear, friction; slip (m) L/R; tyre (J) L/R; battery J, C
+        acc = [0.0] * 14
+        if wl == 0.0 and wr == 0.0 and v == 0.0 and yaw == 0.0 and l_duty == 0.0 and r_duty == 0.0:
+            self._rest(dt_s)  # nothing moves and nothing drives it: only the logic draws current
+            return
+        for _ in range(substeps):
+            # 1. battery and driver: battery current = logic + sum(duty * (Vb - sign * emf) / R)
+            l_emf, r_emf = kw * wl, kw * wr
+            vb = ((battery.open_circuit_v - rint * logic + rint * (l_duty * l_sign * l_emf + r_duty * r_sign * r_emf) / res)
+                  / (1.0 + rint * duty_sum))
+            # 2. motors
+            tau_l, l_cur, l_batt, l_copper, l_gear = _motor_torque(
+                l_conn, l_duty, l_sign, l_emf, wl, vb, h, res, tpa, eff, tf, static_inertia)
+            tau_r, r_cur, r_batt, r_copper, r_gear = _motor_torque(
+                r_conn, r_duty, r_sign, r_emf, wr, vb, h, res, tpa, eff, tf, static_inertia)
+            acc[0] += vb * l_batt * h
+            acc[1] += vb * r_batt * h
+            acc[2] += l_copper * h
+            acc[3] += r_copper * h
+            acc[4] += l_gear * h
+            acc[5] += r_gear * h
+            # 3. tyres: the traction that brings each slip to its creep value, then friction limits
+            g_l = wl * r - (v - yaw * half_base) + h * r * tau_l / jw
+            g_r = wr * r - (v + yaw * half_base) + h * r * tau_r / jw
+            f_l = (alpha * g_l - beta * g_r) / det
+            f_r = (alpha * g_r - beta * g_l) / det
+            if f_l > f_max or f_l < -f_max or f_r > f_max or f_r < -f_max:
+                if abs(f_l) >= abs(f_r):
+                    f_l = f_max if f_l > 0 else -f_max
+                    f_r = min(max((g_r - beta * f_l) / alpha, -f_max), f_max)
+                else:
+                    f_r = f_max if f_r > 0 else -f_max
+                    f_l = min(max((g_l - beta * f_r) / alpha, -f_max), f_max)
+            # 4. wheels and body
+            wl_new = wl + h * (tau_l - f_l * r) / jw
+            wr_new = wr + h * (tau_r - f_r * r) / jw
+            v_new = v + h * (f_l + f_r) / mass
+            yaw_new = yaw + h * (f_r - f_l) * half_base / inertia
+            if -1e-12 < v_new < 1e-12:  # keep decaying speeds out of subnormal floats
+                v_new = 0.0
+            if -1e-12 < yaw_new < 1e-12:
+                yaw_new = 0.0
+            if -1e-12 < wl_new < 1e-12:
+                wl_new = 0.0
+            if -1e-12 < wr_new < 1e-12:
+                wr_new = 0.0
+            mean_wl, mean_wr = 0.5 * (wl + wl_new), 0.5 * (wr + wr_new)
+            if wl > _STATIC_FRICTION_BAND_RAD_S or wl < -_STATIC_FRICTION_BAND_RAD_S:
+                acc[6] += tf * abs(mean_wl) * h
+            if wr > _STATIC_FRICTION_BAND_RAD_S or wr < -_STATIC_FRICTION_BAND_RAD_S:
+                acc[7] += tf * abs(mean_wr) * h
+            angle_l += mean_wl * h
+            angle_r += mean_wr * h
+            slip_l = wl_new * r - (v_new - yaw_new * half_base)
+            slip_r = wr_new * r - (v_new + yaw_new * half_base)
+            acc[8] += abs(slip_l) * h
+            acc[9] += abs(slip_r) * h
+            acc[10] += f_l * slip_l * h
+            acc[11] += f_r * slip_r * h
+            mean_v_mm = 500.0 * (v + v_new)
+            mean_yaw = 0.5 * (yaw + yaw_new)
+            theta_mid = theta + 0.5 * mean_yaw * h
+            x1 = x + mean_v_mm * math.cos(theta_mid) * h
+            y1 = y + mean_v_mm * math.sin(theta_mid) * h
+            t1 = theta + mean_yaw * h
+            wl, wr, v, yaw = wl_new, wr_new, v_new, yaw_new
+            # 5. walls
+            total = logic + l_batt + r_batt
+            acc[12] += vb * total * h
+            acc[13] += total * h
+            self.time_s += h
+            if self._is_free(x1, y1, t1):
+                x, y, theta = x1, y1, t1
+                contact = self._contact_pose
+                if contact is not None and math.hypot(x1 - contact.x_mm, y1 - contact.y_mm) > _CONTACT_RELEASE_MM:
+                    self._contact_pose = None
             else:
-                f_r = math.copysign(f_max, f_r)
-                f_l = min(max((g_l - beta * f_r) / alpha, -f_max), f_max)
-        # 4. integrate wheels and body
-        omega_l_old, omega_r_old = lw.speed_rad_s, rw.speed_rad_s
-        lw.speed_rad_s += h * (tau_l - f_l * r) / jw
-        rw.speed_rad_s += h * (tau_r - f_r * r) / jw
-        v += h * (f_l + f_r) / self._mass
-        yaw += h * (f_r - f_l) * half_base / self._inertia
-        for wheel, omega_old, force in ((lw, omega_l_old, f_l), (rw, omega_r_old, f_r)):
-            mean_omega = 0.5 * (omega_old + wheel.speed_rad_s)
-            friction_torque = abs(tf) if abs(omega_old) > _STATIC_FRICTION_BAND_RAD_S else 0.0
-            wheel.friction_loss_j += friction_torque * abs(mean_omega) * h
-            wheel.angle_rad += mean_omega * h
-            wheel.traction_n = force
-        slip_l = lw.speed_rad_s * r - (v - yaw * half_base)
-        slip_r = rw.speed_rad_s * r - (v + yaw * half_base)
-        lw.slip_mm_s, rw.slip_mm_s = slip_l * 1000.0, slip_r * 1000.0
-        lw.slip_distance_mm += abs(slip_l) * h * 1000.0
-        rw.slip_distance_mm += abs(slip_r) * h * 1000.0
-        lw.tyre_loss_j += f_l * slip_l * h
-        rw.tyre_loss_j += f_r * slip_r * h
-        # body pose (midpoint heading), then walls
-        x0, y0, t0 = self._x, self._y, self._theta
-        old_v = self.forward_speed_mm_s / 1000.0
-        mean_v = 0.5 * (old_v + v) * 1000.0
-        mean_yaw = 0.5 * (self.yaw_rate_rad_s + yaw)
-        theta_mid = t0 + 0.5 * mean_yaw * h
-        x1 = x0 + mean_v * math.cos(theta_mid) * h
-        y1 = y0 + mean_v * math.sin(theta_mid) * h
-        t1 = t0 + mean_yaw * h
-        self.forward_speed_mm_s = v * 1000.0
-        self.yaw_rate_rad_s = yaw
-        if self._is_free(x1, y1, t1):
-            self._x, self._y, self._theta = x1, y1, t1
-            if self._contact_pose is not None and math.hypot(
-                    x1 - self._contact_pose.x_mm, y1 - self._contact_pose.y_mm) > _CONTACT_RELEASE_MM:
-                self._contact_pose = None
-        else:
-            self._stop_at_contact(x0, y0, t0, x1, y1, t1)
-        # battery bookkeeping
-        total = logic + lw.battery_current_a + rw.battery_current_a
+                self._x, self._y, self._theta = x, y, theta
+                self.forward_speed_mm_s, self.yaw_rate_rad_s = v * 1000.0, yaw
+                self._stop_at_contact(x, y, theta, x1, y1, t1)
+                x, y, theta = self._x, self._y, self._theta
+                v, yaw = 0.0, 0.0
+        for wheel, k in ((lw, 0), (rw, 1)):
+            wheel.battery_energy_j += acc[0 + k]
+            wheel.copper_loss_j += acc[2 + k]
+            wheel.gear_loss_j += acc[4 + k]
+            wheel.friction_loss_j += acc[6 + k]
+            wheel.slip_distance_mm += acc[8 + k] * 1000.0
+            wheel.tyre_loss_j += acc[10 + k]
+        lw.motor_current_a, rw.motor_current_a = l_cur, r_cur
+        lw.battery_current_a, rw.battery_current_a = l_batt, r_batt
+        self.battery_energy_j += acc[12]
+        battery.draw(acc[13] / dt_s, dt_s)
+        lw.angle_rad, rw.angle_rad = angle_l, angle_r
+        lw.speed_rad_s, rw.speed_rad_s = wl, wr
+        lw.slip_mm_s = (wl * r - (v - yaw * half_base)) * 1000.0
+        rw.slip_mm_s = (wr * r - (v + yaw * half_base)) * 1000.0
+        lw.traction_n, rw.traction_n = f_l, f_r
+        self.forward_speed_mm_s, self.yaw_rate_rad_s = v * 1000.0, yaw
+        self._x, self._y, self._theta = x, y, theta
         self.battery_voltage_v = vb
         self.battery_current_a = total
-        self.battery_energy_j += vb * total * h
-        self.battery.draw(total, h)
-        self.time_s += h
+
+    def _rest(self, dt_s: float) -> None:
+        logic = self.config.logic_current_a
+        vb = self.battery.open_circuit_v - self.config.battery_internal_resistance_ohm * logic
+        for wheel in (self.left, self.right):
+            wheel.motor_current_a = wheel.battery_current_a = 0.0
+        self.battery_energy_j += vb * logic * dt_s
+        self.battery.draw(logic, dt_s)
+        self.battery_voltage_v, self.battery_current_a = vb, logic
+        self.time_s += dt_s
 
     # --- sensors --------------------------------------------------------------------------------
     def ir_distances_mm(self) -> tuple[float, ...]:
@@ -404,8 +428,9 @@ class RobotPhysics:
     def sensor_frame(self) -> SensorFrame:
         """The sensors now, as the firmware reads them (IR with noise, encoders, battery)."""
         rng = self._rng
-        distances = self.ir_distances_mm()
-        ir = tuple(model.read(d, rng) for model, d in zip(self._ir_models, distances))
+        m0, m1, m2, m3 = self._ir_models
+        d0, d1, d2, d3 = self.ir_distances_mm()
+        ir = (m0.read(d0, rng), m1.read(d1, rng), m2.read(d2, rng), m3.read(d3, rng))
         left, right = self.encoder_counts()
         return SensorFrame(
             time_ms=int(self.time_s * 1000.0 + 1e-6),
@@ -414,6 +439,33 @@ class RobotPhysics:
             encoder_right=right,
             battery_mv=int(round(self.battery_voltage_v * 1000.0)),
         )
+
+
+def _motor_torque(connected: bool, duty: float, sign: float, emf: float, omega: float, vb: float, h: float,
+                  res: float, torque_per_amp: float, eff: float, friction_nm: float,
+                  static_inertia: float) -> tuple[float, float, float, float, float]:
+    """One channel for one substep: (net torque at the wheel N m, average motor current A,
+    battery current A, copper loss W, gear loss W)."""
+    if connected:
+        i_on = (sign * vb - emf) / res  # PWM on-phase: the battery across the motor
+        i_off = -emf / res  # PWM off-phase: terminals shorted
+        current = duty * i_on + (1.0 - duty) * i_off
+        battery_current = duty * sign * i_on
+        copper_w = res * (duty * i_on * i_on + (1.0 - duty) * i_off * i_off)
+    else:
+        current = battery_current = copper_w = 0.0
+    shaft_nm = torque_per_amp * current  # at the wheel, before gear losses
+    shaft_power = shaft_nm * omega
+    torque = shaft_nm * eff if shaft_power >= 0 else shaft_nm / eff
+    gear_w = abs(shaft_power - torque * omega)
+    if omega > _STATIC_FRICTION_BAND_RAD_S:
+        torque -= friction_nm
+    elif omega < -_STATIC_FRICTION_BAND_RAD_S:
+        torque += friction_nm
+    else:  # static: friction holds the wheel up to its limit
+        hold = torque + static_inertia * omega / h
+        torque -= min(max(hold, -friction_nm), friction_nm)
+    return torque, current, battery_current, copper_w, gear_w
 
 
 def _channel(mode: int, pwm: int) -> tuple[bool, float, float]:

@@ -98,52 +98,61 @@ class WallGeometry:
         return False
 
     def ray_distance_mm(self, x_mm: float, y_mm: float, angle_rad: float, max_mm: float) -> float:
-        """Distance along the ray to the first wall or post face, or `max_mm` if none is nearer."""
+        """Distance along the ray to the first wall or post face, or `max_mm` if none is nearer.
+
+        Only the band faces the ray can enter are visited: the next vertical band lines in the
+        ray's x direction and the next horizontal ones in its y direction, nearest first."""
         if self.is_solid(x_mm, y_mm):
             return 0.0
         dx, dy = math.cos(angle_rad), math.sin(angle_rad)
         best = max_mm
         half = WALL_HALF_THICKNESS_MM
-        if dx > 1e-12:
-            i = max(math.ceil((x_mm + half) / CELL_MM), 0)
-            while i <= self.width:
-                t = (i * CELL_MM - half - x_mm) / dx
+        far = CELL_MM - half
+        width, height = self.width, self.height
+        if dx > 1e-12 or dx < -1e-12:
+            if dx > 0:
+                i, step, face = max(math.ceil((x_mm + half) / CELL_MM), 0), 1, -half
+            else:
+                i, step, face = min(math.floor((x_mm - half) / CELL_MM), width), -1, half
+            while 0 <= i <= width:
+                t = (i * CELL_MM + face - x_mm) / dx
                 if t >= best:
                     break
-                if self._solid_on_vertical_line(i, y_mm + t * dy):
+                y = y_mm + t * dy
+                j = int(y // CELL_MM)
+                r = y - j * CELL_MM
+                if r <= half:
+                    hit = 0 <= j <= height
+                elif r >= far:
+                    hit = -1 <= j < height
+                else:
+                    hit = 0 <= j < height and self.vertical[i][j]
+                if hit:
                     best = t
                     break
-                i += 1
-        elif dx < -1e-12:
-            i = min(math.floor((x_mm - half) / CELL_MM), self.width)
-            while i >= 0:
-                t = (i * CELL_MM + half - x_mm) / dx
+                i += step
+        if dy > 1e-12 or dy < -1e-12:
+            if dy > 0:
+                j, step, face = max(math.ceil((y_mm + half) / CELL_MM), 0), 1, -half
+            else:
+                j, step, face = min(math.floor((y_mm - half) / CELL_MM), height), -1, half
+            while 0 <= j <= height:
+                t = (j * CELL_MM + face - y_mm) / dy
                 if t >= best:
                     break
-                if self._solid_on_vertical_line(i, y_mm + t * dy):
+                x = x_mm + t * dx
+                i = int(x // CELL_MM)
+                r = x - i * CELL_MM
+                if r <= half:
+                    hit = 0 <= i <= width
+                elif r >= far:
+                    hit = -1 <= i < width
+                else:
+                    hit = 0 <= i < width and self.horizontal[j][i]
+                if hit:
                     best = t
                     break
-                i -= 1
-        if dy > 1e-12:
-            j = max(math.ceil((y_mm + half) / CELL_MM), 0)
-            while j <= self.height:
-                t = (j * CELL_MM - half - y_mm) / dy
-                if t >= best:
-                    break
-                if self._solid_on_horizontal_line(j, x_mm + t * dx):
-                    best = t
-                    break
-                j += 1
-        elif dy < -1e-12:
-            j = min(math.floor((y_mm - half) / CELL_MM), self.height)
-            while j >= 0:
-                t = (j * CELL_MM + half - y_mm) / dy
-                if t >= best:
-                    break
-                if self._solid_on_horizontal_line(j, x_mm + t * dx):
-                    best = t
-                    break
-                j -= 1
+                j += step
         return best
 
 
