@@ -41,14 +41,57 @@ def result_text(ack) -> str:
 
 
 class _Pending:
-    __slots__ = ("event", "ack", "last_activity", "on_progress", "progress_pct")
+    __slots__ = ("event", "answered", "ack", "first_ack", "last_activity", "on_progress",
+                 "progress_pct", "on_done")
 
     def __init__(self, on_progress: Callable | None) -> None:
-        self.event = threading.Event()
+        self.event = threading.Event()          # the final ACK came
+        self.answered = threading.Event()       # any ACK came (IN_PROGRESS included)
         self.ack = None
+        self.first_ack = None
         self.last_activity = time.monotonic()
         self.on_progress = on_progress
         self.progress_pct = 0
+        self.on_done: Callable | None = None
+
+
+class Operation:
+    """A long command the board accepted (IN_PROGRESS) and is still running: an exploration,
+    a return, a speed run. `wait()` blocks until its final ACK."""
+
+    def __init__(self, client: "BoardClient", message, key, pending: _Pending) -> None:
+        self._client = client
+        self.message = message
+        self.key = key
+        self._pending = pending
+
+    @property
+    def done(self) -> bool:
+        return self._pending.event.is_set()
+
+    @property
+    def progress_pct(self) -> int:
+        return self._pending.progress_pct
+
+    @property
+    def ack(self):
+        """The final ACK once done, else the IN_PROGRESS one."""
+        return self._pending.ack or self._pending.first_ack
+
+    def wait(self, timeout_s: float | None = None, check: bool = True):
+        """The final ACK; RequestTimeout after `timeout_s`; BoardRefused (with `check`) when the
+        command ended with another Result than OK (FAILED after a STOP, for instance)."""
+        if not self._pending.event.wait(timeout_s):
+            raise RequestTimeout(f"{describe(self.message)} still running after {timeout_s} s "
+                                 f"({self.progress_pct}%)")
+        ack = self._pending.ack
+        if check and ack.result != OK:
+            raise BoardRefused(f"{describe(self.message)} ended with {result_text(ack)}", ack)
+        return ack
+
+    def cancel(self) -> None:
+        """Stop following it (the board carries on; send stop() to stop the robot)."""
+        self._client._forget(self.key)
 
 
 class BoardClient:
@@ -106,17 +149,33 @@ class BoardClient:
         ack, _ = self.exchange(message, timeout_s, retries, on_progress=on_progress, check=check)
         return ack
 
+    def start(self, message, timeout_s: float | None = None, retries: int | None = None, *,
+              on_progress: Callable[[int], None] | None = None,
+              on_done: Callable | None = None, check: bool = True) -> Operation:
+        """Send a long command and return as soon as the board accepts it (its first ACK), with
+        retries like request. Returns an Operation; `on_progress(pct)` follows IN_PROGRESS ACKs
+        and `on_done(final_ack)` is called on the reader thread when it ends."""
+        return self.exchange(message, timeout_s, retries, on_progress=on_progress, check=check,
+                             accept_in_progress=True, on_done=on_done)
+
+    def _forget(self, key) -> None:
+        with self._pending_lock:
+            self._pending.pop(key, None)
+
     def exchange(self, message, timeout_s: float | None = None, retries: int | None = None, *,
                  collect=None, on_progress: Callable[[int], None] | None = None,
-                 check: bool = True):
+                 check: bool = True, accept_in_progress: bool = False,
+                 on_done: Callable | None = None):
         """Like request, also collecting the replies of class `collect` that arrive until the
-        final ACK (each one restarts the timeout). Returns (ack, replies)."""
+        final ACK (each one restarts the timeout). Returns (ack, replies); with
+        `accept_in_progress` returns an Operation as soon as any ACK came."""
         timeout_s = self.timeout_s if timeout_s is None else timeout_s
         retries = self.retries if retries is None else retries
         type_id = message.TYPE_ID
         seq = self._new_seq(type_id)
         key = (type_id, seq)
         pending = _Pending(on_progress)
+        pending.on_done = on_done
         replies: list = []
         subscription = None
         if collect is not None:
@@ -134,13 +193,14 @@ class BoardClient:
                 sent_at = time.monotonic()
                 pending.last_activity = sent_at
                 self.link.send(message, seq=seq)
+                done = pending.answered if accept_in_progress else pending.event
                 while True:
                     remaining = pending.last_activity + timeout_s - time.monotonic()
                     if remaining <= 0:
                         break
-                    if pending.event.wait(remaining):
+                    if done.wait(remaining):
                         break
-                if pending.event.is_set():
+                if done.is_set():
                     if attempt == 0 and not pending.progress_pct and collect is None:
                         stats.add_rtt(time.monotonic() - sent_at)
                     break
@@ -151,15 +211,21 @@ class BoardClient:
                     f"{timeout_s:.2f} s; the link is {self.link.state.value}"
                     + (f" ({self.link.last_problem})" if self.link.last_problem
                        and not self.link.connected else ""))
+        except BaseException:
+            self._forget(key)
+            raise
         finally:
-            with self._pending_lock:
-                self._pending.pop(key, None)
             if subscription is not None:
                 subscription.cancel()
+        if accept_in_progress and not pending.event.is_set():
+            return Operation(self, message, key, pending)     # running; _on_ack finishes it
+        self._forget(key)
         ack = pending.ack
         if check and ack.result != OK:
             raise BoardRefused(f"the board refused {describe(message)}: {result_text(ack)}"
                                + (f", detail {ack.detail}" if ack.detail >= 0 else ""), ack)
+        if accept_in_progress:
+            return Operation(self, message, key, pending)
         return ack, replies
 
     def _new_seq(self, type_id: int) -> int:
@@ -171,10 +237,14 @@ class BoardClient:
         return seq
 
     def _on_ack(self, ack) -> None:
-        pending = self._pending.get((ack.acked_type, ack.acked_seq))
+        key = (ack.acked_type, ack.acked_seq)
+        pending = self._pending.get(key)
         if pending is None or pending.event.is_set():
             return                      # a late ACK of a request already answered
         pending.last_activity = time.monotonic()
+        if pending.first_ack is None:
+            pending.first_ack = ack
+        pending.answered.set()
         if ack.result == IN_PROGRESS:
             pending.progress_pct = ack.progress_pct
             if pending.on_progress is not None:
@@ -185,6 +255,12 @@ class BoardClient:
             return
         pending.ack = ack
         pending.event.set()
+        if pending.on_done is not None:
+            self._forget(key)
+            try:
+                pending.on_done(ack)
+            except Exception:
+                pass
 
     # -- ping ----------------------------------------------------------------------------------
 
@@ -220,8 +296,17 @@ class BoardClient:
                           arg_c=arg_c, arg_value=arg_value)
         return self.request(message, **request_options)
 
-    def explore(self, algorithm: str = "floodfill", target: tuple[int, int] | None = None):
-        """Start an exploration with FLOODFILL or DFS towards `target` (None = the maze goal)."""
+    def long_command(self, name: str, arg_a: int = 0, arg_b: int = 0, arg_c: int = 0,
+                     arg_value: int = 0, **start_options) -> Operation:
+        """Start a long COMMAND (a run); returns its Operation once the board accepted it."""
+        message = Command(command=enum_value("Command", name), arg_a=arg_a, arg_b=arg_b,
+                          arg_c=arg_c, arg_value=arg_value)
+        return self.start(message, **start_options)
+
+    def explore(self, algorithm: str = "floodfill", target: tuple[int, int] | None = None,
+                **start_options) -> Operation:
+        """Start an exploration with FLOODFILL or DFS towards `target` (None = the maze goal);
+        returns its Operation (`.wait()` until the run ends, `.progress_pct`)."""
         try:
             code = enum_value("Algorithm", algorithm.upper())
         except KeyError:
@@ -230,7 +315,7 @@ class BoardClient:
         for label, value in (("x", x), ("y", y)):
             if not 0 <= value <= 255:
                 raise LinkError(f"target {label} = {value} is outside 0..255")
-        return self.command("START_EXPLORE", code, x, y)
+        return self.long_command("START_EXPLORE", code, x, y, **start_options)
 
     def stop(self):
         return self.command("STOP")
@@ -239,11 +324,11 @@ class BoardClient:
         """Emergency stop: one try with a short timeout first, then retries (it must get there)."""
         return self.command("ESTOP", timeout_s=min(self.timeout_s, 0.1), retries=5)
 
-    def return_to_start(self):
-        return self.command("RETURN_TO_START")
+    def return_to_start(self, **start_options) -> Operation:
+        return self.long_command("RETURN_TO_START", **start_options)
 
-    def speed_run(self):
-        return self.command("SPEED_RUN")
+    def speed_run(self, **start_options) -> Operation:
+        return self.long_command("SPEED_RUN", **start_options)
 
     def reset_maze(self):
         return self.command("RESET_MAZE")

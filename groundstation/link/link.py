@@ -24,7 +24,7 @@ from typing import Callable
 
 import serial
 
-from protocol import PROTOCOL_VERSION, SCHEMA_HASH, Heartbeat, encode
+from protocol import PROTOCOL_VERSION, SCHEMA_HASH, Heartbeat, Hello, encode
 from groundstation.link import ports
 from groundstation.link.errors import LinkDown, LinkError, NoHello, VersionMismatch
 from groundstation.link.receiver import Receiver
@@ -39,6 +39,9 @@ RECONNECT_PERIOD_S = 0.5
 NUDGE_DELAY_FAST_S = 0.05
 NUDGE_DELAY_USB_S = 2.5
 UPTIME_BACKWARDS_MS = 1000
+# Still no HELLO this long after the first nudge: ask for it with a HELLO of ours (the board
+# answers a host HELLO with its own).
+HELLO_REQUEST_AFTER_S = 0.5
 
 
 class LinkState(str, enum.Enum):
@@ -384,8 +387,13 @@ class Link:
             if now >= next_beat:
                 next_beat = now + self.heartbeat_period_s
                 uptime_ms = int((now - self._started_at) * 1000) & 0xFFFFFFFF
+                asking = state is LinkState.WAITING_HELLO and \
+                    now - self._opened_at >= self._nudge_delay_s + HELLO_REQUEST_AFTER_S
                 try:
                     self.send(Heartbeat(uptime_ms=uptime_ms))
+                    if asking:
+                        self.send(Hello(protocol_version=PROTOCOL_VERSION,
+                                        schema_hash=SCHEMA_HASH))
                 except LinkDown:
                     pass
             if state is LinkState.CONNECTED and now - self._last_rx > self.loss_timeout_s:
