@@ -134,9 +134,12 @@ class ClientSource(BoardSource):
             self.telemetry_rate_hz = rate
 
     @staticmethod
-    def _result(ack) -> str:
+    def _result(reply) -> str:
+        """An ACK, or a long command's Operation (runs: accepted now, finished later)."""
         from groundstation.link.client import result_text
-        return result_text(ack)
+        if hasattr(reply, "done"):
+            return "running" if not reply.done else result_text(reply.ack)
+        return result_text(reply)
 
     def explore(self, algorithm: int, target):
         name = "floodfill" if algorithm == 0 else "dfs"
