@@ -72,23 +72,22 @@ def _make(target: str, output: Path) -> Path:
     return output
 
 
+def _require(missing: list[str], what: str, packages: str) -> None:
+    if missing:
+        raise SimToolsMissing(f"cannot build {what}: missing {', '.join(missing)}; install the "
+                              f"Debian packages {packages} (apt-get install {packages})")
+
+
 def ensure_harness() -> Path:
     """Builds the harness if needed and returns the path of the mmsim executable."""
-    missing = missing_harness_tools()
-    if missing:
-        raise SimToolsMissing(
-            f"cannot build the simavr harness: missing {', '.join(missing)}; "
-            f"install the Debian packages {HARNESS_PACKAGES} (apt-get install {HARNESS_PACKAGES})")
+    _require(missing_harness_tools(), "the simavr harness", HARNESS_PACKAGES)
     directory = build_dir()
     return _make(str(directory / "mmsim"), directory / "mmsim")
 
 
 def ensure_testsketch() -> Path:
     """Builds sim/testsketch/testsketch.c with avr-gcc and returns the ELF's path."""
-    missing = missing_harness_tools() + missing_sketch_tools()
-    if missing:
-        raise SimToolsMissing(
-            f"cannot build the test sketch: missing {', '.join(missing)}; install the Debian "
-            f"packages {SKETCH_PACKAGES} {HARNESS_PACKAGES}")
+    _require(missing_harness_tools() + missing_sketch_tools(), "the test sketch",
+             f"{SKETCH_PACKAGES} {HARNESS_PACKAGES}")
     directory = build_dir()
     return _make(str(directory / "testsketch.elf"), directory / "testsketch.elf")

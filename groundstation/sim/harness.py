@@ -59,7 +59,8 @@ class SimAvr:
         self.final_stats: SimStats | None = None
         self.encoder_counts = {side: 0 for side in pinmap.ENCODER_PINS}
         self._encoder_phase = {side: 0 for side in pinmap.ENCODER_PINS}
-        self._target_cycle = 0              # where step_ms() aims, free of overshoot drift
+        self.step_cycle = 0                 # where the last step was aimed: step_ms() adds to it,
+                                            # so instruction overshoots do not accumulate
         self._pending: list[str] = []
         self._process: subprocess.Popen | None = None
         self._workdir: tempfile.TemporaryDirectory | None = None
@@ -193,7 +194,7 @@ class SimAvr:
             raise ValueError(f"encoder side {side!r}: expected 'left' or 'right'")
         if counts == 0:
             return
-        start = self._target_cycle if start_cycle is None else int(start_cycle)
+        start = self.step_cycle if start_cycle is None else int(start_cycle)
         end = start + CYCLES_PER_MS if end_cycle is None else int(end_cycle)
         if end <= start:
             raise ValueError(f"encoder edges need end_cycle > start_cycle ({start}..{end})")
@@ -231,14 +232,14 @@ class SimAvr:
         """Lock-step: runs the MCU to `cycle` (absolute) and returns its outputs there."""
         if not self.lockstep:
             raise SimError("run_until_cycle needs SimAvr(..., lockstep=True)")
-        self._target_cycle = max(self._target_cycle, int(cycle))
+        self.step_cycle = max(self.step_cycle, int(cycle))
         budget_s = COMMAND_TIMEOUT_S + (cycle - self.cycle) / pinmap.FREQUENCY_HZ / MIN_SIM_SPEED
         reply = self._exchange([f"run {int(cycle)}"], timeout_s=budget_s)[-1]
         return self._outputs_from(reply)
 
     def step_ms(self, ms: float = 1.0) -> PinOutputs:
         """Lock-step: runs `ms` milliseconds of simulated time past the last step's end."""
-        return self.run_until_cycle(self._target_cycle + round(ms * CYCLES_PER_MS))
+        return self.run_until_cycle(self.step_cycle + round(ms * CYCLES_PER_MS))
 
     def read_outputs(self) -> PinOutputs:
         """The outputs now (after the queued setters are applied)."""

@@ -24,6 +24,8 @@ class SimStats:
     simulated_s: float
     wall_s: float
     sim_s_per_wall_s: float
+    cpu_s: float
+    sim_s_per_cpu_s: float
     resets: int
     state: str
     stack_unused_bytes: int
@@ -41,7 +43,8 @@ class SimStats:
                    for key, value in data["regions"].items()}
         return cls(cycles=data["cycles"], frequency_hz=data["frequency_hz"],
                    simulated_s=data["simulated_s"], wall_s=data["wall_s"],
-                   sim_s_per_wall_s=data["sim_s_per_wall_s"], resets=data["resets"],
+                   sim_s_per_wall_s=data["sim_s_per_wall_s"], cpu_s=data["cpu_s"],
+                   sim_s_per_cpu_s=data["sim_s_per_cpu_s"], resets=data["resets"],
                    state=data["state"], stack_unused_bytes=stack["unused_bytes"],
                    static_end=stack["static_end"], stack_lowest_touched=stack["lowest_touched"],
                    ramend=stack["ramend"], regions=regions, raw=data)
@@ -51,7 +54,8 @@ class SimStats:
         names = region_names or {}
         lines = [
             f"simulated {self.simulated_s:.3f} s ({self.cycles} cycles at {self.frequency_hz} Hz) "
-            f"in {self.wall_s:.3f} s wall: {self.sim_s_per_wall_s:.2f} simulated s per wall s",
+            f"in {self.wall_s:.3f} s wall: {self.sim_s_per_wall_s:.2f} simulated s per wall s "
+            f"({self.sim_s_per_cpu_s:.2f} per CPU s of the harness)",
             f"MCU {self.state}, {self.resets} resets",
             f"stack high-water: {self.stack_unused_bytes} bytes of SRAM never used "
             f"(static data ends at 0x{self.static_end:04x}, lowest stack byte written "

@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -170,6 +171,15 @@ static int parse_options(int argc, char **argv, options_t *options)
 
 /* ---------------------------------------------------------------- statistics */
 
+/* CPU seconds this process used: on a shared machine a steadier speed measure than wall time */
+static double cpu_used_s(void)
+{
+	struct rusage usage;
+	getrusage(RUSAGE_SELF, &usage);
+	return (double)usage.ru_utime.tv_sec + (double)usage.ru_utime.tv_usec * 1e-6 +
+	       (double)usage.ru_stime.tv_sec + (double)usage.ru_stime.tv_usec * 1e-6;
+}
+
 static const char *mcu_state_name(const harness_t *h)
 {
 	if (!h->mcu_stopped)
@@ -180,14 +190,17 @@ static const char *mcu_state_name(const harness_t *h)
 static void write_stats_json(harness_t *h, FILE *out)
 {
 	double wall_s = wall_now_s() - h->wall_start_s;
+	double cpu_s = cpu_used_s();
 	double simulated_s = (double)h->avr->cycle / (double)h->avr->frequency;
 	fprintf(out, "{\"mcu\": \"%s\", \"frequency_hz\": %u, \"cycles\": %" PRIu64 ", "
 	        "\"simulated_s\": %.6f, \"wall_s\": %.6f, \"sim_s_per_wall_s\": %.4f, "
+	        "\"cpu_s\": %.6f, \"sim_s_per_cpu_s\": %.4f, "
 	        "\"realtime\": %s, \"lockstep\": %s, \"resets\": %" PRIu64 ", \"state\": \"%s\", "
 	        "\"pc\": %u, \"serial\": {\"bytes_to_host\": %" PRIu64 ", \"bytes_to_mcu\": %" PRIu64
 	        ", \"bytes_dropped_to_host\": %" PRIu64 "}, ",
 	        h->avr->mmcu, h->avr->frequency, (uint64_t)h->avr->cycle, simulated_s, wall_s,
-	        wall_s > 0 ? simulated_s / wall_s : 0.0, h->options.realtime ? "true" : "false",
+	        wall_s > 0 ? simulated_s / wall_s : 0.0, cpu_s, cpu_s > 0 ? simulated_s / cpu_s : 0.0,
+	        h->options.realtime ? "true" : "false",
 	        h->options.lockstep ? "true" : "false", h->resets, mcu_state_name(h), h->avr->pc,
 	        h->pty.bytes_to_host, h->pty.bytes_to_avr, h->pty.bytes_dropped_to_host);
 	probes_write_json(&h->probes, out);
@@ -215,9 +228,11 @@ static void write_stats_text(harness_t *h, FILE *out)
 {
 	double wall_s = wall_now_s() - h->wall_start_s;
 	double simulated_s = (double)h->avr->cycle / (double)h->avr->frequency;
-	fprintf(out, "mmsim: %" PRIu64 " cycles = %.3f s simulated in %.3f s wall: %.2f simulated s per wall s%s\n",
+	double cpu_s = cpu_used_s();
+	fprintf(out, "mmsim: %" PRIu64 " cycles = %.3f s simulated in %.3f s wall: %.2f simulated s per wall s%s; "
+	        "%.3f s CPU: %.2f simulated s per CPU s\n",
 	        (uint64_t)h->avr->cycle, simulated_s, wall_s, wall_s > 0 ? simulated_s / wall_s : 0.0,
-	        h->options.realtime ? " (--realtime)" : "");
+	        h->options.realtime ? " (--realtime)" : "", cpu_s, cpu_s > 0 ? simulated_s / cpu_s : 0.0);
 	fprintf(out, "mmsim: MCU %s, %" PRIu64 " resets, serial %" PRIu64 " bytes out, %" PRIu64 " in\n",
 	        mcu_state_name(h), h->resets, h->pty.bytes_to_host, h->pty.bytes_to_avr);
 	fputs("mmsim: ", out);
