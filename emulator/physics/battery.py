@@ -34,6 +34,9 @@ class Battery:
         self.initial_charge_fraction = initial_charge_fraction
         self.charge_drawn_c = 0.0
         self.open_circuit_v = cells * cell_open_circuit_v(initial_charge_fraction)
+        self.next_refresh_c = self.REFRESH_C
+
+    REFRESH_C = 0.036  # the open-circuit voltage is re-read every 0.01 mAh (it moves ~0.03 mV)
 
     @property
     def charge_fraction(self) -> float:
@@ -41,4 +44,9 @@ class Battery:
 
     def draw(self, current_a: float, dt_s: float) -> None:
         self.charge_drawn_c += current_a * dt_s
+        if self.charge_drawn_c >= self.next_refresh_c or self.charge_drawn_c < 0:
+            self.refresh()
+
+    def refresh(self) -> None:
         self.open_circuit_v = self.cells * cell_open_circuit_v(self.charge_fraction)
+        self.next_refresh_c = self.charge_drawn_c + self.REFRESH_C

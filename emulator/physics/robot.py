@@ -300,8 +300,8 @@ class RobotPhysics:
         x, y, theta = self._x, self._y, self._theta
         duty_sum = (l_duty + r_duty) / res
         angle_l, angle_r = lw.angle_rad, rw.angle_rad
-        # energies (J) L/R: battery, copper, gear, friction; slip (m) L/R; tyre (J) L/R; battery J, C
-        acc = [0.0] * 14
+        # energies (J) L/R: battery, copper, gear, friction; slip (m) L/R; tyre (J) L/R; battery J
+        acc = [0.0] * 13
         if wl == 0.0 and wr == 0.0 and v == 0.0 and yaw == 0.0 and l_duty == 0.0 and r_duty == 0.0:
             self._rest(dt_s)  # nothing moves and nothing drives it: only the logic draws current
             return
@@ -369,7 +369,9 @@ class RobotPhysics:
             # 5. walls
             total = logic + l_batt + r_batt
             acc[12] += vb * total * h
-            acc[13] += total * h
+            battery.charge_drawn_c += total * h
+            if battery.charge_drawn_c >= battery.next_refresh_c:
+                battery.refresh()
             self.time_s += h
             if self._is_free(x1, y1, t1):
                 x, y, theta = x1, y1, t1
@@ -392,7 +394,6 @@ class RobotPhysics:
         lw.motor_current_a, rw.motor_current_a = l_cur, r_cur
         lw.battery_current_a, rw.battery_current_a = l_batt, r_batt
         self.battery_energy_j += acc[12]
-        battery.draw(acc[13] / dt_s, dt_s)
         lw.angle_rad, rw.angle_rad = angle_l, angle_r
         lw.speed_rad_s, rw.speed_rad_s = wl, wr
         lw.slip_mm_s = (wl * r - (v - yaw * half_base)) * 1000.0

@@ -105,55 +105,41 @@ class WallGeometry:
         if self.is_solid(x_mm, y_mm):
             return 0.0
         dx, dy = math.cos(angle_rad), math.sin(angle_rad)
-        best = max_mm
-        half = WALL_HALF_THICKNESS_MM
-        far = CELL_MM - half
-        width, height = self.width, self.height
-        if dx > 1e-12 or dx < -1e-12:
-            if dx > 0:
-                i, step, face = max(math.ceil((x_mm + half) / CELL_MM), 0), 1, -half
-            else:
-                i, step, face = min(math.floor((x_mm - half) / CELL_MM), width), -1, half
-            while 0 <= i <= width:
-                t = (i * CELL_MM + face - x_mm) / dx
-                if t >= best:
-                    break
-                y = y_mm + t * dy
-                j = int(y // CELL_MM)
-                r = y - j * CELL_MM
-                if r <= half:
-                    hit = 0 <= j <= height
-                elif r >= far:
-                    hit = -1 <= j < height
-                else:
-                    hit = 0 <= j < height and self.vertical[i][j]
-                if hit:
-                    best = t
-                    break
-                i += step
-        if dy > 1e-12 or dy < -1e-12:
-            if dy > 0:
-                j, step, face = max(math.ceil((y_mm + half) / CELL_MM), 0), 1, -half
-            else:
-                j, step, face = min(math.floor((y_mm - half) / CELL_MM), height), -1, half
-            while 0 <= j <= height:
-                t = (j * CELL_MM + face - y_mm) / dy
-                if t >= best:
-                    break
-                x = x_mm + t * dx
-                i = int(x // CELL_MM)
-                r = x - i * CELL_MM
-                if r <= half:
-                    hit = 0 <= i <= width
-                elif r >= far:
-                    hit = -1 <= i < width
-                else:
-                    hit = 0 <= i < width and self.horizontal[j][i]
-                if hit:
-                    best = t
-                    break
-                j += step
+        best = _cast_across_lines(x_mm, y_mm, dx, dy, self.vertical, self.width, self.height, max_mm)
+        return _cast_across_lines(y_mm, x_mm, dy, dx, self.horizontal, self.height, self.width, best)
+
+
+def _cast_across_lines(along: float, across: float, d_along: float, d_across: float,
+                       lines: list[list[bool]], last_line: int, segments: int, best: float) -> float:
+    """Nearest entry (below `best`) into the bands of one family of boundary lines.
+
+    For vertical lines `along` is x and `lines[i][j]` the wall on line i in row j; for horizontal
+    lines the roles of x and y swap. A band is solid at every post and along every present wall."""
+    if -1e-12 < d_along < 1e-12:
         return best
+    half = WALL_HALF_THICKNESS_MM
+    far = CELL_MM - half
+    if d_along > 0:
+        i, step, face = max(math.ceil((along + half) / CELL_MM), 0), 1, -half
+    else:
+        i, step, face = min(math.floor((along - half) / CELL_MM), last_line), -1, half
+    while 0 <= i <= last_line:
+        t = (i * CELL_MM + face - along) / d_along
+        if t >= best:
+            return best
+        position = across + t * d_across
+        j = int(position // CELL_MM)
+        r = position - j * CELL_MM
+        if r <= half:
+            hit = 0 <= j <= segments
+        elif r >= far:
+            hit = -1 <= j < segments
+        else:
+            hit = 0 <= j < segments and lines[i][j]
+        if hit:
+            return t
+        i += step
+    return best
 
 
 def point_box_distance_mm(x: float, y: float, box: Box) -> float:
