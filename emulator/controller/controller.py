@@ -229,6 +229,9 @@ class Controller:
     # -- SENSE_UPDATE: at a cell centre, robot stopped ----------------------------------------------
     def _sense_update(self) -> None:
         navigator = self.navigator
+        if navigator.mode == RUN_NONE:  # a motion ended outside any run: nothing to plan
+            self.state = STATE_IDLE
+            return
         if navigator.mode == RUN_SPEED:
             direction, cells = navigator.next_speed_move()
             if direction == DIRECTION_NONE:

@@ -39,8 +39,8 @@ BRAKE_STILL_TICKS = 2  # ticks without an encoder count that end the brake
 BRAKE_MAX_TICKS = 25
 STALL_MS = 1000  # driving with no encoder count for this long: the motion is stuck
 
-ALIGN_MEASURE_TICKS = 6  # ALIGN_FRONT first stands still and averages this many readings
-ALIGN_SQUARE_MIN_MM = 3.5  # front pair difference (about 4.5 degrees) above which it squares up
+ALIGN_MEASURE_TICKS = 8  # ALIGN_FRONT first stands still and averages this many readings
+ALIGN_SQUARE_MIN_MM = 5.0  # front pair difference (about 6.5 degrees) above which it squares up
 ALIGN_TOLERANCE_MM = 1.5  # distance and squareness error accepted by ALIGN_FRONT
 ALIGN_SETTLE_TICKS = 3  # ticks within tolerance that end the alignment
 ALIGN_TIMEOUT_MS = 1500
