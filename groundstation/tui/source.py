@@ -231,6 +231,8 @@ class ReplayBoardSource(BoardSource):
 
     def link_status(self) -> tuple[str, dict]:
         state, stats = _link_status(self.replay)
+        # rates and round trips are wall-clock figures of the live session, not of the replay
+        stats["bytes_per_s"] = stats["rtt_ms"] = None
         paused = " (paused)" if self.replay.paused else ""
         return (f"REPLAY {self.replay.position_s:.1f}/{self.replay.duration_s:.1f} s "
                 f"x{self.replay.speed:g}{paused}", stats)

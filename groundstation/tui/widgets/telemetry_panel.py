@@ -34,8 +34,9 @@ class TelemetryPanel(Widget):
         link = Text(state, "bold green" if state == "CONNECTED" else "bold red")
         if stats:
             link.append(f" {stats.get('frames', 0)} fr, loss {stats.get('loss_pct', 0.0):.1f}%,"
-                        f" crc {stats.get('crc_errors', 0)}, {stats.get('bytes_per_s', 0):.0f} B/s",
-                        "grey70")
+                        f" crc {stats.get('crc_errors', 0)}", "grey70")
+            if stats.get("bytes_per_s") is not None:
+                link.append(f", {stats['bytes_per_s']:.0f} B/s", "grey70")
             rtt = stats.get("rtt_ms")
             if rtt is not None:
                 link.append(f", rtt {rtt:.1f} ms", "grey70")
