@@ -3,6 +3,7 @@ the Debian packages to install when tools are missing) and talk to it over its p
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
 import pytest
 import serial
@@ -32,7 +33,8 @@ class SketchLink:
 
     def __init__(self, sim: SimAvr) -> None:
         self.sim = sim
-        self.port = serial.Serial(sim.pty_path, 115200, timeout=0.05)
+        # in lock-step the sketch's bytes are in the pty once a step returns: never wait on reads
+        self.port = serial.Serial(sim.pty_path, 115200, timeout=0 if sim.lockstep else 0.05)
         self.buffer = b""
 
     def close(self) -> None:
@@ -53,7 +55,7 @@ class SketchLink:
         lines = []
         for _ in range(count):
             line, _, self.buffer = self.buffer.partition(b"\n")
-            lines.append(line.decode())
+            lines.append(line.decode().rstrip("\r"))  # println ends lines with \r\n
         return lines
 
     def read_exactly(self, size: int, timeout_s: float = 10.0) -> bytes:
@@ -78,3 +80,24 @@ def end_process(process, timeout_s: float = 10.0) -> int:
         if process.poll() is None:
             process.kill()
             process.wait()
+
+
+@contextmanager
+def running(simulator: SimAvr):
+    """Starts `simulator` and always stops it, even when the test fails."""
+    simulator.start()
+    try:
+        yield simulator
+    finally:
+        simulator.stop()
+
+
+@contextmanager
+def greeted_link(sim: SimAvr, greeting: str = "BOOT 255"):
+    """The sketch's serial port, opened after its boot greeting has been read; always closed."""
+    connection = SketchLink(sim)
+    try:
+        assert connection.read_lines(1) == [greeting]
+        yield connection
+    finally:
+        connection.close()

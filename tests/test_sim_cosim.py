@@ -8,7 +8,7 @@ import pytest
 from groundstation.sim import SimAvr, SimError
 from groundstation.sim.harness import CYCLES_PER_MS
 from groundstation.sim.outputs import MODE_DRIVE, MODE_SHORT_BRAKE, MODE_STOP
-from sim_support import SketchLink, adc_counts, require_sim_tools
+from sim_support import SketchLink, greeted_link, running, adc_counts, require_sim_tools
 
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(90)]
 
@@ -20,22 +20,14 @@ def sketch_elf():
 
 @pytest.fixture
 def sim(sketch_elf):
-    simulator = SimAvr(sketch_elf, lockstep=True)
-    simulator.start()
-    try:
+    with running(SimAvr(sketch_elf, lockstep=True)) as simulator:
         yield simulator
-    finally:
-        simulator.stop()
 
 
 @pytest.fixture
 def link(sim):
-    connection = SketchLink(sim)
-    try:
-        assert connection.read_lines(1) == ["BOOT 255"]
+    with greeted_link(sim) as connection:  # opening the pty or a lock-step start boots it
         yield connection
-    finally:
-        connection.close()
 
 
 def test_adc_reads_the_injected_voltages_with_emitters_off_and_on(sim, link):

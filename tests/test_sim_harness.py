@@ -14,7 +14,7 @@ import time
 import pytest
 
 from groundstation.sim import SimAvr, ensure_harness
-from sim_support import SketchLink, end_process, require_sim_tools
+from sim_support import SketchLink, greeted_link, running, end_process, require_sim_tools
 
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(90)]
 
@@ -26,22 +26,14 @@ def sketch_elf():
 
 @pytest.fixture
 def sim(sketch_elf, tmp_path):
-    simulator = SimAvr(sketch_elf, eeprom_path=tmp_path / "eeprom.bin", reset_on_open=True)
-    simulator.start()
-    try:
+    with running(SimAvr(sketch_elf, eeprom_path=tmp_path / "eeprom.bin", reset_on_open=True)) as simulator:
         yield simulator
-    finally:
-        simulator.stop()
 
 
 @pytest.fixture
 def link(sim):
-    connection = SketchLink(sim)  # opening the pty resets the MCU: the sketch greets
-    try:
-        assert connection.read_lines(1) == ["BOOT 255"]
+    with greeted_link(sim) as connection:  # opening the pty or a lock-step start boots it
         yield connection
-    finally:
-        connection.close()
 
 
 def test_first_line_names_the_pty(sketch_elf, tmp_path):

@@ -18,6 +18,7 @@ SIM_SOURCE_DIR = REPO_ROOT / "sim"
 SIMAVR_HEADER = Path("/usr/include/simavr/sim_avr.h")
 HARNESS_PACKAGES = "gcc make libsimavr-dev simavr"
 SKETCH_PACKAGES = "gcc-avr avr-libc"
+ARDUINO_CORE_DIR = Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino")
 DEFAULT_FIRMWARE_ELF = REPO_ROOT / "arduino" / "build" / "micromouse.elf"
 
 
@@ -91,3 +92,14 @@ def ensure_testsketch() -> Path:
              f"{SKETCH_PACKAGES} {HARNESS_PACKAGES}")
     directory = build_dir()
     return _make(str(directory / "testsketch.elf"), directory / "testsketch.elf")
+
+
+def ensure_arduino_tick() -> Path:
+    """Builds sim/testsketch/arduino_tick.cpp on Debian's Arduino core; returns the ELF's path."""
+    missing = missing_harness_tools() + missing_sketch_tools()
+    if not ARDUINO_CORE_DIR.is_dir():
+        missing.append(f"the Arduino core ({ARDUINO_CORE_DIR})")
+    _require(missing, "the Arduino-core test sketch",
+             f"arduino-core-avr {SKETCH_PACKAGES} {HARNESS_PACKAGES}")
+    directory = build_dir()
+    return _make(str(directory / "arduino_tick.elf"), directory / "arduino_tick.elf")
