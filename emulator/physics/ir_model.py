@@ -11,8 +11,8 @@ sensor curve would suggest.
 
 The emulated sensor's mean signal is an inverse-power law with an offset, `K / (d + d0) ** p`
 (p = 2.8, steeper than the inverse-square law the defaults assume), times a correction that keeps
-half of each Table 1 row's departure from that smooth law (the other half we read as the paper's
-hand placement error). Converted by the defaults it reproduces Table 1's averages; see
+60% of each Table 1 row's departure from that smooth law (the rest we read as the paper's hand
+placement error). Converted by the defaults it reproduces Table 1's averages; see
 docs/PHYSICS.md for the derivation and the comparison.
 """
 from __future__ import annotations

@@ -34,6 +34,7 @@ __all__ = ["Collision", "IrMount", "Pose", "RobotConfig", "RobotPhysics", "Wheel
 _STATIC_FRICTION_BAND_RAD_S = 0.3  # below this wheel speed, friction holds the wheel (static)
 _CONTACT_RELEASE_MM = 2.0  # a new collision is recorded once the robot moved this far from the last
 _BISECTION_STEPS = 10
+_NEAR_SLACK_MM = 10.0  # near walls, the boxes within reach are re-listed after this much travel
 
 
 class Pose(NamedTuple):
@@ -150,6 +151,7 @@ class RobotPhysics:
         """Re-read the maze's walls (after editing them)."""
         self.walls.rebuild()
         self._safe_cell = None
+        self._near_boxes = None
 
     @property
     def ambient_counts(self) -> float:
@@ -217,6 +219,7 @@ class RobotPhysics:
             wheel.slip_mm_s = 0.0
             wheel.traction_n = 0.0
         self._safe_cell = None
+        self._near_boxes = None
         self._contact_pose = None
 
     # --- collision ------------------------------------------------------------------------------
@@ -230,22 +233,30 @@ class RobotPhysics:
         return None
 
     def _is_free(self, x: float, y: float, theta: float) -> bool:
-        """Cheap when far from walls: a clearance circle is reused until the robot leaves it."""
+        """Cheap when far from walls: a clearance circle is reused until the robot leaves it;
+        near walls only the boxes within reach of the footprint are tested, until it moves on."""
         cell = (int(x // CELL_MM), int(y // CELL_MM))
         if cell == self._safe_cell and math.hypot(x - self._safe_x, y - self._safe_y) < self._safe_margin:
             return True
-        boxes = self.walls.boxes_near(x, y)
-        nearest = self.walls.reach_mm
-        for box in boxes:
-            distance = point_box_distance_mm(x, y, box)
-            if distance < nearest:
-                nearest = distance
-        margin = nearest - self._bounding
-        if margin > 0:
-            self._safe_cell, self._safe_x, self._safe_y, self._safe_margin = cell, x, y, margin
-            return True
-        self._safe_cell = None
-        return self._overlapping_box(x, y, theta) is None
+        if self._near_boxes is None or math.hypot(x - self._near_x, y - self._near_y) >= _NEAR_SLACK_MM:
+            boxes = self.walls.boxes_near(x, y)
+            distances = [point_box_distance_mm(x, y, box) for box in boxes]
+            margin = min(min(distances, default=math.inf), self.walls.reach_mm) - self._bounding
+            if margin > 0:
+                self._safe_cell, self._safe_x, self._safe_y, self._safe_margin = cell, x, y, margin
+                self._near_boxes = None
+                return True
+            self._safe_cell = None
+            limit = self._bounding + _NEAR_SLACK_MM
+            self._near_boxes = [box for box, d in zip(boxes, distances) if d < limit]
+            self._near_x, self._near_y = x, y
+        c, s = math.cos(theta), math.sin(theta)
+        cx, cy = x + self._body_offset * c, y + self._body_offset * s
+        hl, hw = self._half_length, self._half_width
+        for box in self._near_boxes:
+            if rectangle_overlaps_box(cx, cy, c, s, hl, hw, box):
+                return False
+        return True
 
     def _stop_at_contact(self, x0, y0, t0, x1, y1, t1) -> None:
         """(x0, y0, t0) is free, (x1, y1, t1) overlaps: hold the robot at the last free pose."""
