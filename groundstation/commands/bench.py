@@ -29,6 +29,8 @@ def register(subparsers) -> None:
     codec.set_defaults(func=run_codec)
     from emulator.device.bench import register_bench   # gs bench emulator (issue 4)
     register_bench(targets)
+    from groundstation.tui.bench import register_bench as register_tui_bench   # issue 6
+    register_tui_bench(targets)
 
 
 def _chunks(stream: bytes) -> list[bytes]:

@@ -112,6 +112,7 @@ class GroundStationApp(App):
         self.last_status = ""
         self._events_shown = 0
         self._logs_shown = 0
+        self.flood_toggled_at: float | None = None
 
     # -- layout --------------------------------------------------------------------------
 
@@ -271,6 +272,7 @@ class GroundStationApp(App):
     def action_toggle_flood(self) -> None:
         maze = self.query_one(MazeView)
         maze.show_flood = not maze.show_flood
+        self.flood_toggled_at = time.monotonic()      # read by `gs bench tui`
 
     def action_toggle_truth(self) -> None:
         maze = self.query_one(MazeView)
