@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import time
+from collections import deque
 from pathlib import Path
 
 import serial
@@ -43,6 +44,7 @@ class PtyHost:
         self.port = serial.Serial(path, 115200, timeout=0.05)
         self.decoder = StreamDecoder()
         self.seq = 0
+        self.pending: deque = deque()
 
     def send(self, message) -> int:
         seq = self.seq
@@ -54,9 +56,13 @@ class PtyHost:
         return self.decoder.feed(self.port.read(max(1, self.port.in_waiting)))
 
     def wait_for(self, predicate, timeout_s: float, on_packet=None):
+        """The first message from now on that matches; later ones wait for the next call."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
-            for packet in self.packets():
+            if not self.pending:
+                self.pending.extend(self.packets())
+            while self.pending:
+                packet = self.pending.popleft()
                 if on_packet is not None:
                     on_packet(packet)
                 if predicate(packet.message):

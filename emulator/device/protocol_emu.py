@@ -68,9 +68,11 @@ def parse_url(url: str) -> tuple[EmulatorOptions, str | None]:
 
 
 def _start(options: EmulatorOptions) -> Emulator:
+    from emulator.maze import MazeError
+
     try:
         return Emulator(options, InProcessPort()).start()
-    except FaultSpecError as error:
+    except (FaultSpecError, MazeError) as error:
         raise SerialException(str(error)) from None
     except (OSError, ValueError) as error:
         raise SerialException(f"emu://{options.maze}: {error}") from None

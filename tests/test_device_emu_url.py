@@ -1,0 +1,163 @@
+"""The in-process `emu://` pyserial handler and the link faults, seen from a pyserial host."""
+from __future__ import annotations
+
+import time
+from collections import deque
+
+import pytest
+import serial
+
+import protocol
+from protocol import StreamDecoder, encode, enum_value
+
+from emulator.device import protocol_emu
+from emulator.device.faults import FaultSpecError, parse_faults
+
+pytestmark = pytest.mark.timeout(60)
+protocol_emu.register()
+
+
+class UrlHost:
+    def __init__(self, url: str) -> None:
+        self.port = serial.serial_for_url(url, timeout=0.05)
+        self.decoder = StreamDecoder()
+        self.seq = 0
+        self.pending: deque = deque()
+        self.seen: list = []
+
+    def send(self, message, seq=None) -> int:
+        seq = self.seq if seq is None else seq
+        self.port.write(encode(message, seq))
+        self.seq = (seq + 1) & 0xFF
+        return seq
+
+    def collect(self, seconds: float) -> list:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.pending.extend(p.message for p in self.decoder.feed(self.port.read(256)))
+        out = list(self.pending)
+        self.pending.clear()
+        self.seen += out
+        return out
+
+    def wait_for(self, predicate, timeout_s: float = 5.0):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if not self.pending:
+                self.pending.extend(p.message for p in self.decoder.feed(self.port.read(256)))
+            while self.pending:
+                message = self.pending.popleft()
+                self.seen.append(message)
+                if predicate(message):
+                    return message
+        raise TimeoutError(f"nothing matched within {timeout_s} s")
+
+    def close(self) -> None:
+        self.port.close()
+
+
+@pytest.fixture
+def hosts():
+    made = []
+
+    def make(url: str) -> UrlHost:
+        host = UrlHost(url)
+        made.append(host)
+        return host
+    yield make
+    for host in made:
+        host.close()
+    protocol_emu.shutdown()
+
+
+def named(name: str):
+    return lambda m: m.SCHEMA.name == name
+
+
+def test_hello_and_ping_in_process(hosts):
+    host = hosts("emu://paper-4x4?seed=1")
+    hello = host.wait_for(named("HELLO"))
+    assert hello.maze_width == 4
+    host.send(protocol.Ping(77))
+    assert host.wait_for(named("PONG")).nonce == 77
+    host.wait_for(named("HEARTBEAT"), 2)
+
+
+def test_drop_all_frames_means_silence(hosts):
+    host = hosts("emu://paper-4x4?faults=drop:100")
+    host.send(protocol.Ping(1))
+    assert host.collect(1.2) == []
+    assert host.port.emulator.runner.injector.frames_dropped_out > 0
+
+
+def test_skip_first_ack_answers_the_retry(hosts):
+    host = hosts("emu://?faults=skip-first-ack")
+    host.wait_for(named("HELLO"))
+    seq = host.send(protocol.ParamGet(0))
+    got = host.collect(0.4)
+    assert [m for m in got if m.SCHEMA.name == "ACK"] == []
+    assert [m.index for m in got if m.SCHEMA.name == "PARAM_VALUE"] == [0]
+    host.send(protocol.ParamGet(0), seq=seq)
+    ack = host.wait_for(named("ACK"))
+    assert (ack.acked_seq, ack.result) == (seq, enum_value("Result", "OK"))
+
+
+def test_reboot_fault_sends_a_new_hello_with_the_next_boot_count(hosts, tmp_path):
+    host = hosts(f"emu://paper-4x4?faults=reboot:0.5&eeprom={tmp_path / 'e.json'}")
+    first = host.wait_for(named("HELLO"))
+    second = host.wait_for(named("HELLO"), 5)
+    assert second.boot_count == first.boot_count + 1
+    assert second.reset_cause == 8
+
+
+def test_corrupted_bytes_cost_only_their_frames(hosts):
+    host = hosts("emu://paper-4x4?faults=corrupt:0.01&rate=200")
+    got = host.collect(1.5)
+    assert host.decoder.frames_dropped > 0
+    assert sum(m.SCHEMA.name == "TELEMETRY" for m in got) > 100
+
+
+def test_silent_window_then_frames_again(hosts):
+    host = hosts("emu://paper-4x4?faults=silent:0.6@0.3&rate=50")
+    host.collect(0.35)
+    quiet = host.collect(0.4)
+    assert quiet == []
+    assert host.collect(0.6)
+
+
+def test_unplug_kills_the_handle_and_a_named_board_can_be_reattached(hosts):
+    host = hosts("emu://paper-4x4?name=unplug-test")
+    hello = host.wait_for(named("HELLO"))
+    emulator = protocol_emu.emulator_for("unplug-test")
+    emulator.runner.unplug()
+    with pytest.raises(serial.SerialException):
+        host.port.read(10)
+    with pytest.raises(serial.SerialException):
+        serial.serial_for_url("emu://paper-4x4?name=unplug-test", timeout=0.05)
+    emulator.runner.replug()
+    again = hosts("emu://paper-4x4?name=unplug-test")
+    assert again.wait_for(named("HELLO")).boot_count == hello.boot_count
+
+
+def test_bad_urls_are_refused_with_the_reason():
+    with pytest.raises(serial.SerialException, match="unknown option 'colour'"):
+        serial.serial_for_url("emu://paper-4x4?colour=red")
+    with pytest.raises(serial.SerialException, match="unknown fault 'explode'"):
+        serial.serial_for_url("emu://paper-4x4?faults=explode")
+    with pytest.raises(serial.SerialException, match="no such maze"):
+        serial.serial_for_url("emu://no-such-maze")
+
+
+def test_fault_grammar():
+    spec = parse_faults("drop:5, corrupt:0.001,delay:20,skip-first-ack,reboot:30,silent:10@60,"
+                        "unplug:20/2,drop-rx:1@5")
+    assert (spec.drop_pct, spec.corrupt_rate, spec.delay_ms) == (5, 0.001, 20)
+    assert spec.skip_first_ack and spec.reboot_at_s == 30
+    assert (spec.silent_from_s, spec.silent_for_s) == (60, 10)
+    assert (spec.unplug_every_s, spec.unplug_down_s) == (20, 2)
+    assert not spec.active("drop-rx", 4.9) and spec.active("drop-rx", 5.0)
+    for bad, message in (("drop:150", "outside"), ("delay", "needs a value"),
+                         ("skip-first-ack:3", "no value"), ("reboot:5@3", "not allowed"),
+                         ("drop:x", "not a number"), ("drop:1,,", "empty")):
+        with pytest.raises(FaultSpecError, match=message):
+            parse_faults(bad)

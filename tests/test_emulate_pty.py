@@ -1,0 +1,196 @@
+"""`gs emulate --headless` as a real process behind a real pty, driven with pyserial."""
+from __future__ import annotations
+
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import time
+from collections import deque
+from contextlib import contextmanager
+
+import pytest
+import serial
+
+import protocol
+from protocol import StreamDecoder, encode, enum_value
+from protocol.schema import SCHEMA_HASH
+
+pytestmark = pytest.mark.timeout(240)
+
+OK = enum_value("Result", "OK")
+IN_PROGRESS = enum_value("Result", "IN_PROGRESS")
+
+
+@contextmanager
+def emulate(*args: str, first_line_timeout_s: float = 30.0):
+    """Start `gs emulate --headless ARGS`; yields (process, pty path); always ends the process."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", "groundstation.cli", "emulate", "--headless", *args],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        line = read_line(process, first_line_timeout_s)
+        assert line.startswith("PTY /dev/pts/"), (line, process.stderr.read1(4096)
+                                                  if process.poll() is not None else b"")
+        yield process, line.split()[1]
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGTERM)
+            try:
+                process.wait(5)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+                process.wait(5)
+        process.stdout.close()
+        process.stderr.close()
+
+
+def read_line(process, timeout_s: float) -> str:
+    selector = selectors.DefaultSelector()
+    selector.register(process.stdout, selectors.EVENT_READ)
+    try:
+        if not selector.select(timeout_s):
+            raise TimeoutError(f"no output line within {timeout_s} s")
+        return process.stdout.readline().decode().strip()
+    finally:
+        selector.close()
+
+
+class Host:
+    def __init__(self, path: str) -> None:
+        self.port = serial.Serial(path, 115200, timeout=0.05)
+        self.decoder = StreamDecoder()
+        self.seq = 0
+        self.seen: list = []
+        self.pending: deque = deque()
+
+    def send(self, message) -> int:
+        seq = self.seq
+        self.port.write(encode(message, seq))
+        self.seq = (seq + 1) & 0xFF
+        return seq
+
+    def command(self, name, arg_a=0, arg_b=0, arg_c=0, arg_value=0) -> int:
+        return self.send(protocol.Command(enum_value("Command", name), arg_a, arg_b, arg_c,
+                                          arg_value))
+
+    def wait_for(self, predicate, timeout_s: float):
+        """The first message from now on that matches (earlier ones stay in `seen`)."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if not self.pending:
+                self.pending.extend(p.message for p in self.decoder.feed(
+                    self.port.read(max(1, self.port.in_waiting))))
+            while self.pending:
+                message = self.pending.popleft()
+                self.seen.append(message)
+                if predicate(message):
+                    return message
+        raise TimeoutError(f"nothing matched within {timeout_s} s; last: {self.seen[-3:]}")
+
+    def ack(self, seq: int, timeout_s: float = 5.0, final: bool = True):
+        return self.wait_for(lambda m: m.SCHEMA.name == "ACK" and m.acked_seq == seq and
+                             (not final or m.result != IN_PROGRESS), timeout_s)
+
+    def close(self) -> None:
+        self.port.close()
+
+
+def is_(name):
+    return lambda m: m.SCHEMA.name == name
+
+
+def test_hello_param_explore_telemetry_and_goal_over_a_real_pty(tmp_path):
+    with emulate("--fast", "--seed", "2", "--eeprom", str(tmp_path / "e.json")) as (_, path):
+        host = Host(path)
+        try:
+            hello = host.wait_for(is_("HELLO"), 10)
+            assert hello.schema_hash == SCHEMA_HASH
+            assert hello.board_kind == enum_value("BoardKind", "EMULATOR")
+            index = [p.name for p in protocol.PARAMS].index("explore_until_proven")
+            seq = host.send(protocol.ParamSet(index, 0.0))
+            value = host.wait_for(is_("PARAM_VALUE"), 5)
+            assert (value.index, value.value, value.name) == (index, 0.0, "explore_until_proven")
+            assert host.ack(seq).result == OK
+            seq = host.command("SET_TELEMETRY_RATE", arg_value=50)
+            assert host.ack(seq).result == OK
+            seq = host.command("START_EXPLORE", 0, 255, 255)
+            assert host.ack(seq, final=False).result == IN_PROGRESS
+            final = host.ack(seq, 150)                       # the run ended (OK or FAILED)
+            events = [m for m in host.seen if m.SCHEMA.name == "EVENT"]
+            goals = [m for m in events if m.kind == enum_value("EventKind", "GOAL_REACHED")]
+            assert goals, f"no GOAL_REACHED; events: {events}"
+            assert (goals[0].cell_x, goals[0].cell_y) == (1, 2)     # paper-4x4's goal
+            assert final.result == OK, f"run failed; events: {events}"
+            telemetry = [m for m in host.seen if m.SCHEMA.name == "TELEMETRY"]
+            assert len(telemetry) > 10
+            assert {m.phase for m in telemetry} & {enum_value("RunPhase", "SEARCH")}
+            collisions = [m for m in host.seen if m.SCHEMA.name == "EVENT"
+                          and m.kind == enum_value("EventKind", "COLLISION")]
+            assert collisions == []
+        finally:
+            host.close()
+
+
+def test_reopening_the_port_gets_a_new_hello_same_boot(tmp_path):
+    with emulate("--eeprom", str(tmp_path / "e.json")) as (_, path):
+        first = Host(path)
+        try:
+            hello = first.wait_for(is_("HELLO"), 10)
+        finally:
+            first.close()
+        second = Host(path)
+        try:
+            again = second.wait_for(is_("HELLO"), 10)
+            assert again.boot_count == hello.boot_count           # no reboot, just a new host
+            second.send(protocol.Ping(1234))
+            assert second.wait_for(is_("PONG"), 5).nonce == 1234
+        finally:
+            second.close()
+
+
+def test_unplug_fault_repoints_the_link_and_the_old_port_dies(tmp_path):
+    link = tmp_path / "mouse"
+    with emulate("--faults", "unplug:1.5/0.3", "--link", str(link),
+                 "--eeprom", str(tmp_path / "e.json")) as (process, path):
+        assert os.readlink(link) == path
+        host = Host(str(link))
+        try:
+            host.wait_for(is_("HELLO"), 10)
+            with pytest.raises(serial.SerialException):
+                deadline = time.monotonic() + 10
+                while time.monotonic() < deadline:
+                    host.port.read(64)
+        finally:
+            host.close()
+        new_line = read_line(process, 10)
+        assert new_line.startswith("PTY /dev/pts/")     # a new node (Linux may reuse the number)
+        deadline = time.monotonic() + 5
+        while not (link.is_symlink() and os.readlink(link) == new_line.split()[1]):
+            assert time.monotonic() < deadline, "the link was not re-pointed"
+            time.sleep(0.05)
+        again = Host(str(link))
+        try:
+            assert again.wait_for(is_("HELLO"), 10).boot_count == \
+                host.seen[0].boot_count                           # the robot kept running
+        finally:
+            again.close()
+
+
+def test_baud_pacing_holds_the_byte_rate(tmp_path):
+    with emulate("--baud", "9600", "--telemetry-rate", "200",
+                 "--eeprom", str(tmp_path / "e.json")) as (_, path):
+        host = Host(path)
+        try:
+            host.wait_for(is_("HELLO"), 10)
+            received = 0
+            start = time.monotonic()
+            while time.monotonic() - start < 1.5:
+                received += len(host.port.read(4096))
+            elapsed = time.monotonic() - start
+            # 9600 baud = 960 bytes/s; 200 telemetry frames/s would need about 12,000
+            assert received <= 960 * elapsed + 64 + 100
+            assert received > 960 * elapsed * 0.3
+        finally:
+            host.close()
