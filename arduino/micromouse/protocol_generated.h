@@ -8,8 +8,19 @@
 #ifndef MICROMOUSE_PROTOCOL_GENERATED_H
 #define MICROMOUSE_PROTOCOL_GENERATED_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
+
+/* On the AVR (little-endian, IEEE-754 f32, every type 1-byte aligned) a message struct is
+ * byte for byte its payload, so pack/unpack are one memcpy (much less flash); the
+ * static_asserts below prove the layout at compile time. Elsewhere the fields are written
+ * one by one in little-endian order. */
+#if defined(__AVR__)
+#define PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT 1
+#else
+#define PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT 0
+#endif
 
 #if defined(__AVR__)
 #include <avr/pgmspace.h>
@@ -26,10 +37,13 @@
 #ifndef memcpy_P
 #define memcpy_P memcpy
 #endif
+#ifndef strncpy_P
+#define strncpy_P strncpy
+#endif
 #endif
 
 #define PROTOCOL_VERSION 1
-#define SCHEMA_HASH 0x5396C5E8UL
+#define SCHEMA_HASH 0x6F639693UL
 #define MAX_PAYLOAD_BYTES 56
 /* type + seq + payload + crc */
 #define MAX_RAW_FRAME_BYTES (2 + MAX_PAYLOAD_BYTES + 2)
@@ -220,6 +234,9 @@ typedef struct HelloMsg {
   uint8_t reset_cause;  /* MCUSR bits at boot (1 power-on, 2 external, 8 watchdog) */
 } HelloMsg;
 static inline void hello_pack(const HelloMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_HELLO_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->protocol_version);
   pg_put_u32(out + 1, m->schema_hash);
   pg_put_u8(out + 5, m->firmware_major);
@@ -232,8 +249,12 @@ static inline void hello_pack(const HelloMsg *m, uint8_t *out) {
   pg_put_u8(out + 12, m->param_count);
   pg_put_u16(out + 13, m->boot_count);
   pg_put_u8(out + 15, m->reset_cause);
+#endif
 }
 static inline void hello_unpack(const uint8_t *in, HelloMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_HELLO_PAYLOAD_BYTES);
+#else
   m->protocol_version = pg_get_u8(in + 0);
   m->schema_hash = pg_get_u32(in + 1);
   m->firmware_major = pg_get_u8(in + 5);
@@ -246,7 +267,23 @@ static inline void hello_unpack(const uint8_t *in, HelloMsg *m) {
   m->param_count = pg_get_u8(in + 12);
   m->boot_count = pg_get_u16(in + 13);
   m->reset_cause = pg_get_u8(in + 15);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(HelloMsg) == MSG_HELLO_PAYLOAD_BYTES, "HelloMsg is not the wire layout");
+static_assert(offsetof(HelloMsg, protocol_version) == HELLO_OFFSET_PROTOCOL_VERSION, "HelloMsg.protocol_version offset");
+static_assert(offsetof(HelloMsg, schema_hash) == HELLO_OFFSET_SCHEMA_HASH, "HelloMsg.schema_hash offset");
+static_assert(offsetof(HelloMsg, firmware_major) == HELLO_OFFSET_FIRMWARE_MAJOR, "HelloMsg.firmware_major offset");
+static_assert(offsetof(HelloMsg, firmware_minor) == HELLO_OFFSET_FIRMWARE_MINOR, "HelloMsg.firmware_minor offset");
+static_assert(offsetof(HelloMsg, firmware_patch) == HELLO_OFFSET_FIRMWARE_PATCH, "HelloMsg.firmware_patch offset");
+static_assert(offsetof(HelloMsg, board_kind) == HELLO_OFFSET_BOARD_KIND, "HelloMsg.board_kind offset");
+static_assert(offsetof(HelloMsg, mode) == HELLO_OFFSET_MODE, "HelloMsg.mode offset");
+static_assert(offsetof(HelloMsg, maze_width) == HELLO_OFFSET_MAZE_WIDTH, "HelloMsg.maze_width offset");
+static_assert(offsetof(HelloMsg, maze_height) == HELLO_OFFSET_MAZE_HEIGHT, "HelloMsg.maze_height offset");
+static_assert(offsetof(HelloMsg, param_count) == HELLO_OFFSET_PARAM_COUNT, "HelloMsg.param_count offset");
+static_assert(offsetof(HelloMsg, boot_count) == HELLO_OFFSET_BOOT_COUNT, "HelloMsg.boot_count offset");
+static_assert(offsetof(HelloMsg, reset_cause) == HELLO_OFFSET_RESET_CAUSE, "HelloMsg.reset_cause offset");
+#endif
 
 /* 0x02 HEARTBEAT (both): Sent by both sides 2 times a second; the link is lost after 1.5 s without any frame. */
 #define MSG_HEARTBEAT 0x02
@@ -262,17 +299,32 @@ typedef struct HeartbeatMsg {
   uint8_t mode;  /* (BoardMode) */
 } HeartbeatMsg;
 static inline void heartbeat_pack(const HeartbeatMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_HEARTBEAT_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->uptime_ms);
   pg_put_u8(out + 4, m->state);
   pg_put_u8(out + 5, m->phase);
   pg_put_u8(out + 6, m->mode);
+#endif
 }
 static inline void heartbeat_unpack(const uint8_t *in, HeartbeatMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_HEARTBEAT_PAYLOAD_BYTES);
+#else
   m->uptime_ms = pg_get_u32(in + 0);
   m->state = pg_get_u8(in + 4);
   m->phase = pg_get_u8(in + 5);
   m->mode = pg_get_u8(in + 6);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(HeartbeatMsg) == MSG_HEARTBEAT_PAYLOAD_BYTES, "HeartbeatMsg is not the wire layout");
+static_assert(offsetof(HeartbeatMsg, uptime_ms) == HEARTBEAT_OFFSET_UPTIME_MS, "HeartbeatMsg.uptime_ms offset");
+static_assert(offsetof(HeartbeatMsg, state) == HEARTBEAT_OFFSET_STATE, "HeartbeatMsg.state offset");
+static_assert(offsetof(HeartbeatMsg, phase) == HEARTBEAT_OFFSET_PHASE, "HeartbeatMsg.phase offset");
+static_assert(offsetof(HeartbeatMsg, mode) == HEARTBEAT_OFFSET_MODE, "HeartbeatMsg.mode offset");
+#endif
 
 /* 0x03 PING (to_board): Round-trip probe; answered by PONG with the same nonce. */
 #define MSG_PING 0x03
@@ -282,11 +334,23 @@ typedef struct PingMsg {
   uint32_t nonce;
 } PingMsg;
 static inline void ping_pack(const PingMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_PING_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->nonce);
+#endif
 }
 static inline void ping_unpack(const uint8_t *in, PingMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_PING_PAYLOAD_BYTES);
+#else
   m->nonce = pg_get_u32(in + 0);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(PingMsg) == MSG_PING_PAYLOAD_BYTES, "PingMsg is not the wire layout");
+static_assert(offsetof(PingMsg, nonce) == PING_OFFSET_NONCE, "PingMsg.nonce offset");
+#endif
 
 /* 0x04 PONG (to_host): Answer to PING. */
 #define MSG_PONG 0x04
@@ -298,13 +362,26 @@ typedef struct PongMsg {
   uint32_t board_time_ms;  /* [ms] */
 } PongMsg;
 static inline void pong_pack(const PongMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_PONG_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->nonce);
   pg_put_u32(out + 4, m->board_time_ms);
+#endif
 }
 static inline void pong_unpack(const uint8_t *in, PongMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_PONG_PAYLOAD_BYTES);
+#else
   m->nonce = pg_get_u32(in + 0);
   m->board_time_ms = pg_get_u32(in + 4);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(PongMsg) == MSG_PONG_PAYLOAD_BYTES, "PongMsg is not the wire layout");
+static_assert(offsetof(PongMsg, nonce) == PONG_OFFSET_NONCE, "PongMsg.nonce offset");
+static_assert(offsetof(PongMsg, board_time_ms) == PONG_OFFSET_BOARD_TIME_MS, "PongMsg.board_time_ms offset");
+#endif
 
 /* 0x05 ACK (to_host): Answer to every acked request: its type and sequence number and a Result. Long commands send IN_PROGRESS ACKs with progress, then a final one. */
 #define MSG_ACK 0x05
@@ -322,19 +399,35 @@ typedef struct AckMsg {
   int16_t detail;  /* result detail: field or parameter index, or -1 */
 } AckMsg;
 static inline void ack_pack(const AckMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_ACK_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->acked_type);
   pg_put_u8(out + 1, m->acked_seq);
   pg_put_u8(out + 2, m->result);
   pg_put_u8(out + 3, m->progress_pct);
   pg_put_i16(out + 4, m->detail);
+#endif
 }
 static inline void ack_unpack(const uint8_t *in, AckMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_ACK_PAYLOAD_BYTES);
+#else
   m->acked_type = pg_get_u8(in + 0);
   m->acked_seq = pg_get_u8(in + 1);
   m->result = pg_get_u8(in + 2);
   m->progress_pct = pg_get_u8(in + 3);
   m->detail = pg_get_i16(in + 4);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(AckMsg) == MSG_ACK_PAYLOAD_BYTES, "AckMsg is not the wire layout");
+static_assert(offsetof(AckMsg, acked_type) == ACK_OFFSET_ACKED_TYPE, "AckMsg.acked_type offset");
+static_assert(offsetof(AckMsg, acked_seq) == ACK_OFFSET_ACKED_SEQ, "AckMsg.acked_seq offset");
+static_assert(offsetof(AckMsg, result) == ACK_OFFSET_RESULT, "AckMsg.result offset");
+static_assert(offsetof(AckMsg, progress_pct) == ACK_OFFSET_PROGRESS_PCT, "AckMsg.progress_pct offset");
+static_assert(offsetof(AckMsg, detail) == ACK_OFFSET_DETAIL, "AckMsg.detail offset");
+#endif
 
 /* 0x10 TELEMETRY (to_host): The board's state, at the telemetry rate. */
 #define MSG_TELEMETRY 0x10
@@ -384,6 +477,9 @@ typedef struct TelemetryMsg {
   uint16_t loop_time_us;  /* [us] duration of the last control tick's work */
 } TelemetryMsg;
 static inline void telemetry_pack(const TelemetryMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_TELEMETRY_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->time_ms);
   pg_put_u8(out + 4, m->state);
   pg_put_u8(out + 5, m->phase);
@@ -408,8 +504,12 @@ static inline void telemetry_pack(const TelemetryMsg *m, uint8_t *out) {
   pg_put_u16(out + 48, m->ir_raw[3]);
   pg_put_u16(out + 50, m->battery_mv);
   pg_put_u16(out + 52, m->loop_time_us);
+#endif
 }
 static inline void telemetry_unpack(const uint8_t *in, TelemetryMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_TELEMETRY_PAYLOAD_BYTES);
+#else
   m->time_ms = pg_get_u32(in + 0);
   m->state = pg_get_u8(in + 4);
   m->phase = pg_get_u8(in + 5);
@@ -434,7 +534,32 @@ static inline void telemetry_unpack(const uint8_t *in, TelemetryMsg *m) {
   m->ir_raw[3] = pg_get_u16(in + 48);
   m->battery_mv = pg_get_u16(in + 50);
   m->loop_time_us = pg_get_u16(in + 52);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(TelemetryMsg) == MSG_TELEMETRY_PAYLOAD_BYTES, "TelemetryMsg is not the wire layout");
+static_assert(offsetof(TelemetryMsg, time_ms) == TELEMETRY_OFFSET_TIME_MS, "TelemetryMsg.time_ms offset");
+static_assert(offsetof(TelemetryMsg, state) == TELEMETRY_OFFSET_STATE, "TelemetryMsg.state offset");
+static_assert(offsetof(TelemetryMsg, phase) == TELEMETRY_OFFSET_PHASE, "TelemetryMsg.phase offset");
+static_assert(offsetof(TelemetryMsg, cell_x) == TELEMETRY_OFFSET_CELL_X, "TelemetryMsg.cell_x offset");
+static_assert(offsetof(TelemetryMsg, cell_y) == TELEMETRY_OFFSET_CELL_Y, "TelemetryMsg.cell_y offset");
+static_assert(offsetof(TelemetryMsg, heading) == TELEMETRY_OFFSET_HEADING, "TelemetryMsg.heading offset");
+static_assert(offsetof(TelemetryMsg, flags) == TELEMETRY_OFFSET_FLAGS, "TelemetryMsg.flags offset");
+static_assert(offsetof(TelemetryMsg, pose_x_mm) == TELEMETRY_OFFSET_POSE_X_MM, "TelemetryMsg.pose_x_mm offset");
+static_assert(offsetof(TelemetryMsg, pose_y_mm) == TELEMETRY_OFFSET_POSE_Y_MM, "TelemetryMsg.pose_y_mm offset");
+static_assert(offsetof(TelemetryMsg, pose_theta_rad) == TELEMETRY_OFFSET_POSE_THETA_RAD, "TelemetryMsg.pose_theta_rad offset");
+static_assert(offsetof(TelemetryMsg, encoder_left) == TELEMETRY_OFFSET_ENCODER_LEFT, "TelemetryMsg.encoder_left offset");
+static_assert(offsetof(TelemetryMsg, encoder_right) == TELEMETRY_OFFSET_ENCODER_RIGHT, "TelemetryMsg.encoder_right offset");
+static_assert(offsetof(TelemetryMsg, speed_left_mm_s) == TELEMETRY_OFFSET_SPEED_LEFT_MM_S, "TelemetryMsg.speed_left_mm_s offset");
+static_assert(offsetof(TelemetryMsg, speed_right_mm_s) == TELEMETRY_OFFSET_SPEED_RIGHT_MM_S, "TelemetryMsg.speed_right_mm_s offset");
+static_assert(offsetof(TelemetryMsg, pwm_left) == TELEMETRY_OFFSET_PWM_LEFT, "TelemetryMsg.pwm_left offset");
+static_assert(offsetof(TelemetryMsg, pwm_right) == TELEMETRY_OFFSET_PWM_RIGHT, "TelemetryMsg.pwm_right offset");
+static_assert(offsetof(TelemetryMsg, profile_pwm) == TELEMETRY_OFFSET_PROFILE_PWM, "TelemetryMsg.profile_pwm offset");
+static_assert(offsetof(TelemetryMsg, pd_error) == TELEMETRY_OFFSET_PD_ERROR, "TelemetryMsg.pd_error offset");
+static_assert(offsetof(TelemetryMsg, ir_raw) == TELEMETRY_OFFSET_IR_RAW, "TelemetryMsg.ir_raw offset");
+static_assert(offsetof(TelemetryMsg, battery_mv) == TELEMETRY_OFFSET_BATTERY_MV, "TelemetryMsg.battery_mv offset");
+static_assert(offsetof(TelemetryMsg, loop_time_us) == TELEMETRY_OFFSET_LOOP_TIME_US, "TelemetryMsg.loop_time_us offset");
+#endif
 
 /* 0x11 WALLS (to_host): A cell's walls as just learned. */
 #define MSG_WALLS 0x11
@@ -450,17 +575,32 @@ typedef struct WallsMsg {
   uint8_t flood;  /* the cell's flood distance after the update */
 } WallsMsg;
 static inline void walls_pack(const WallsMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_WALLS_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->cell_x);
   pg_put_u8(out + 1, m->cell_y);
   pg_put_u8(out + 2, m->walls);
   pg_put_u8(out + 3, m->flood);
+#endif
 }
 static inline void walls_unpack(const uint8_t *in, WallsMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_WALLS_PAYLOAD_BYTES);
+#else
   m->cell_x = pg_get_u8(in + 0);
   m->cell_y = pg_get_u8(in + 1);
   m->walls = pg_get_u8(in + 2);
   m->flood = pg_get_u8(in + 3);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(WallsMsg) == MSG_WALLS_PAYLOAD_BYTES, "WallsMsg is not the wire layout");
+static_assert(offsetof(WallsMsg, cell_x) == WALLS_OFFSET_CELL_X, "WallsMsg.cell_x offset");
+static_assert(offsetof(WallsMsg, cell_y) == WALLS_OFFSET_CELL_Y, "WallsMsg.cell_y offset");
+static_assert(offsetof(WallsMsg, walls) == WALLS_OFFSET_WALLS, "WallsMsg.walls offset");
+static_assert(offsetof(WallsMsg, flood) == WALLS_OFFSET_FLOOD, "WallsMsg.flood offset");
+#endif
 
 /* 0x12 MAP_REQUEST (to_board, acked): Ask for part of a map; answered by MAP_CHUNK frames, then an ACK. */
 #define MSG_MAP_REQUEST 0x12
@@ -474,15 +614,29 @@ typedef struct MapRequestMsg {
   uint16_t count;  /* [cells] number of cells (0 = to the end) */
 } MapRequestMsg;
 static inline void map_request_pack(const MapRequestMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_MAP_REQUEST_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->kind);
   pg_put_u16(out + 1, m->offset);
   pg_put_u16(out + 3, m->count);
+#endif
 }
 static inline void map_request_unpack(const uint8_t *in, MapRequestMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_MAP_REQUEST_PAYLOAD_BYTES);
+#else
   m->kind = pg_get_u8(in + 0);
   m->offset = pg_get_u16(in + 1);
   m->count = pg_get_u16(in + 3);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(MapRequestMsg) == MSG_MAP_REQUEST_PAYLOAD_BYTES, "MapRequestMsg is not the wire layout");
+static_assert(offsetof(MapRequestMsg, kind) == MAP_REQUEST_OFFSET_KIND, "MapRequestMsg.kind offset");
+static_assert(offsetof(MapRequestMsg, offset) == MAP_REQUEST_OFFSET_OFFSET, "MapRequestMsg.offset offset");
+static_assert(offsetof(MapRequestMsg, count) == MAP_REQUEST_OFFSET_COUNT, "MapRequestMsg.count offset");
+#endif
 
 /* 0x13 MAP_CHUNK (to_host): Up to 48 cells of a map, from cell index `offset`. */
 #define MSG_MAP_CHUNK 0x13
@@ -502,21 +656,38 @@ typedef struct MapChunkMsg {
   uint8_t data[48];  /* count bytes are valid, the rest zero */
 } MapChunkMsg;
 static inline void map_chunk_pack(const MapChunkMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_MAP_CHUNK_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->kind);
   pg_put_u8(out + 1, m->width);
   pg_put_u8(out + 2, m->height);
   pg_put_u16(out + 3, m->offset);
   pg_put_u8(out + 5, m->count);
   memcpy(out + 6, m->data, 48);
+#endif
 }
 static inline void map_chunk_unpack(const uint8_t *in, MapChunkMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_MAP_CHUNK_PAYLOAD_BYTES);
+#else
   m->kind = pg_get_u8(in + 0);
   m->width = pg_get_u8(in + 1);
   m->height = pg_get_u8(in + 2);
   m->offset = pg_get_u16(in + 3);
   m->count = pg_get_u8(in + 5);
   memcpy(m->data, in + 6, 48);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(MapChunkMsg) == MSG_MAP_CHUNK_PAYLOAD_BYTES, "MapChunkMsg is not the wire layout");
+static_assert(offsetof(MapChunkMsg, kind) == MAP_CHUNK_OFFSET_KIND, "MapChunkMsg.kind offset");
+static_assert(offsetof(MapChunkMsg, width) == MAP_CHUNK_OFFSET_WIDTH, "MapChunkMsg.width offset");
+static_assert(offsetof(MapChunkMsg, height) == MAP_CHUNK_OFFSET_HEIGHT, "MapChunkMsg.height offset");
+static_assert(offsetof(MapChunkMsg, offset) == MAP_CHUNK_OFFSET_OFFSET, "MapChunkMsg.offset offset");
+static_assert(offsetof(MapChunkMsg, count) == MAP_CHUNK_OFFSET_COUNT, "MapChunkMsg.count offset");
+static_assert(offsetof(MapChunkMsg, data) == MAP_CHUNK_OFFSET_DATA, "MapChunkMsg.data offset");
+#endif
 
 /* 0x20 PARAM_GET (to_board, acked): Ask for one parameter; answered by PARAM_VALUE + ACK. */
 #define MSG_PARAM_GET 0x20
@@ -526,11 +697,23 @@ typedef struct ParamGetMsg {
   uint8_t index;
 } ParamGetMsg;
 static inline void param_get_pack(const ParamGetMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_PARAM_GET_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->index);
+#endif
 }
 static inline void param_get_unpack(const uint8_t *in, ParamGetMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_PARAM_GET_PAYLOAD_BYTES);
+#else
   m->index = pg_get_u8(in + 0);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(ParamGetMsg) == MSG_PARAM_GET_PAYLOAD_BYTES, "ParamGetMsg is not the wire layout");
+static_assert(offsetof(ParamGetMsg, index) == PARAM_GET_OFFSET_INDEX, "ParamGetMsg.index offset");
+#endif
 
 /* 0x21 PARAM_SET (to_board, acked): Set a parameter (in RAM; PARAM_SAVE writes EEPROM). Answered by PARAM_VALUE (the value now in force) + ACK; out of range or NaN is refused and nothing changes. */
 #define MSG_PARAM_SET 0x21
@@ -542,13 +725,26 @@ typedef struct ParamSetMsg {
   float value;
 } ParamSetMsg;
 static inline void param_set_pack(const ParamSetMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_PARAM_SET_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->index);
   pg_put_f32(out + 1, m->value);
+#endif
 }
 static inline void param_set_unpack(const uint8_t *in, ParamSetMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_PARAM_SET_PAYLOAD_BYTES);
+#else
   m->index = pg_get_u8(in + 0);
   m->value = pg_get_f32(in + 1);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(ParamSetMsg) == MSG_PARAM_SET_PAYLOAD_BYTES, "ParamSetMsg is not the wire layout");
+static_assert(offsetof(ParamSetMsg, index) == PARAM_SET_OFFSET_INDEX, "ParamSetMsg.index offset");
+static_assert(offsetof(ParamSetMsg, value) == PARAM_SET_OFFSET_VALUE, "ParamSetMsg.value offset");
+#endif
 
 /* 0x22 PARAM_VALUE (to_host): One parameter with its metadata. */
 #define MSG_PARAM_VALUE 0x22
@@ -574,6 +770,9 @@ typedef struct ParamValueMsg {
   char name[24];
 } ParamValueMsg;
 static inline void param_value_pack(const ParamValueMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_PARAM_VALUE_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->index);
   pg_put_u8(out + 1, m->count);
   pg_put_u8(out + 2, m->type);
@@ -583,8 +782,12 @@ static inline void param_value_pack(const ParamValueMsg *m, uint8_t *out) {
   pg_put_f32(out + 15, m->default_);
   memcpy(out + 19, m->unit, 8);
   memcpy(out + 27, m->name, 24);
+#endif
 }
 static inline void param_value_unpack(const uint8_t *in, ParamValueMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_PARAM_VALUE_PAYLOAD_BYTES);
+#else
   m->index = pg_get_u8(in + 0);
   m->count = pg_get_u8(in + 1);
   m->type = pg_get_u8(in + 2);
@@ -594,7 +797,20 @@ static inline void param_value_unpack(const uint8_t *in, ParamValueMsg *m) {
   m->default_ = pg_get_f32(in + 15);
   memcpy(m->unit, in + 19, 8);
   memcpy(m->name, in + 27, 24);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(ParamValueMsg) == MSG_PARAM_VALUE_PAYLOAD_BYTES, "ParamValueMsg is not the wire layout");
+static_assert(offsetof(ParamValueMsg, index) == PARAM_VALUE_OFFSET_INDEX, "ParamValueMsg.index offset");
+static_assert(offsetof(ParamValueMsg, count) == PARAM_VALUE_OFFSET_COUNT, "ParamValueMsg.count offset");
+static_assert(offsetof(ParamValueMsg, type) == PARAM_VALUE_OFFSET_TYPE, "ParamValueMsg.type offset");
+static_assert(offsetof(ParamValueMsg, value) == PARAM_VALUE_OFFSET_VALUE, "ParamValueMsg.value offset");
+static_assert(offsetof(ParamValueMsg, min) == PARAM_VALUE_OFFSET_MIN, "ParamValueMsg.min offset");
+static_assert(offsetof(ParamValueMsg, max) == PARAM_VALUE_OFFSET_MAX, "ParamValueMsg.max offset");
+static_assert(offsetof(ParamValueMsg, default_) == PARAM_VALUE_OFFSET_DEFAULT, "ParamValueMsg.default offset");
+static_assert(offsetof(ParamValueMsg, unit) == PARAM_VALUE_OFFSET_UNIT, "ParamValueMsg.unit offset");
+static_assert(offsetof(ParamValueMsg, name) == PARAM_VALUE_OFFSET_NAME, "ParamValueMsg.name offset");
+#endif
 
 /* 0x23 PARAM_LIST (to_board, acked): Send every PARAM_VALUE, then an ACK. */
 #define MSG_PARAM_LIST 0x23
@@ -651,19 +867,35 @@ typedef struct CommandMsg {
   uint16_t arg_value;
 } CommandMsg;
 static inline void command_pack(const CommandMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_COMMAND_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->command);
   pg_put_u8(out + 1, m->arg_a);
   pg_put_u8(out + 2, m->arg_b);
   pg_put_u8(out + 3, m->arg_c);
   pg_put_u16(out + 4, m->arg_value);
+#endif
 }
 static inline void command_unpack(const uint8_t *in, CommandMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_COMMAND_PAYLOAD_BYTES);
+#else
   m->command = pg_get_u8(in + 0);
   m->arg_a = pg_get_u8(in + 1);
   m->arg_b = pg_get_u8(in + 2);
   m->arg_c = pg_get_u8(in + 3);
   m->arg_value = pg_get_u16(in + 4);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(CommandMsg) == MSG_COMMAND_PAYLOAD_BYTES, "CommandMsg is not the wire layout");
+static_assert(offsetof(CommandMsg, command) == COMMAND_OFFSET_COMMAND, "CommandMsg.command offset");
+static_assert(offsetof(CommandMsg, arg_a) == COMMAND_OFFSET_ARG_A, "CommandMsg.arg_a offset");
+static_assert(offsetof(CommandMsg, arg_b) == COMMAND_OFFSET_ARG_B, "CommandMsg.arg_b offset");
+static_assert(offsetof(CommandMsg, arg_c) == COMMAND_OFFSET_ARG_C, "CommandMsg.arg_c offset");
+static_assert(offsetof(CommandMsg, arg_value) == COMMAND_OFFSET_ARG_VALUE, "CommandMsg.arg_value offset");
+#endif
 
 /* 0x31 CALIBRATION (to_host): One calibration sample of every IR sensor. */
 #define MSG_CALIBRATION 0x31
@@ -677,21 +909,35 @@ typedef struct CalibrationMsg {
   uint16_t ir_raw[4];  /* [adc] */
 } CalibrationMsg;
 static inline void calibration_pack(const CalibrationMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_CALIBRATION_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->sample_index);
   pg_put_u8(out + 1, m->sample_count);
   pg_put_u16(out + 2, m->ir_raw[0]);
   pg_put_u16(out + 4, m->ir_raw[1]);
   pg_put_u16(out + 6, m->ir_raw[2]);
   pg_put_u16(out + 8, m->ir_raw[3]);
+#endif
 }
 static inline void calibration_unpack(const uint8_t *in, CalibrationMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_CALIBRATION_PAYLOAD_BYTES);
+#else
   m->sample_index = pg_get_u8(in + 0);
   m->sample_count = pg_get_u8(in + 1);
   m->ir_raw[0] = pg_get_u16(in + 2);
   m->ir_raw[1] = pg_get_u16(in + 4);
   m->ir_raw[2] = pg_get_u16(in + 6);
   m->ir_raw[3] = pg_get_u16(in + 8);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(CalibrationMsg) == MSG_CALIBRATION_PAYLOAD_BYTES, "CalibrationMsg is not the wire layout");
+static_assert(offsetof(CalibrationMsg, sample_index) == CALIBRATION_OFFSET_SAMPLE_INDEX, "CalibrationMsg.sample_index offset");
+static_assert(offsetof(CalibrationMsg, sample_count) == CALIBRATION_OFFSET_SAMPLE_COUNT, "CalibrationMsg.sample_count offset");
+static_assert(offsetof(CalibrationMsg, ir_raw) == CALIBRATION_OFFSET_IR_RAW, "CalibrationMsg.ir_raw offset");
+#endif
 
 /* 0x40 LOG (to_host): A log line. */
 #define MSG_LOG 0x40
@@ -703,13 +949,26 @@ typedef struct LogMsg {
   char text[48];
 } LogMsg;
 static inline void log_pack(const LogMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_LOG_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->severity);
   memcpy(out + 1, m->text, 48);
+#endif
 }
 static inline void log_unpack(const uint8_t *in, LogMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_LOG_PAYLOAD_BYTES);
+#else
   m->severity = pg_get_u8(in + 0);
   memcpy(m->text, in + 1, 48);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(LogMsg) == MSG_LOG_PAYLOAD_BYTES, "LogMsg is not the wire layout");
+static_assert(offsetof(LogMsg, severity) == LOG_OFFSET_SEVERITY, "LogMsg.severity offset");
+static_assert(offsetof(LogMsg, text) == LOG_OFFSET_TEXT, "LogMsg.text offset");
+#endif
 
 /* 0x41 EVENT (to_host): Something happened in a run. */
 #define MSG_EVENT 0x41
@@ -737,6 +996,9 @@ typedef struct EventMsg {
   uint32_t duration_ms;  /* [ms] */
 } EventMsg;
 static inline void event_pack(const EventMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_EVENT_PAYLOAD_BYTES);
+#else
   pg_put_u8(out + 0, m->kind);
   pg_put_u8(out + 1, m->phase);
   pg_put_u8(out + 2, m->cell_x);
@@ -747,8 +1009,12 @@ static inline void event_pack(const EventMsg *m, uint8_t *out) {
   pg_put_u16(out + 11, m->turns);
   pg_put_u16(out + 13, m->floods);
   pg_put_u32(out + 15, m->duration_ms);
+#endif
 }
 static inline void event_unpack(const uint8_t *in, EventMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_EVENT_PAYLOAD_BYTES);
+#else
   m->kind = pg_get_u8(in + 0);
   m->phase = pg_get_u8(in + 1);
   m->cell_x = pg_get_u8(in + 2);
@@ -759,7 +1025,21 @@ static inline void event_unpack(const uint8_t *in, EventMsg *m) {
   m->turns = pg_get_u16(in + 11);
   m->floods = pg_get_u16(in + 13);
   m->duration_ms = pg_get_u32(in + 15);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(EventMsg) == MSG_EVENT_PAYLOAD_BYTES, "EventMsg is not the wire layout");
+static_assert(offsetof(EventMsg, kind) == EVENT_OFFSET_KIND, "EventMsg.kind offset");
+static_assert(offsetof(EventMsg, phase) == EVENT_OFFSET_PHASE, "EventMsg.phase offset");
+static_assert(offsetof(EventMsg, cell_x) == EVENT_OFFSET_CELL_X, "EventMsg.cell_x offset");
+static_assert(offsetof(EventMsg, cell_y) == EVENT_OFFSET_CELL_Y, "EventMsg.cell_y offset");
+static_assert(offsetof(EventMsg, heading) == EVENT_OFFSET_HEADING, "EventMsg.heading offset");
+static_assert(offsetof(EventMsg, time_ms) == EVENT_OFFSET_TIME_MS, "EventMsg.time_ms offset");
+static_assert(offsetof(EventMsg, count) == EVENT_OFFSET_COUNT, "EventMsg.count offset");
+static_assert(offsetof(EventMsg, turns) == EVENT_OFFSET_TURNS, "EventMsg.turns offset");
+static_assert(offsetof(EventMsg, floods) == EVENT_OFFSET_FLOODS, "EventMsg.floods offset");
+static_assert(offsetof(EventMsg, duration_ms) == EVENT_OFFSET_DURATION_MS, "EventMsg.duration_ms offset");
+#endif
 
 /* 0x42 DIAGNOSTICS (to_host): Board health and timing figures. */
 #define MSG_DIAGNOSTICS 0x42
@@ -785,6 +1065,9 @@ typedef struct DiagnosticsMsg {
   uint16_t ticks_overrun;  /* control ticks that started late */
 } DiagnosticsMsg;
 static inline void diagnostics_pack(const DiagnosticsMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_DIAGNOSTICS_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->flood_cycles);
   pg_put_u32(out + 4, m->tick_cycles_max);
   pg_put_u32(out + 8, m->tick_cycles_last);
@@ -794,8 +1077,12 @@ static inline void diagnostics_pack(const DiagnosticsMsg *m, uint8_t *out) {
   pg_put_u16(out + 20, m->rx_bytes_dropped);
   pg_put_u16(out + 22, m->tx_frames_dropped);
   pg_put_u16(out + 24, m->ticks_overrun);
+#endif
 }
 static inline void diagnostics_unpack(const uint8_t *in, DiagnosticsMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_DIAGNOSTICS_PAYLOAD_BYTES);
+#else
   m->flood_cycles = pg_get_u32(in + 0);
   m->tick_cycles_max = pg_get_u32(in + 4);
   m->tick_cycles_last = pg_get_u32(in + 8);
@@ -805,7 +1092,20 @@ static inline void diagnostics_unpack(const uint8_t *in, DiagnosticsMsg *m) {
   m->rx_bytes_dropped = pg_get_u16(in + 20);
   m->tx_frames_dropped = pg_get_u16(in + 22);
   m->ticks_overrun = pg_get_u16(in + 24);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(DiagnosticsMsg) == MSG_DIAGNOSTICS_PAYLOAD_BYTES, "DiagnosticsMsg is not the wire layout");
+static_assert(offsetof(DiagnosticsMsg, flood_cycles) == DIAGNOSTICS_OFFSET_FLOOD_CYCLES, "DiagnosticsMsg.flood_cycles offset");
+static_assert(offsetof(DiagnosticsMsg, tick_cycles_max) == DIAGNOSTICS_OFFSET_TICK_CYCLES_MAX, "DiagnosticsMsg.tick_cycles_max offset");
+static_assert(offsetof(DiagnosticsMsg, tick_cycles_last) == DIAGNOSTICS_OFFSET_TICK_CYCLES_LAST, "DiagnosticsMsg.tick_cycles_last offset");
+static_assert(offsetof(DiagnosticsMsg, stack_free_bytes) == DIAGNOSTICS_OFFSET_STACK_FREE_BYTES, "DiagnosticsMsg.stack_free_bytes offset");
+static_assert(offsetof(DiagnosticsMsg, rx_frames_ok) == DIAGNOSTICS_OFFSET_RX_FRAMES_OK, "DiagnosticsMsg.rx_frames_ok offset");
+static_assert(offsetof(DiagnosticsMsg, rx_frames_bad) == DIAGNOSTICS_OFFSET_RX_FRAMES_BAD, "DiagnosticsMsg.rx_frames_bad offset");
+static_assert(offsetof(DiagnosticsMsg, rx_bytes_dropped) == DIAGNOSTICS_OFFSET_RX_BYTES_DROPPED, "DiagnosticsMsg.rx_bytes_dropped offset");
+static_assert(offsetof(DiagnosticsMsg, tx_frames_dropped) == DIAGNOSTICS_OFFSET_TX_FRAMES_DROPPED, "DiagnosticsMsg.tx_frames_dropped offset");
+static_assert(offsetof(DiagnosticsMsg, ticks_overrun) == DIAGNOSTICS_OFFSET_TICKS_OVERRUN, "DiagnosticsMsg.ticks_overrun offset");
+#endif
 
 /* 0x50 HIL_SENSOR (to_board): HIL mode: the sensor readings of one control tick. The board runs exactly one tick per frame and answers with HIL_ACTUATOR (lock-step). */
 #define MSG_HIL_SENSOR 0x50
@@ -825,6 +1125,9 @@ typedef struct HilSensorMsg {
   uint16_t battery_mv;  /* [mV] */
 } HilSensorMsg;
 static inline void hil_sensor_pack(const HilSensorMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_HIL_SENSOR_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->tick);
   pg_put_u32(out + 4, m->time_ms);
   pg_put_u16(out + 8, m->ir_raw[0]);
@@ -834,8 +1137,12 @@ static inline void hil_sensor_pack(const HilSensorMsg *m, uint8_t *out) {
   pg_put_i32(out + 16, m->encoder_left);
   pg_put_i32(out + 20, m->encoder_right);
   pg_put_u16(out + 24, m->battery_mv);
+#endif
 }
 static inline void hil_sensor_unpack(const uint8_t *in, HilSensorMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_HIL_SENSOR_PAYLOAD_BYTES);
+#else
   m->tick = pg_get_u32(in + 0);
   m->time_ms = pg_get_u32(in + 4);
   m->ir_raw[0] = pg_get_u16(in + 8);
@@ -845,7 +1152,17 @@ static inline void hil_sensor_unpack(const uint8_t *in, HilSensorMsg *m) {
   m->encoder_left = pg_get_i32(in + 16);
   m->encoder_right = pg_get_i32(in + 20);
   m->battery_mv = pg_get_u16(in + 24);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(HilSensorMsg) == MSG_HIL_SENSOR_PAYLOAD_BYTES, "HilSensorMsg is not the wire layout");
+static_assert(offsetof(HilSensorMsg, tick) == HIL_SENSOR_OFFSET_TICK, "HilSensorMsg.tick offset");
+static_assert(offsetof(HilSensorMsg, time_ms) == HIL_SENSOR_OFFSET_TIME_MS, "HilSensorMsg.time_ms offset");
+static_assert(offsetof(HilSensorMsg, ir_raw) == HIL_SENSOR_OFFSET_IR_RAW, "HilSensorMsg.ir_raw offset");
+static_assert(offsetof(HilSensorMsg, encoder_left) == HIL_SENSOR_OFFSET_ENCODER_LEFT, "HilSensorMsg.encoder_left offset");
+static_assert(offsetof(HilSensorMsg, encoder_right) == HIL_SENSOR_OFFSET_ENCODER_RIGHT, "HilSensorMsg.encoder_right offset");
+static_assert(offsetof(HilSensorMsg, battery_mv) == HIL_SENSOR_OFFSET_BATTERY_MV, "HilSensorMsg.battery_mv offset");
+#endif
 
 /* 0x51 HIL_ACTUATOR (to_host): HIL mode: the actuator outputs after a tick. */
 #define MSG_HIL_ACTUATOR 0x51
@@ -867,6 +1184,9 @@ typedef struct HilActuatorMsg {
   uint8_t state;  /* (RobotState) */
 } HilActuatorMsg;
 static inline void hil_actuator_pack(const HilActuatorMsg *m, uint8_t *out) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(out, m, MSG_HIL_ACTUATOR_PAYLOAD_BYTES);
+#else
   pg_put_u32(out + 0, m->tick);
   pg_put_i16(out + 4, m->pwm_left);
   pg_put_i16(out + 6, m->pwm_right);
@@ -874,8 +1194,12 @@ static inline void hil_actuator_pack(const HilActuatorMsg *m, uint8_t *out) {
   pg_put_u8(out + 9, m->mode_right);
   pg_put_u8(out + 10, m->ir_emitters);
   pg_put_u8(out + 11, m->state);
+#endif
 }
 static inline void hil_actuator_unpack(const uint8_t *in, HilActuatorMsg *m) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  memcpy(m, in, MSG_HIL_ACTUATOR_PAYLOAD_BYTES);
+#else
   m->tick = pg_get_u32(in + 0);
   m->pwm_left = pg_get_i16(in + 4);
   m->pwm_right = pg_get_i16(in + 6);
@@ -883,35 +1207,50 @@ static inline void hil_actuator_unpack(const uint8_t *in, HilActuatorMsg *m) {
   m->mode_right = pg_get_u8(in + 9);
   m->ir_emitters = pg_get_u8(in + 10);
   m->state = pg_get_u8(in + 11);
+#endif
 }
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+static_assert(sizeof(HilActuatorMsg) == MSG_HIL_ACTUATOR_PAYLOAD_BYTES, "HilActuatorMsg is not the wire layout");
+static_assert(offsetof(HilActuatorMsg, tick) == HIL_ACTUATOR_OFFSET_TICK, "HilActuatorMsg.tick offset");
+static_assert(offsetof(HilActuatorMsg, pwm_left) == HIL_ACTUATOR_OFFSET_PWM_LEFT, "HilActuatorMsg.pwm_left offset");
+static_assert(offsetof(HilActuatorMsg, pwm_right) == HIL_ACTUATOR_OFFSET_PWM_RIGHT, "HilActuatorMsg.pwm_right offset");
+static_assert(offsetof(HilActuatorMsg, mode_left) == HIL_ACTUATOR_OFFSET_MODE_LEFT, "HilActuatorMsg.mode_left offset");
+static_assert(offsetof(HilActuatorMsg, mode_right) == HIL_ACTUATOR_OFFSET_MODE_RIGHT, "HilActuatorMsg.mode_right offset");
+static_assert(offsetof(HilActuatorMsg, ir_emitters) == HIL_ACTUATOR_OFFSET_IR_EMITTERS, "HilActuatorMsg.ir_emitters offset");
+static_assert(offsetof(HilActuatorMsg, state) == HIL_ACTUATOR_OFFSET_STATE, "HilActuatorMsg.state offset");
+#endif
 
+/* (type id, payload bytes) of every message, in flash: a switch would become a
+ * lookup table in SRAM on the AVR. */
+static const uint8_t MESSAGE_SIZES[MESSAGE_COUNT][2] PROGMEM = {
+  {MSG_HELLO, MSG_HELLO_PAYLOAD_BYTES},
+  {MSG_HEARTBEAT, MSG_HEARTBEAT_PAYLOAD_BYTES},
+  {MSG_PING, MSG_PING_PAYLOAD_BYTES},
+  {MSG_PONG, MSG_PONG_PAYLOAD_BYTES},
+  {MSG_ACK, MSG_ACK_PAYLOAD_BYTES},
+  {MSG_TELEMETRY, MSG_TELEMETRY_PAYLOAD_BYTES},
+  {MSG_WALLS, MSG_WALLS_PAYLOAD_BYTES},
+  {MSG_MAP_REQUEST, MSG_MAP_REQUEST_PAYLOAD_BYTES},
+  {MSG_MAP_CHUNK, MSG_MAP_CHUNK_PAYLOAD_BYTES},
+  {MSG_PARAM_GET, MSG_PARAM_GET_PAYLOAD_BYTES},
+  {MSG_PARAM_SET, MSG_PARAM_SET_PAYLOAD_BYTES},
+  {MSG_PARAM_VALUE, MSG_PARAM_VALUE_PAYLOAD_BYTES},
+  {MSG_PARAM_LIST, MSG_PARAM_LIST_PAYLOAD_BYTES},
+  {MSG_PARAM_SAVE, MSG_PARAM_SAVE_PAYLOAD_BYTES},
+  {MSG_PARAM_RESET, MSG_PARAM_RESET_PAYLOAD_BYTES},
+  {MSG_COMMAND, MSG_COMMAND_PAYLOAD_BYTES},
+  {MSG_CALIBRATION, MSG_CALIBRATION_PAYLOAD_BYTES},
+  {MSG_LOG, MSG_LOG_PAYLOAD_BYTES},
+  {MSG_EVENT, MSG_EVENT_PAYLOAD_BYTES},
+  {MSG_DIAGNOSTICS, MSG_DIAGNOSTICS_PAYLOAD_BYTES},
+  {MSG_HIL_SENSOR, MSG_HIL_SENSOR_PAYLOAD_BYTES},
+  {MSG_HIL_ACTUATOR, MSG_HIL_ACTUATOR_PAYLOAD_BYTES},
+};
 /* The payload size of a message type, or -1 when there is no such type. */
 static inline int16_t message_payload_bytes(uint8_t type_id) {
-  switch (type_id) {
-    case MSG_HELLO: return MSG_HELLO_PAYLOAD_BYTES;
-    case MSG_HEARTBEAT: return MSG_HEARTBEAT_PAYLOAD_BYTES;
-    case MSG_PING: return MSG_PING_PAYLOAD_BYTES;
-    case MSG_PONG: return MSG_PONG_PAYLOAD_BYTES;
-    case MSG_ACK: return MSG_ACK_PAYLOAD_BYTES;
-    case MSG_TELEMETRY: return MSG_TELEMETRY_PAYLOAD_BYTES;
-    case MSG_WALLS: return MSG_WALLS_PAYLOAD_BYTES;
-    case MSG_MAP_REQUEST: return MSG_MAP_REQUEST_PAYLOAD_BYTES;
-    case MSG_MAP_CHUNK: return MSG_MAP_CHUNK_PAYLOAD_BYTES;
-    case MSG_PARAM_GET: return MSG_PARAM_GET_PAYLOAD_BYTES;
-    case MSG_PARAM_SET: return MSG_PARAM_SET_PAYLOAD_BYTES;
-    case MSG_PARAM_VALUE: return MSG_PARAM_VALUE_PAYLOAD_BYTES;
-    case MSG_PARAM_LIST: return MSG_PARAM_LIST_PAYLOAD_BYTES;
-    case MSG_PARAM_SAVE: return MSG_PARAM_SAVE_PAYLOAD_BYTES;
-    case MSG_PARAM_RESET: return MSG_PARAM_RESET_PAYLOAD_BYTES;
-    case MSG_COMMAND: return MSG_COMMAND_PAYLOAD_BYTES;
-    case MSG_CALIBRATION: return MSG_CALIBRATION_PAYLOAD_BYTES;
-    case MSG_LOG: return MSG_LOG_PAYLOAD_BYTES;
-    case MSG_EVENT: return MSG_EVENT_PAYLOAD_BYTES;
-    case MSG_DIAGNOSTICS: return MSG_DIAGNOSTICS_PAYLOAD_BYTES;
-    case MSG_HIL_SENSOR: return MSG_HIL_SENSOR_PAYLOAD_BYTES;
-    case MSG_HIL_ACTUATOR: return MSG_HIL_ACTUATOR_PAYLOAD_BYTES;
-    default: return -1;
-  }
+  for (uint8_t i = 0; i < MESSAGE_COUNT; i++)
+    if (pgm_read_byte(&MESSAGE_SIZES[i][0]) == type_id) return pgm_read_byte(&MESSAGE_SIZES[i][1]);
+  return -1;
 }
 
 /* ---- board parameters (index = position; every one travels as f32) ---- */
@@ -969,6 +1308,10 @@ typedef struct ParamInfo {
   float default_value;
 } ParamInfo;
 
+/* The table is defined in the one file that defines PROTOCOL_GENERATED_TABLES before
+ * including this header (params.cpp), so it is in flash once. */
+extern const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM;
+#if defined(PROTOCOL_GENERATED_TABLES)
 static const char PARAM_NAME_0[] PROGMEM = "control_period_ms";
 static const char PARAM_UNIT_0[] PROGMEM = "ms";
 static const char PARAM_NAME_1[] PROGMEM = "telemetry_rate_hz";
@@ -1053,7 +1396,7 @@ static const char PARAM_NAME_40[] PROGMEM = "ir3_cal_b";
 static const char PARAM_UNIT_40[] PROGMEM = "";
 static const char PARAM_NAME_41[] PROGMEM = "ir3_cal_c";
 static const char PARAM_UNIT_41[] PROGMEM = "mm";
-static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
+const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
   {PARAM_NAME_0, PARAM_UNIT_0, 0, 2.0f, 50.0f, 16.0f},  /* 0 control_period_ms */
   {PARAM_NAME_1, PARAM_UNIT_1, 1, 0.0f, 1000.0f, 20.0f},  /* 1 telemetry_rate_hz */
   {PARAM_NAME_2, PARAM_UNIT_2, 3, 0.0f, 50.0f, 0.5f},  /* 2 kp_straight */
@@ -1068,8 +1411,8 @@ static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
   {PARAM_NAME_11, PARAM_UNIT_11, 0, 1.0f, 255.0f, 80.0f},  /* 11 turn_max_pwm */
   {PARAM_NAME_12, PARAM_UNIT_12, 0, 1.0f, 255.0f, 180.0f},  /* 12 speedrun_max_pwm */
   {PARAM_NAME_13, PARAM_UNIT_13, 3, 10.0f, 100.0f, 32.0f},  /* 13 wheel_diameter_mm */
-  {PARAM_NAME_14, PARAM_UNIT_14, 3, 30.0f, 160.0f, 84.0f},  /* 14 wheel_base_mm */
-  {PARAM_NAME_15, PARAM_UNIT_15, 1, 1.0f, 10000.0f, 360.0f},  /* 15 encoder_counts_per_rev */
+  {PARAM_NAME_14, PARAM_UNIT_14, 3, 30.0f, 160.0f, 78.0f},  /* 14 wheel_base_mm */
+  {PARAM_NAME_15, PARAM_UNIT_15, 1, 1.0f, 10000.0f, 420.0f},  /* 15 encoder_counts_per_rev */
   {PARAM_NAME_16, PARAM_UNIT_16, 3, 10.0f, 300.0f, 110.0f},  /* 16 wall_side_threshold_mm */
   {PARAM_NAME_17, PARAM_UNIT_17, 3, 10.0f, 300.0f, 150.0f},  /* 17 wall_front_threshold_mm */
   {PARAM_NAME_18, PARAM_UNIT_18, 3, 5.0f, 150.0f, 40.0f},  /* 18 align_front_target_mm */
@@ -1097,6 +1440,7 @@ static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
   {PARAM_NAME_40, PARAM_UNIT_40, 3, 0.01f, 5.0f, 0.5f},  /* 40 ir3_cal_b */
   {PARAM_NAME_41, PARAM_UNIT_41, 3, -500.0f, 500.0f, -14.0f},  /* 41 ir3_cal_c */
 };
+#endif  /* PROTOCOL_GENERATED_TABLES */
 
 /* Copy row `index` of PARAM_TABLE out of flash. */
 static inline void param_info(uint8_t index, ParamInfo *out) {
