@@ -82,8 +82,19 @@ def _preamble() -> list[str]:
         "#ifndef MICROMOUSE_PROTOCOL_GENERATED_H",
         "#define MICROMOUSE_PROTOCOL_GENERATED_H",
         "",
+        "#include <stddef.h>",
         "#include <stdint.h>",
         "#include <string.h>",
+        "",
+        "/* On the AVR (little-endian, IEEE-754 f32, every type 1-byte aligned) a message struct is",
+        " * byte for byte its payload, so pack/unpack are one memcpy (much less flash); the",
+        " * static_asserts below prove the layout at compile time. Elsewhere the fields are written",
+        " * one by one in little-endian order. */",
+        "#if defined(__AVR__)",
+        "#define PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT 1",
+        "#else",
+        "#define PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT 0",
+        "#endif",
         "",
         "#if defined(__AVR__)",
         "#include <avr/pgmspace.h>",
@@ -99,6 +110,9 @@ def _preamble() -> list[str]:
         "#endif",
         "#ifndef memcpy_P",
         "#define memcpy_P memcpy",
+        "#endif",
+        "#ifndef strncpy_P",
+        "#define strncpy_P strncpy",
         "#endif",
         "#endif",
         "",
@@ -192,6 +206,10 @@ def _message(msg: schema.Message) -> list[str]:
     lines.append(f"static inline void {fprefix}_pack(const {sname} *m, uint8_t *out) {{")
     if not msg.fields:
         lines.append("  (void)m; (void)out;")
+    else:
+        lines.append(f"#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
+        lines.append(f"  memcpy(out, m, MSG_{name}_PAYLOAD_BYTES);")
+        lines.append("#else")
     offset = 0
     for f in msg.fields:
         if f.base_type in ("char", "bytes"):
@@ -204,11 +222,17 @@ def _message(msg: schema.Message) -> list[str]:
         else:
             lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {offset}, m->{c_field(f.name)});")
         offset += f.size_bytes
+    if msg.fields:
+        lines.append("#endif")
     lines.append("}")
     # unpack
     lines.append(f"static inline void {fprefix}_unpack(const uint8_t *in, {sname} *m) {{")
     if not msg.fields:
         lines.append("  (void)in; m->unused_ = 0;")
+    else:
+        lines.append(f"#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
+        lines.append(f"  memcpy(m, in, MSG_{name}_PAYLOAD_BYTES);")
+        lines.append("#else")
     offset = 0
     for f in msg.fields:
         if f.base_type in ("char", "bytes"):
@@ -221,7 +245,17 @@ def _message(msg: schema.Message) -> list[str]:
         else:
             lines.append(f"  m->{c_field(f.name)} = pg_get_{PUT_GET[f.type]}(in + {offset});")
         offset += f.size_bytes
+    if msg.fields:
+        lines.append("#endif")
     lines.append("}")
+    if msg.fields:
+        lines.append("#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
+        lines.append(f"static_assert(sizeof({sname}) == MSG_{name}_PAYLOAD_BYTES, "
+                     f"\"{sname} is not the wire layout\");")
+        for f in msg.fields:
+            lines.append(f"static_assert(offsetof({sname}, {c_field(f.name)}) == "
+                         f"{name}_OFFSET_{f.name.upper()}, \"{sname}.{f.name} offset\");")
+        lines.append("#endif")
     lines.append("")
     return lines
 
@@ -231,13 +265,17 @@ def _messages() -> list[str]:
              f"#define MESSAGE_COUNT {len(schema.MESSAGES)}"]
     for msg in schema.MESSAGES:
         lines += _message(msg)
+    lines.append("/* (type id, payload bytes) of every message, in flash: a switch would become a")
+    lines.append(" * lookup table in SRAM on the AVR. */")
+    lines.append("static const uint8_t MESSAGE_SIZES[MESSAGE_COUNT][2] PROGMEM = {")
+    for msg in schema.MESSAGES:
+        lines.append(f"  {{MSG_{msg.name}, MSG_{msg.name}_PAYLOAD_BYTES}},")
+    lines.append("};")
     lines.append("/* The payload size of a message type, or -1 when there is no such type. */")
     lines.append("static inline int16_t message_payload_bytes(uint8_t type_id) {")
-    lines.append("  switch (type_id) {")
-    for msg in schema.MESSAGES:
-        lines.append(f"    case MSG_{msg.name}: return MSG_{msg.name}_PAYLOAD_BYTES;")
-    lines.append("    default: return -1;")
-    lines.append("  }")
+    lines.append("  for (uint8_t i = 0; i < MESSAGE_COUNT; i++)")
+    lines.append("    if (pgm_read_byte(&MESSAGE_SIZES[i][0]) == type_id) return pgm_read_byte(&MESSAGE_SIZES[i][1]);")
+    lines.append("  return -1;")
     lines.append("}")
     lines.append("")
     return lines
@@ -261,17 +299,24 @@ def _params() -> list[str]:
         "} ParamInfo;",
         "",
     ]
+    lines += [
+        "/* The table is defined in the one file that defines PROTOCOL_GENERATED_TABLES before",
+        " * including this header (params.cpp), so it is in flash once. */",
+        "extern const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM;",
+        "#if defined(PROTOCOL_GENERATED_TABLES)",
+    ]
     for i, p in enumerate(schema.PARAMS):
         if len(p.name.encode()) > 24 or len(p.unit.encode()) > 8:
             raise ValueError(f"parameter {p.name!r}: name > 24 or unit > 8 bytes (PARAM_VALUE)")
         lines.append(f"static const char PARAM_NAME_{i}[] PROGMEM = {c_string(p.name)};")
         lines.append(f"static const char PARAM_UNIT_{i}[] PROGMEM = {c_string(p.unit)};")
-    lines.append("static const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {")
+    lines.append("const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {")
     for i, p in enumerate(schema.PARAMS):
         type_value = schema.ENUM_BY_NAME["ParamType"].value(p.type)
         lines.append(f"  {{PARAM_NAME_{i}, PARAM_UNIT_{i}, {type_value}, {c_float(p.min)}, "
                      f"{c_float(p.max)}, {c_float(p.default)}}},  /* {i} {p.name} */")
     lines.append("};")
+    lines.append("#endif  /* PROTOCOL_GENERATED_TABLES */")
     lines += [
         "",
         "/* Copy row `index` of PARAM_TABLE out of flash. */",
