@@ -19,6 +19,13 @@ COMMAND_MODULES = [
     "groundstation.commands.maze",
     "groundstation.commands.emulate",
     "groundstation.commands.experiment",
+    "groundstation.commands.ports",
+    "groundstation.commands.connect",
+    "groundstation.commands.params",
+    "groundstation.commands.run",
+    "groundstation.commands.record",
+    "groundstation.commands.replay",
+    "groundstation.commands.export",
 ]
 
 

@@ -229,9 +229,10 @@ class BoardClient:
         return ack, replies
 
     def _new_seq(self, type_id: int) -> int:
-        # Never reuse the last request's (type, seq): the board would take it for a retry.
+        # Never reuse the last request's (type, seq): the board would take it for a retry; nor
+        # that of a request still waiting (a run): its final ACK would answer the new one.
         seq = self.link.allocate_seq()
-        if (type_id, seq) == self._last_request_key:
+        while (type_id, seq) == self._last_request_key or (type_id, seq) in self._pending:
             seq = self.link.allocate_seq()
         self._last_request_key = (type_id, seq)
         return seq

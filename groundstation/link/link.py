@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import enum
 import os
+import random
 import threading
 import time
 from typing import Callable
@@ -94,7 +95,9 @@ class Link:
         self._reboot_listeners: tuple[Callable, ...] = ()
         self._conn: serial.SerialBase | None = None
         self._write_lock = threading.Lock()
-        self._tx_seq = 0
+        # A random start: a board still finishing a request of an earlier session (a run's final
+        # ACK) is then unlikely to answer a new request that happens to have the same number.
+        self._tx_seq = random.randrange(256)
         self._stop = threading.Event()
         self._hello_event = threading.Event()
         self._version_error: VersionMismatch | None = None
@@ -194,7 +197,7 @@ class Link:
                 break
         error = self._version_error
         if error is None and not self._hello_event.is_set():
-            received = self.stats.decoder.bytes_in
+            received = self.stats.bytes_rx
             heard = (f"received {received} bytes but no valid frame (a wrong baud rate looks like "
                      f"this)" if received else "received nothing")
             error = NoHello(f"no HELLO from {self.port} within {timeout_s:.1f} s ({heard}): is the "

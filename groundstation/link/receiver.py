@@ -30,13 +30,13 @@ class Receiver:
     def end_partial_frame(self) -> None:
         """The port was reopened: a frame cut by the reopen is dropped (and counted), not joined
         to the bytes that come next."""
-        self.decoder.feed(b"\x00")
-        self.decoder.bytes_in -= 1          # that delimiter did not come from the port
+        self.decoder.feed(b"\x00")          # not counted in stats.bytes_rx: not from the port
 
     def feed(self, data: bytes, t_ns: int = 0) -> int:
         taps = self.taps
         for tap in taps:
             tap.on_rx_bytes(t_ns, data)
+        self.stats.bytes_rx += len(data)
         packets = self.decoder.feed(data)
         if not packets:
             return 0

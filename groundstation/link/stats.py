@@ -56,6 +56,7 @@ class LinkStats:
         self._lock = threading.Lock()
         self.frames_rx = 0
         self.frames_tx = 0
+        self.bytes_rx = 0           # bytes read from the port (the receiver counts them)
         self.bytes_tx = 0
         self.lost = 0
         self.duplicates = 0
@@ -96,12 +97,12 @@ class LinkStats:
         decoder = self.decoder
         with self._lock:
             marks = self._rate_marks
-            marks.append((now, decoder.bytes_in, self.bytes_tx, self.frames_rx))
+            marks.append((now, self.bytes_rx, self.bytes_tx, self.frames_rx))
             while len(marks) > 2 and now - marks[1][0] >= RATE_WINDOW_S:
                 marks.popleft()
             first = marks[0]
             span = now - first[0]
-            rx_rate = (decoder.bytes_in - first[1]) / span if span > 0.05 else 0.0
+            rx_rate = (self.bytes_rx - first[1]) / span if span > 0.05 else 0.0
             tx_rate = (self.bytes_tx - first[2]) / span if span > 0.05 else 0.0
             frame_rate = (self.frames_rx - first[3]) / span if span > 0.05 else 0.0
             rtts = list(self._rtts)
@@ -110,7 +111,7 @@ class LinkStats:
             frames_rx=self.frames_rx, frames_tx=self.frames_tx, lost=self.lost,
             duplicates=self.duplicates, loss_pct=100.0 * self.lost / total if total else 0.0,
             crc_errors=decoder.dropped["crc"], bad_frames=decoder.frames_dropped,
-            bad_bytes=decoder.bytes_dropped, bytes_rx=decoder.bytes_in, bytes_tx=self.bytes_tx,
+            bad_bytes=decoder.bytes_dropped, bytes_rx=self.bytes_rx, bytes_tx=self.bytes_tx,
             rx_bytes_per_s=rx_rate, tx_bytes_per_s=tx_rate, rx_frames_per_s=frame_rate,
             rtt_last_s=rtts[-1] if rtts else None,
             rtt_median_s=statistics.median(rtts) if rtts else None,

@@ -59,6 +59,8 @@ def open_port(port: str, baud: int = 115200, *, dtr: bool = True) -> serial.Seri
         connection.open()
     except (serial.SerialException, OSError) as error:
         raise _explain(port, error) from None
+    except Exception as error:     # a URL handler's own error (emu://NOSUCHMAZE): say it plainly
+        raise PortOpenFailed(f"cannot open {port}: {error}") from None
     return connection
 
 

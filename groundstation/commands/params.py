@@ -1,0 +1,57 @@
+"""`gs params PORT list|get NAME|set NAME VALUE|save|reset`: the board's parameters.
+
+`set` checks the value against the board's range before sending, reads it back and says why a
+set failed; `save` writes the parameters to EEPROM; `reset` restores the defaults (in RAM).
+"""
+from __future__ import annotations
+
+from groundstation.commands.board_session import add_port_arguments, connected_client
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("params", help="list, get, set, save or reset board parameters",
+                                   description=__doc__.splitlines()[0])
+    add_port_arguments(parser)
+    actions = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
+    actions.add_parser("list", help="every parameter with value, range, unit and default")
+    get = actions.add_parser("get", help="one parameter's value")
+    get.add_argument("name")
+    put = actions.add_parser("set", help="set a parameter (checked, read back)")
+    put.add_argument("name")
+    put.add_argument("value")
+    actions.add_parser("save", help="write the parameters to the board's EEPROM")
+    actions.add_parser("reset", help="every parameter back to its default (RAM; then save)")
+    parser.set_defaults(func=run)
+
+
+def format_table(table) -> list[str]:
+    width = max(len(p.name) for p in table) if table else 4
+    lines = []
+    for p in table:
+        changed = "" if p.value == p.default else f"  (default {p.format_value(p.default)})"
+        lines.append(f"{p.name:<{width}}  {p.format_value():>10} {p.unit:<8} "
+                     f"range {p.range_text()}{changed}")
+    return lines
+
+
+def run(args) -> int:
+    with connected_client(args) as client:
+        params = client.params
+        if args.action == "list":
+            print("\n".join(format_table(params.list())))
+        elif args.action == "get":
+            value = params.get(args.name)
+            info = params.info(args.name)
+            print(f"{args.name} = {info.format_value(value)}" + (f" {info.unit}" if info.unit else ""))
+        elif args.action == "set":
+            value = params.set(args.name, args.value)
+            info = params.info(args.name)
+            print(f"{args.name} = {info.format_value(value)}" + (f" {info.unit}" if info.unit else "")
+                  + " (read back; `gs params PORT save` keeps it after a reset)")
+        elif args.action == "save":
+            params.save()
+            print("parameters saved to EEPROM")
+        elif args.action == "reset":
+            params.reset()
+            print("parameters reset to their defaults (in RAM; `save` to keep them)")
+    return 0

@@ -1,0 +1,78 @@
+"""`gs run PORT explore|stop|estop|return|speedrun|reset-maze`: drive a run.
+
+`explore [--algorithm floodfill|dfs] [--target X,Y]` starts an exploration (default target: the
+maze's goal area). Runs return once the board accepted them; `--wait` follows the run to its end,
+printing its progress.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from groundstation.cli import UserError
+from groundstation.commands.board_session import add_port_arguments, connected_client
+
+ACTIONS = ("explore", "stop", "estop", "return", "speedrun", "reset-maze")
+LONG_ACTIONS = ("explore", "return", "speedrun")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("run", help="start or stop a run (explore, return, speed run)",
+                                   description=__doc__.splitlines()[0])
+    add_port_arguments(parser)
+    parser.add_argument("action", choices=ACTIONS)
+    parser.add_argument("--algorithm", choices=("floodfill", "dfs"), default="floodfill",
+                        help="exploration algorithm (default floodfill)")
+    parser.add_argument("--target", default=None, metavar="X,Y",
+                        help="target cell (default: the maze's goal area)")
+    parser.add_argument("--wait", action="store_true",
+                        help="follow the run until it ends (explore, return, speedrun)")
+    parser.add_argument("--timeout", type=float, default=600.0, metavar="S",
+                        help="with --wait: give up after S seconds (default 600)")
+    parser.set_defaults(func=run)
+
+
+def parse_target(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    try:
+        x_text, y_text = text.split(",")
+        x, y = int(x_text), int(y_text)
+    except ValueError:
+        raise UserError(f"--target {text!r}: expected two cell numbers X,Y such as 3,2") from None
+    if not (0 <= x < 255 and 0 <= y < 255):
+        raise UserError(f"--target {text!r}: cells are 0..254")
+    return x, y
+
+
+def run(args) -> int:
+    target = parse_target(args.target)
+    if args.wait and args.action not in LONG_ACTIONS:
+        raise UserError(f"--wait is for explore, return and speedrun, not {args.action}")
+    with connected_client(args) as client:
+        if args.action == "explore":
+            operation = client.explore(args.algorithm, target)
+        elif args.action == "return":
+            operation = client.return_to_start()
+        elif args.action == "speedrun":
+            operation = client.speed_run()
+        else:
+            {"stop": client.stop, "estop": client.estop, "reset-maze": client.reset_maze}[
+                args.action]()
+            print(f"{args.action}: done")
+            return 0
+        print(f"{args.action}: started")
+        if args.wait:
+            last = -1
+            deadline = time.monotonic() + args.timeout
+            while not operation.done and time.monotonic() < deadline:
+                if operation.progress_pct != last:
+                    last = operation.progress_pct
+                    print(f"{args.action}: {last}%", file=sys.stderr, flush=True)
+                time.sleep(0.1)
+            if not operation.done:
+                raise UserError(f"{args.action} still running after {args.timeout:g} s "
+                                f"({operation.progress_pct}%); it goes on (gs run PORT stop)")
+            operation.wait(0)
+            print(f"{args.action}: finished")
+    return 0
