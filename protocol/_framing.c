@@ -4,7 +4,7 @@
  * checks its CRC-16/CCITT-FALSE, its type and its payload length, and builds the packets:
  * the payload is unpacked by the message class's struct (`unpack_values`), regrouped into
  * arrays and texts as `GROUPS` says, and the message and packet tuples are allocated directly.
- * Rejected frames append (reason, detail) to `drops`, exactly as PyFrameSplitter does.
+ * Each rejected frame calls on_drop(reason, detail), exactly as PyFrameSplitter does.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -27,11 +27,13 @@ typedef struct {
     PyObject_HEAD
     Layout layouts[TYPE_COUNT];
     PyTypeObject *packet_type;
-    PyObject *drops;            /* list of (reason, detail) */
+    PyObject *on_drop;          /* on_drop(reason, detail) for each rejected frame */
     Py_ssize_t max_encoded_bytes;
     unsigned char *pending;
     Py_ssize_t pending_length;
     int discarding;
+    unsigned long long bytes_in;
+    unsigned long long frames_ok;
     unsigned long long bytes_dropped;
 } FrameSplitter;
 
@@ -62,6 +64,8 @@ static Py_ssize_t cobs_decode(const unsigned char *in, Py_ssize_t length, unsign
     Py_ssize_t in_index = 0, out_length = 0;
     while (in_index < length) {
         unsigned int code = in[in_index++];
+        if (code == 0)
+            return -1;                            /* never here: the input is split at zeros */
         Py_ssize_t end = in_index + (Py_ssize_t)code - 1;
         if (end > length)
             return -1;
@@ -77,13 +81,12 @@ static Py_ssize_t cobs_decode(const unsigned char *in, Py_ssize_t length, unsign
 static int add_drop(FrameSplitter *self, const char *reason, const char *detail,
                     Py_ssize_t byte_count)
 {
-    PyObject *drop = Py_BuildValue("(ss)", reason, detail);
-    if (drop == NULL)
-        return -1;
-    int status = PyList_Append(self->drops, drop);
-    Py_DECREF(drop);
     self->bytes_dropped += (unsigned long long)byte_count;
-    return status;
+    PyObject *result = PyObject_CallFunction(self->on_drop, "ss", reason, detail);
+    if (result == NULL)
+        return -1;
+    Py_DECREF(result);
+    return 0;
 }
 
 /* The message of a checked raw frame, a new reference. */
@@ -207,6 +210,7 @@ static int handle_frame(FrameSplitter *self, const unsigned char *encoded, Py_ss
     PyTuple_SET_ITEM(packet, 2, frame);
     int status = PyList_Append(packets, packet);
     Py_DECREF(packet);
+    self->frames_ok += status == 0;
     return status;
 }
 
@@ -216,6 +220,7 @@ static PyObject *FrameSplitter_feed(FrameSplitter *self, PyObject *arg)
     if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0)
         return NULL;
     const unsigned char *data = view.buf, *end = data + view.len;
+    self->bytes_in += (unsigned long long)view.len;
     PyObject *packets = PyList_New(0);
     if (packets == NULL)
         goto fail;
@@ -343,12 +348,16 @@ fail:
 
 static int FrameSplitter_init(FrameSplitter *self, PyObject *args, PyObject *kwargs)
 {
-    static char *keywords[] = {"classes", "packet_type", "max_encoded_bytes", NULL};
-    PyObject *classes, *packet_type;
+    static char *keywords[] = {"classes", "packet_type", "max_encoded_bytes", "on_drop", NULL};
+    PyObject *classes, *packet_type, *on_drop;
     Py_ssize_t max_encoded_bytes;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOn", keywords, &classes, &packet_type,
-                                     &max_encoded_bytes))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOnO", keywords, &classes, &packet_type,
+                                     &max_encoded_bytes, &on_drop))
         return -1;
+    if (!PyCallable_Check(on_drop)) {
+        PyErr_SetString(PyExc_TypeError, "on_drop must be callable");
+        return -1;
+    }
     if (max_encoded_bytes < 1 || max_encoded_bytes > 500) {
         PyErr_SetString(PyExc_ValueError, "max_encoded_bytes must be 1..500");
         return -1;
@@ -383,18 +392,18 @@ static int FrameSplitter_init(FrameSplitter *self, PyObject *args, PyObject *kwa
         return -1;
     }
     Py_XSETREF(self->packet_type, (PyTypeObject *)Py_NewRef(packet_type));
-    Py_XSETREF(self->drops, PyList_New(0));
-    if (self->drops == NULL)
-        return -1;
+    Py_XSETREF(self->on_drop, Py_NewRef(on_drop));
     self->max_encoded_bytes = max_encoded_bytes;
     self->pending_length = 0;
     self->discarding = 0;
-    self->bytes_dropped = 0;
+    self->bytes_in = self->frames_ok = self->bytes_dropped = 0;
     return 0;
 }
 
 static PyObject *FrameSplitter_new(PyTypeObject *type, PyObject *args, PyObject *kwargs)
 {
+    (void)args;
+    (void)kwargs;
     FrameSplitter *self = (FrameSplitter *)type->tp_alloc(type, 0);
     if (self != NULL)
         for (int i = 0; i < TYPE_COUNT; i++)
@@ -409,7 +418,7 @@ static int FrameSplitter_traverse(FrameSplitter *self, visitproc visit, void *ar
         Py_VISIT(self->layouts[i].message_type);
     }
     Py_VISIT(self->packet_type);
-    Py_VISIT(self->drops);
+    Py_VISIT(self->on_drop);
     return 0;
 }
 
@@ -417,7 +426,7 @@ static int FrameSplitter_clear(FrameSplitter *self)
 {
     clear_layouts(self);
     Py_CLEAR(self->packet_type);
-    Py_CLEAR(self->drops);
+    Py_CLEAR(self->on_drop);
     return 0;
 }
 
@@ -436,8 +445,9 @@ static PyMethodDef FrameSplitter_methods[] = {
 };
 
 static PyMemberDef FrameSplitter_members[] = {
-    {"drops", T_OBJECT, offsetof(FrameSplitter, drops), READONLY,
-     "list of (reason, detail) of the rejected frames; the caller may clear it"},
+    {"bytes_in", T_ULONGLONG, offsetof(FrameSplitter, bytes_in), READONLY, "bytes fed"},
+    {"frames_ok", T_ULONGLONG, offsetof(FrameSplitter, frames_ok), READONLY,
+     "frames decoded into packets"},
     {"bytes_dropped", T_ULONGLONG, offsetof(FrameSplitter, bytes_dropped), READONLY,
      "bytes that were not part of a good frame"},
     {"max_encoded_bytes", T_PYSSIZET, offsetof(FrameSplitter, max_encoded_bytes), READONLY,
@@ -448,7 +458,8 @@ static PyMemberDef FrameSplitter_members[] = {
 static PyTypeObject FrameSplitterType = {
     PyVarObject_HEAD_INIT(NULL, 0)
     .tp_name = "protocol._framing.FrameSplitter",
-    .tp_doc = "FrameSplitter(classes, packet_type, max_encoded_bytes): see protocol/framing.py",
+    .tp_doc = "FrameSplitter(classes, packet_type, max_encoded_bytes, on_drop): "
+              "see protocol/framing.py",
     .tp_basicsize = sizeof(FrameSplitter),
     .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_HAVE_GC,
     .tp_new = FrameSplitter_new,
@@ -462,6 +473,7 @@ static PyTypeObject FrameSplitterType = {
 
 static PyObject *framing_crc16(PyObject *module, PyObject *arg)
 {
+    (void)module;
     Py_buffer view;
     if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0)
         return NULL;
@@ -476,9 +488,11 @@ static PyMethodDef framing_methods[] = {
 };
 
 static struct PyModuleDef framing_module = {
-    PyModuleDef_HEAD_INIT, "protocol._framing",
-    "C fast path of protocol.framing: frame splitting, COBS, CRC, packet building.", -1,
-    framing_methods,
+    PyModuleDef_HEAD_INIT,
+    .m_name = "protocol._framing",
+    .m_doc = "C fast path of protocol.framing: frame splitting, COBS, CRC, packet building.",
+    .m_size = -1,
+    .m_methods = framing_methods,
 };
 
 PyMODINIT_FUNC PyInit__framing(void)

@@ -200,7 +200,7 @@ def decode_frame(encoded: bytes) -> Packet:
 
 
 class StreamDecoder:
-    """Feed it byte chunks of any size; it returns the packets completed by each chunk.
+    """`feed(chunk)` takes byte chunks of any size and returns the packets each one completed.
 
     Counts what it dropped and why (`dropped`, a Counter by reason, and `bytes_dropped`) and keeps
     the last few drops with their details in `recent_drops`. Never raises on bad input. The work
@@ -208,24 +208,24 @@ class StreamDecoder:
     """
 
     def __init__(self, keep_recent_drops: int = 16, splitter_type=None) -> None:
-        self._splitter = (splitter_type or FrameSplitter)(_CLASS_TABLE, Packet,
-                                                          MAX_ENCODED_FRAME_BYTES)
-        self._drops = self._splitter.drops
-        self.frames_ok = 0
-        self.bytes_in = 0
         self.dropped: Counter[str] = Counter()
         self.recent_drops: deque[DecodeError] = deque(maxlen=keep_recent_drops)
+        self._splitter = (splitter_type or FrameSplitter)(_CLASS_TABLE, Packet,
+                                                          MAX_ENCODED_FRAME_BYTES, self._on_drop)
+        # feed(data) -> list[Packet] is the splitter's own method: no Python frame per chunk.
+        self.feed = self._splitter.feed
 
-    def feed(self, data: bytes) -> list[Packet]:
-        self.bytes_in += len(data)
-        packets = self._splitter.feed(data)
-        self.frames_ok += len(packets)
-        if self._drops:
-            for reason, detail in self._drops:
-                self.dropped[reason] += 1
-                self.recent_drops.append(DecodeError(reason, detail))
-            self._drops.clear()
-        return packets
+    def _on_drop(self, reason: str, detail: str) -> None:
+        self.dropped[reason] += 1
+        self.recent_drops.append(DecodeError(reason, detail))
+
+    @property
+    def bytes_in(self) -> int:
+        return self._splitter.bytes_in
+
+    @property
+    def frames_ok(self) -> int:
+        return self._splitter.frames_ok
 
     @property
     def bytes_dropped(self) -> int:

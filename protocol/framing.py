@@ -1,12 +1,14 @@
 """Splits a byte stream into frames and checks each one: delimiters, COBS, CRC, type and length.
 
-`FrameSplitter(classes, packet_type, max_encoded_bytes)` is fed byte chunks of any size and
-returns, per chunk, the `packet_type(seq, message, frame)` tuples of the frames it completed.
+`FrameSplitter(classes, packet_type, max_encoded_bytes, on_drop)` is fed byte chunks of any
+size and returns, per chunk, the `packet_type(seq, message, frame)` tuples of the frames it
+completed.
 `classes` has 256 entries, the message class of each type id or None; a class gives
 `PAYLOAD_BYTES`, `unpack_values` (a `struct.Struct.unpack`) and `GROUPS` (None when the struct
 values are the fields, else one int per field: 1 scalar, 0 NUL-padded text, N > 1 an array of N).
-Each rejected frame appends `(reason, detail)` to `drops`; `bytes_dropped` counts every byte that
-was not part of a good frame (delimiters of good frames excepted).
+Each rejected frame calls `on_drop(reason, detail)` (which should not raise); `bytes_in`,
+`frames_ok` and `bytes_dropped` count the bytes fed, the frames decoded and every byte that was
+not part of a good frame (delimiters of good frames excepted).
 
 Two implementations with identical results: the C extension `protocol._framing` (built by
 `pip install -e .` when a C compiler and the Python headers are there) and `PyFrameSplitter`
@@ -60,19 +62,21 @@ def check_frame(encoded: bytes, classes, max_encoded_bytes: int):
 class PyFrameSplitter:
     """The pure-Python FrameSplitter (see the module docstring)."""
 
-    def __init__(self, classes, packet_type, max_encoded_bytes: int) -> None:
+    def __init__(self, classes, packet_type, max_encoded_bytes: int, on_drop) -> None:
         if len(classes) != 256:
             raise ValueError("classes needs 256 entries, one per type id")
         self._classes = tuple(classes)
         self._packet_type = packet_type
+        self._on_drop = on_drop
         self.max_encoded_bytes = max_encoded_bytes
-        self.drops: list[tuple[str, str]] = []
-        self.bytes_dropped = 0
+        self.bytes_in = self.frames_ok = self.bytes_dropped = 0
         self._pending = b""
         self._discarding = False
 
     def feed(self, data: bytes) -> list:
-        parts = bytes(data).split(b"\x00")
+        data = bytes(data)
+        self.bytes_in += len(data)
+        parts = data.split(b"\x00")
         tail = parts.pop()
         packets = []
         if parts:
@@ -90,21 +94,22 @@ class PyFrameSplitter:
                 try:
                     cls, raw = check_frame(part, self._classes, self.max_encoded_bytes)
                 except DecodeError as error:
-                    self.drops.append((error.reason, error.detail))
                     self.bytes_dropped += len(part) + 1
+                    self._on_drop(error.reason, error.detail)
                     continue
                 packets.append(new(self._packet_type, (raw[1], cls.unpack(raw[2:-2]), part)))
         if self._discarding:
             self.bytes_dropped += len(tail)
         elif len(self._pending) + len(tail) > self.max_encoded_bytes:
             size = len(self._pending) + len(tail)
-            self.drops.append(("oversize", f"{size} bytes without a delimiter, more than "
-                                           f"{self.max_encoded_bytes}"))
             self.bytes_dropped += size
             self._pending = b""
             self._discarding = True
+            self._on_drop("oversize", f"{size} bytes without a delimiter, more than "
+                                      f"{self.max_encoded_bytes}")
         else:
             self._pending += tail
+        self.frames_ok += len(packets)
         return packets
 
 

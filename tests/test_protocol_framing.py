@@ -53,11 +53,14 @@ def _piece(data):
 
 
 def _run(splitter_type, chunks):
-    splitter = splitter_type(codec._CLASS_TABLE, codec.Packet, codec.MAX_ENCODED_FRAME_BYTES)
+    drops = []
+    splitter = splitter_type(codec._CLASS_TABLE, codec.Packet, codec.MAX_ENCODED_FRAME_BYTES,
+                             lambda reason, detail: drops.append((reason, detail)))
     trace = []
     for chunk in chunks:
         packets = splitter.feed(chunk)
-        trace.append((packets, list(splitter.drops), splitter.bytes_dropped))
+        trace.append((packets, list(drops), splitter.bytes_dropped, splitter.bytes_in,
+                      splitter.frames_ok))
         assert all(type(p) is codec.Packet for p in packets)
         assert all(type(p.message) is codec.MESSAGE_CLASSES[p.message.TYPE_ID] for p in packets)
     return trace
@@ -81,7 +84,7 @@ def test_c_crc_equals_the_stdlib_crc(c_splitter, data):
 def test_both_splitters_check_their_arguments(c_splitter):
     for splitter_type in (c_splitter, framing.PyFrameSplitter):
         with pytest.raises(ValueError, match="256 entries"):
-            splitter_type([None] * 10, codec.Packet, 61)
+            splitter_type([None] * 10, codec.Packet, 61, print)
 
 
 def test_the_decoder_in_use_is_the_c_one_when_built(c_splitter):
