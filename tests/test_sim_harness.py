@@ -50,7 +50,7 @@ def test_first_line_names_the_pty(sketch_elf, tmp_path):
 
 
 def test_bytes_round_trip_through_the_pty(link):
-    commands = set(b"MICPZWRD")
+    commands = set(b"MICPZWRDX")
     payload = bytes(b for b in range(256) if b not in commands) * 2
     link.write(payload)
     assert link.read_exactly(len(payload)) == payload
@@ -148,3 +148,14 @@ def test_a_file_that_is_not_an_elf_is_refused(tmp_path):
     assert result.returncode == 1
     assert str(bogus) in result.stderr and "ELF" in result.stderr
     assert result.stdout == ""
+
+
+def test_a_watchdog_reset_restarts_the_sketch_and_keeps_measuring(sim, link):
+    assert link.command(b"D") == ["D"]
+    used_before = sim.stats().stack_unused_bytes
+    assert link.command(b"X") == ["X"]       # hangs with the watchdog armed
+    assert link.read_lines(1) == ["BOOT 255"]
+    assert link.command(b"ok?\n") == ["ok?"]  # running again after the watchdog reset
+    stats = sim.stats()
+    assert stats.resets == 2                 # the open, then the watchdog
+    assert stats.stack_unused_bytes == used_before  # the high-water mark survives resets

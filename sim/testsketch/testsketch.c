@@ -13,11 +13,13 @@
  *   'W' v        -> EEPROM byte 0 = v; replies "W\n"
  *   'R'          -> "R <eeprom byte 0>\n"
  *   'D'          -> recursion that uses about 400 bytes of stack; replies "D\n"
+ *   'X'          -> replies "X\n", then hangs with the watchdog armed (15 ms): a watchdog reset
  *   anything else is echoed back unchanged.
  */
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/wdt.h>
 #include <stdint.h>
 
 static volatile int16_t encoder_left, encoder_right;
@@ -147,6 +149,8 @@ static uint8_t deep_stack(uint8_t depth)
 
 int main(void)
 {
+	MCUSR = 0; /* a watchdog reset leaves the watchdog armed: disarm it first (the bootloader's job) */
+	wdt_disable();
 	UCSR0A = _BV(U2X0);
 	UBRR0 = 16; /* 115200 baud at 16 MHz with U2X */
 	UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
@@ -213,6 +217,13 @@ int main(void)
 			GPIOR1 = deep_stack(20);
 			write_text("D\n");
 			break;
+		case 'X':
+			write_text("X\n");
+			while (!(UCSR0A & _BV(TXC0))) {
+			}
+			wdt_enable(WDTO_15MS);
+			for (;;) {
+			}
 		default:
 			write_byte(command);
 			break;
