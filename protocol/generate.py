@@ -14,13 +14,28 @@ import sys
 from protocol import golden, spec
 
 
+class _MainOnly:
+    """A generator module with only main(argv) (`--check` exits 1 when stale)."""
+
+    def __init__(self, module) -> None:
+        self.module = module
+
+    def write(self) -> str:
+        return f"{self.module.__name__}.main() -> {self.module.main([])}"
+
+    def is_stale(self) -> bool:
+        return self.module.main(["--check"]) != 0
+
+
 def generators() -> list:
-    """(name, module) of every generator; each module has write() and is_stale()."""
+    """(name, generator) of every generator; each has write() and is_stale()."""
     found = [("golden vectors", golden), ("SPEC.md tables", spec)]
     if importlib.util.find_spec("protocol.gen_c_header") is not None:
         header = importlib.import_module("protocol.gen_c_header")
-        if hasattr(header, "write"):
+        if hasattr(header, "write") and hasattr(header, "is_stale"):
             found.append(("C header", header))
+        elif hasattr(header, "main"):
+            found.append(("C header", _MainOnly(header)))
     return found
 
 

@@ -95,7 +95,8 @@ def vectors() -> list[dict]:
 
 def render() -> str:
     document = {
-        "comment": "Generated from protocol/schema.py by `python -m protocol.generate`: do not edit.",
+        "comment": "Generated from protocol/schema.py by `python -m protocol.generate`: "
+                   "do not edit.",
         "protocol_version": schema.PROTOCOL_VERSION,
         "schema_hash": f"0x{schema.SCHEMA_HASH:08x}",
         "framing": "0x00, COBS(type u8, seq u8, payload, CRC-16/CCITT-FALSE u16 LE), 0x00",

@@ -74,3 +74,16 @@ def test_spec_worked_example_is_the_golden_ping():
     spaced = " ".join(f"{b:02X}" for b in bytes.fromhex(ping["frame_hex"]))
     assert f"`{spaced}`" in spec.SPEC_PATH.read_text()
     assert ping["fields"]["nonce"] == 0x9E3A79B4
+
+
+def test_a_stale_file_is_detected(tmp_path):
+    stale = tmp_path / "golden_vectors.json"
+    stale.write_text(golden.render().replace('"seq": ', '"seq": 1', 1))
+    assert golden.is_stale(stale)
+    golden.write(stale)
+    assert not golden.is_stale(stale)
+    spec_copy = tmp_path / "SPEC.md"
+    spec_copy.write_text(spec.SPEC_PATH.read_text().replace("| 0x03 |", "| 0x33 |", 1))
+    assert spec.is_stale(spec_copy)
+    spec.write(spec_copy)
+    assert spec_copy.read_text() == spec.SPEC_PATH.read_text()

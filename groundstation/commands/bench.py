@@ -1,4 +1,4 @@
-"""`gs bench ...`: benchmarks that print figures and ratios against a named peer, measured in one run.
+"""`gs bench ...`: benchmarks printing figures and ratios against a named peer, measured in one run.
 
 `gs bench codec [--json] [--frames N] [--repeat R]`: decodes a stream of TELEMETRY frames, fed in
 64-byte chunks, through protocol.StreamDecoder into typed messages, and the same number of
@@ -128,7 +128,8 @@ def run_codec(args) -> int:
     if args.json:
         print(json.dumps(result))
         return 0
-    path = "C extension protocol._framing" if framing.ACCELERATED else "pure Python (no C extension)"
+    path = ("C extension protocol._framing" if framing.ACCELERATED
+            else "pure Python (no C extension)")
     print(f"frames: {args.frames} per repetition, best of {args.repeat}, fed in "
           f"{CHUNK_BYTES}-byte chunks")
     print(f"ours       TELEMETRY (61 B framed) via {path}: {result['ours_fps']:>10,} frames/s")
