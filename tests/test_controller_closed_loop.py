@@ -16,7 +16,7 @@ from emulator.controller.closed_loop import ClosedLoop, robot_params
 from emulator.controller.geometry import RobotGeometry
 from emulator.controller.motion import Motion
 from emulator.controller.walls import WallSensor
-from emulator.maze import load_maze
+from emulator.maze import Maze, load_maze
 from emulator.physics import ActuatorFrame
 from emulator.physics.robot import heading_rad
 from protocol import enum_value
@@ -195,3 +195,25 @@ def test_pd_straight_holds_the_line_against_a_weaker_motor():
     assert heading_pd < 2.0
     assert drift_pd < 10.0 and drift_pd < drift_open / 3
     assert heading_pd < heading_open / 5
+
+
+def _corridor_offset_after_four_cells(side_kp: float) -> float:
+    """Start 12 mm right of the centre line of a 1-cell-wide corridor; the offset at the end."""
+    corridor = Maze.bordered(1, 6)
+    params = robot_params(calibrated=True, side_kp=side_kp)
+    loop = ClosedLoop(corridor, params=params, seed=9, goal_cells=frozenset({(0, 5)}))
+    loop.physics.reset_pose(90.0 + 12.0, 90.0, math.pi / 2)
+    c = loop.controller
+    loop.tick()
+    c.motion.forward_init(4, params["profile_max_pwm"], c.encoder_left, c.encoder_right, params,
+                          c.geometry)
+    c.pending_cells, c.state = 4, 3  # EXECUTE_FORWARD
+    while c.state == 3:
+        loop.tick()
+    assert loop.physics.collisions == []
+    return loop.physics.pose.x_mm - 90.0
+
+
+def test_side_wall_correction_is_off_by_default_and_centres_the_robot_when_set():
+    assert abs(_corridor_offset_after_four_cells(0.0)) > 9.0  # the paper: encoders only
+    assert abs(_corridor_offset_after_four_cells(0.5)) < 4.0

@@ -63,13 +63,17 @@ class ClosedLoop:
         self.controller = Controller(self.params, maze.width, maze.height, goal_cells)
         self.events: list = []
         self.ticks = 0
+        self.controller_ns = 0  # wall time spent in Controller.tick (the benchmark's split)
 
     @property
     def sim_time_s(self) -> float:
         return self.physics.time_s
 
     def tick(self) -> None:
-        actuators = self.controller.tick(self.physics.sensor_frame())
+        frame = self.physics.sensor_frame()
+        started_ns = time.perf_counter_ns()
+        actuators = self.controller.tick(frame)
+        self.controller_ns += time.perf_counter_ns() - started_ns
         self.events.extend(self.controller.drain_events())
         self.physics.step(actuators, self.params["control_period_ms"] / 1000.0)
         self.ticks += 1
@@ -112,7 +116,9 @@ def _benchmark(argv=None) -> None:
           f"speed run {sim_s - search_s:.1f} s sim ({result[0]}, {'done' if finished_speed else 'not done'})")
     print(f"collisions {len(loop.physics.collisions)}, ticks {loop.ticks}, wall {wall_s:.2f} s, "
           f"{sim_s / wall_s:.1f} simulated s per wall s, "
-          f"{wall_s / loop.ticks * 1e6:.0f} us per tick (controller + physics)")
+          f"{wall_s / loop.ticks * 1e6:.0f} us per tick, of which the controller "
+          f"{loop.controller_ns / loop.ticks / 1000:.0f} us ({sim_s / (loop.controller_ns / 1e9):.0f}x "
+          "real time for the controller alone)")
 
 
 if __name__ == "__main__":
