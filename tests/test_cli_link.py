@@ -159,3 +159,14 @@ def test_end_to_end_with_gs_emulate_in_another_process(tmp_path):
         except subprocess.TimeoutExpired:
             emulator.kill()
             emulator.wait(5)
+
+
+def test_bench_link_prints_its_figures():
+    result = subprocess.run([sys.executable, "-m", "groundstation.cli", "bench", "link", "--json",
+                             "--pings", "20", "--seconds", "0.5"], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    import json
+    figures = json.loads(result.stdout)
+    assert figures["pings"] == 20 and figures["ping_median_ms"] > 0
+    assert figures["receive_frames_per_s"] > 100 and 0 < figures["receive_cpu_pct"] < 100

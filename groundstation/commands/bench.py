@@ -31,6 +31,8 @@ def register(subparsers) -> None:
     register_bench(targets)
     from groundstation.tui.bench import register_bench as register_tui_bench   # issue 6
     register_tui_bench(targets)
+    from groundstation.commands.bench_link import register_target as register_link_bench
+    register_link_bench(targets)   # gs bench link (issue 5)
 
 
 def _chunks(stream: bytes) -> list[bytes]:
