@@ -437,6 +437,11 @@ class RobotPhysics:
             out.append(self.walls.ray_distance_mm(sx, sy, self._theta + mount.angle_rad, max_mm))
         return tuple(out)
 
+    def ir_reading_at_mm(self, sensor: int, distance_mm: float) -> int:
+        """One reading of `sensor` with a target `distance_mm` in front of it (a calibration
+        bench: a card held at a ruler distance), with the sensor's own gain and noise."""
+        return self._ir_models[sensor].read(distance_mm, self._rng)
+
     def sensor_frame(self) -> SensorFrame:
         """The sensors now, as the firmware reads them (IR with noise, encoders, battery)."""
         rng = self._rng

@@ -148,7 +148,12 @@ class GroundStationApp(App):
         yield Footer()
 
     def on_mount(self) -> None:
-        self.query_one("#events", Log).border_title = "Events"
+        self._maze_view = self.query_one(MazeView)
+        self._panels = [self.query_one(widget_id) for widget_id in ("#state", "#telemetry", "#ir")]
+        self._plots = list(self.query(Plot))
+        self._tabs = self.query_one(TabbedContent)
+        self._events_log = self.query_one("#events", Log)
+        self._events_log.border_title = "Events"
         self.source.start(self.on_message)
         self.set_interval(1.0 / self.refresh_hz, self.drain_inbox)
 
@@ -183,15 +188,15 @@ class GroundStationApp(App):
         view = self.view
         telemetry_version = view.version_telemetry
         if self._changed("map", view.version_map) | self._changed("cell", self._robot_cell()):
-            self.query_one(MazeView).refresh(layout=True)
+            self._maze_view.refresh(layout=True)
         if self._changed("telemetry", telemetry_version):
-            for widget_id in ("#state", "#telemetry", "#ir"):
-                self.query_one(widget_id).refresh()
-            if self.query_one(TabbedContent).active == "plots":
-                for plot in self.query(Plot):
+            for panel in self._panels:
+                panel.refresh()
+            if self._tabs.active == "plots":
+                for plot in self._plots:
                     plot.refresh()
         if self._changed("events", view.version_events):
-            log = self.query_one("#events", Log)
+            log = self._events_log
             events = list(view.events)[self._events_shown - len(view.events):] \
                 if self._events_shown else list(view.events)
             for event in events[-50:]:

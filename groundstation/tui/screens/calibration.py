@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from textual import work
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, DataTable, Input, Label, Select, Static
 
 from groundstation.calibration import (
@@ -19,14 +19,16 @@ from groundstation.calibration import (
 from groundstation.tui.widgets.plot import render_plot
 
 
-class CalibrationPane(Vertical):
+class CalibrationPane(VerticalScroll):
     DEFAULT_CSS = """
     CalibrationPane #cal-settings, CalibrationPane #cal-buttons { height: 3; }
     CalibrationPane #cal-settings Input { width: 16; }
+    CalibrationPane #cal-buttons Input { width: 24; }
+    CalibrationPane Button { min-width: 10; }
     CalibrationPane #cal-settings Select { width: 24; }
-    CalibrationPane DataTable { height: 14; }
+    CalibrationPane DataTable { height: 13; }
     CalibrationPane #cal-fit { height: auto; }
-    CalibrationPane #cal-curve { height: 12; }
+    CalibrationPane #cal-curve { height: 10; }
     CalibrationPane #cal-status { height: 1; }
     """
 
@@ -46,15 +48,15 @@ class CalibrationPane(Vertical):
             yield Select([(name, i) for i, name in enumerate(SENSOR_NAMES)], value=0,
                          allow_blank=False, id="cal-sensor")
             yield Button("New session", id="cal-new")
-        yield Label("", id="cal-prompt")
-        yield DataTable(id="cal-table", zebra_stripes=True)
         with Horizontal(id="cal-buttons"):
             yield Button("Sample", id="cal-sample", variant="primary")
             yield Button("Fit", id="cal-fit-button")
             yield Button("Save to board", id="cal-save-board")
-            yield Input(value="calibration.json", id="cal-file")
+            yield Input(value="calibration.json", id="cal-file", classes="file")
             yield Button("Save file", id="cal-save-file")
             yield Button("Export CSV", id="cal-export")
+        yield Label("", id="cal-prompt")
+        yield DataTable(id="cal-table", zebra_stripes=True)
         yield Static("", id="cal-fit")
         yield Static("", id="cal-curve")
         yield Label("", id="cal-status")
