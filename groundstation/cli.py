@@ -14,6 +14,7 @@ from groundstation import __version__
 
 COMMAND_MODULES = [
     "groundstation.commands.sim",
+    "groundstation.commands.hil",
     "groundstation.commands.bench",
     "groundstation.commands.solve",
     "groundstation.commands.maze",
