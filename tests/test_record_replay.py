@@ -169,3 +169,21 @@ def test_export_writes_one_csv_per_message_type(tmp_path, board, client):
     with open(tmp_path / "csv" / "ack.csv") as handle:
         header = next(csv.reader(handle))
     assert header[:4] == ["time_s", "unix_time_s", "direction", "seq"] and "result_name" in header
+
+
+def test_a_cut_recording_replays_its_complete_frames_through_the_replay_source(tmp_path):
+    path = tmp_path / "whole.rec"
+    frames = synthetic_recording(path, 60)
+    whole = path.read_bytes()
+    rng = random.Random(11)
+    for cut in rng.sample(range(60, len(whole)), 15):
+        cut_path = tmp_path / f"cut{cut}.rec"
+        cut_path.write_bytes(whole[:cut])
+        complete = sum(1 for r in RecordingReader(cut_path) if r.kind == RecordKind.RX_FRAME)
+        got = []
+        replay = ReplaySource(cut_path, speed=0)
+        replay.subscribe("all", got.append)
+        with replay:
+            assert replay.wait_finished(5)
+        assert [m.time_ms for m in got] == list(range(complete)), f"cut at byte {cut}"
+        assert complete == 0 or decode_frame(frames[complete - 1]).message == got[-1]
