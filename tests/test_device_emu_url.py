@@ -1,67 +1,26 @@
 """The in-process `emu://` pyserial handler and the link faults, seen from a pyserial host."""
 from __future__ import annotations
 
-import time
-from collections import deque
-
 import pytest
 import serial
 
 import protocol
-from protocol import StreamDecoder, encode, enum_value
+from protocol import enum_value
 
 from emulator.device import protocol_emu
+from emulator.device.host_probe import HostProbe
 from emulator.device.faults import FaultSpecError, parse_faults
 
 pytestmark = pytest.mark.timeout(60)
 protocol_emu.register()
 
 
-class UrlHost:
-    def __init__(self, url: str) -> None:
-        self.port = serial.serial_for_url(url, timeout=0.05)
-        self.decoder = StreamDecoder()
-        self.seq = 0
-        self.pending: deque = deque()
-        self.seen: list = []
-
-    def send(self, message, seq=None) -> int:
-        seq = self.seq if seq is None else seq
-        self.port.write(encode(message, seq))
-        self.seq = (seq + 1) & 0xFF
-        return seq
-
-    def collect(self, seconds: float) -> list:
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.pending.extend(p.message for p in self.decoder.feed(self.port.read(256)))
-        out = list(self.pending)
-        self.pending.clear()
-        self.seen += out
-        return out
-
-    def wait_for(self, predicate, timeout_s: float = 5.0):
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if not self.pending:
-                self.pending.extend(p.message for p in self.decoder.feed(self.port.read(256)))
-            while self.pending:
-                message = self.pending.popleft()
-                self.seen.append(message)
-                if predicate(message):
-                    return message
-        raise TimeoutError(f"nothing matched within {timeout_s} s")
-
-    def close(self) -> None:
-        self.port.close()
-
-
 @pytest.fixture
 def hosts():
     made = []
 
-    def make(url: str) -> UrlHost:
-        host = UrlHost(url)
+    def make(url: str) -> HostProbe:
+        host = HostProbe(url)
         made.append(host)
         return host
     yield make
@@ -70,17 +29,13 @@ def hosts():
     protocol_emu.shutdown()
 
 
-def named(name: str):
-    return lambda m: m.SCHEMA.name == name
-
-
 def test_hello_and_ping_in_process(hosts):
     host = hosts("emu://paper-4x4?seed=1")
-    hello = host.wait_for(named("HELLO"))
+    hello = host.wait_name("HELLO")
     assert hello.maze_width == 4
     host.send(protocol.Ping(77))
-    assert host.wait_for(named("PONG")).nonce == 77
-    host.wait_for(named("HEARTBEAT"), 2)
+    assert host.wait_name("PONG").nonce == 77
+    host.wait_name("HEARTBEAT", 2)
 
 
 def test_drop_all_frames_means_silence(hosts):
@@ -92,20 +47,20 @@ def test_drop_all_frames_means_silence(hosts):
 
 def test_skip_first_ack_answers_the_retry(hosts):
     host = hosts("emu://?faults=skip-first-ack")
-    host.wait_for(named("HELLO"))
+    host.wait_name("HELLO")
     seq = host.send(protocol.ParamGet(0))
     got = host.collect(0.4)
     assert [m for m in got if m.SCHEMA.name == "ACK"] == []
     assert [m.index for m in got if m.SCHEMA.name == "PARAM_VALUE"] == [0]
     host.send(protocol.ParamGet(0), seq=seq)
-    ack = host.wait_for(named("ACK"))
+    ack = host.wait_name("ACK")
     assert (ack.acked_seq, ack.result) == (seq, enum_value("Result", "OK"))
 
 
 def test_reboot_fault_sends_a_new_hello_with_the_next_boot_count(hosts, tmp_path):
     host = hosts(f"emu://paper-4x4?faults=reboot:0.5&eeprom={tmp_path / 'e.json'}")
-    first = host.wait_for(named("HELLO"))
-    second = host.wait_for(named("HELLO"), 5)
+    first = host.wait_name("HELLO")
+    second = host.wait_name("HELLO", 5)
     assert second.boot_count == first.boot_count + 1
     assert second.reset_cause == 8
 
@@ -127,7 +82,7 @@ def test_silent_window_then_frames_again(hosts):
 
 def test_unplug_kills_the_handle_and_a_named_board_can_be_reattached(hosts):
     host = hosts("emu://paper-4x4?name=unplug-test")
-    hello = host.wait_for(named("HELLO"))
+    hello = host.wait_name("HELLO")
     emulator = protocol_emu.emulator_for("unplug-test")
     emulator.runner.unplug()
     with pytest.raises(serial.SerialException):
@@ -136,7 +91,7 @@ def test_unplug_kills_the_handle_and_a_named_board_can_be_reattached(hosts):
         serial.serial_for_url("emu://paper-4x4?name=unplug-test", timeout=0.05)
     emulator.runner.replug()
     again = hosts("emu://paper-4x4?name=unplug-test")
-    assert again.wait_for(named("HELLO")).boot_count == hello.boot_count
+    assert again.wait_name("HELLO").boot_count == hello.boot_count
 
 
 def test_bad_urls_are_refused_with_the_reason():

@@ -7,15 +7,16 @@ import signal
 import subprocess
 import sys
 import time
-from collections import deque
 from contextlib import contextmanager
 
 import pytest
 import serial
 
 import protocol
-from protocol import StreamDecoder, encode, enum_value
+from protocol import enum_value
 from protocol.schema import SCHEMA_HASH
+
+from emulator.device.host_probe import HostProbe
 
 pytestmark = pytest.mark.timeout(240)
 
@@ -57,60 +58,16 @@ def read_line(process, timeout_s: float) -> str:
         selector.close()
 
 
-class Host:
-    def __init__(self, path: str) -> None:
-        self.port = serial.Serial(path, 115200, timeout=0.05)
-        self.decoder = StreamDecoder()
-        self.seq = 0
-        self.seen: list = []
-        self.pending: deque = deque()
-
-    def send(self, message) -> int:
-        seq = self.seq
-        self.port.write(encode(message, seq))
-        self.seq = (seq + 1) & 0xFF
-        return seq
-
-    def command(self, name, arg_a=0, arg_b=0, arg_c=0, arg_value=0) -> int:
-        return self.send(protocol.Command(enum_value("Command", name), arg_a, arg_b, arg_c,
-                                          arg_value))
-
-    def wait_for(self, predicate, timeout_s: float):
-        """The first message from now on that matches (earlier ones stay in `seen`)."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if not self.pending:
-                self.pending.extend(p.message for p in self.decoder.feed(
-                    self.port.read(max(1, self.port.in_waiting))))
-            while self.pending:
-                message = self.pending.popleft()
-                self.seen.append(message)
-                if predicate(message):
-                    return message
-        raise TimeoutError(f"nothing matched within {timeout_s} s; last: {self.seen[-3:]}")
-
-    def ack(self, seq: int, timeout_s: float = 5.0, final: bool = True):
-        return self.wait_for(lambda m: m.SCHEMA.name == "ACK" and m.acked_seq == seq and
-                             (not final or m.result != IN_PROGRESS), timeout_s)
-
-    def close(self) -> None:
-        self.port.close()
-
-
-def is_(name):
-    return lambda m: m.SCHEMA.name == name
-
-
 def test_hello_param_explore_telemetry_and_goal_over_a_real_pty(tmp_path):
     with emulate("--fast", "--seed", "2", "--eeprom", str(tmp_path / "e.json")) as (_, path):
-        host = Host(path)
+        host = HostProbe(path)
         try:
-            hello = host.wait_for(is_("HELLO"), 10)
+            hello = host.wait_name("HELLO", 10)
             assert hello.schema_hash == SCHEMA_HASH
             assert hello.board_kind == enum_value("BoardKind", "EMULATOR")
             index = [p.name for p in protocol.PARAMS].index("explore_until_proven")
             seq = host.send(protocol.ParamSet(index, 0.0))
-            value = host.wait_for(is_("PARAM_VALUE"), 5)
+            value = host.wait_name("PARAM_VALUE", 5)
             assert (value.index, value.value, value.name) == (index, 0.0, "explore_until_proven")
             assert host.ack(seq).result == OK
             seq = host.command("SET_TELEMETRY_RATE", arg_value=50)
@@ -135,17 +92,17 @@ def test_hello_param_explore_telemetry_and_goal_over_a_real_pty(tmp_path):
 
 def test_reopening_the_port_gets_a_new_hello_same_boot(tmp_path):
     with emulate("--eeprom", str(tmp_path / "e.json")) as (_, path):
-        first = Host(path)
+        first = HostProbe(path)
         try:
-            hello = first.wait_for(is_("HELLO"), 10)
+            hello = first.wait_name("HELLO", 10)
         finally:
             first.close()
-        second = Host(path)
+        second = HostProbe(path)
         try:
-            again = second.wait_for(is_("HELLO"), 10)
+            again = second.wait_name("HELLO", 10)
             assert again.boot_count == hello.boot_count           # no reboot, just a new host
             second.send(protocol.Ping(1234))
-            assert second.wait_for(is_("PONG"), 5).nonce == 1234
+            assert second.wait_name("PONG", 5).nonce == 1234
         finally:
             second.close()
 
@@ -155,9 +112,9 @@ def test_unplug_fault_repoints_the_link_and_the_old_port_dies(tmp_path):
     with emulate("--faults", "unplug:1.5/0.3", "--link", str(link),
                  "--eeprom", str(tmp_path / "e.json")) as (process, path):
         assert os.readlink(link) == path
-        host = Host(str(link))
+        host = HostProbe(str(link))
         try:
-            host.wait_for(is_("HELLO"), 10)
+            host.wait_name("HELLO", 10)
             with pytest.raises(serial.SerialException):
                 deadline = time.monotonic() + 10
                 while time.monotonic() < deadline:
@@ -170,9 +127,9 @@ def test_unplug_fault_repoints_the_link_and_the_old_port_dies(tmp_path):
         while not (link.is_symlink() and os.readlink(link) == new_line.split()[1]):
             assert time.monotonic() < deadline, "the link was not re-pointed"
             time.sleep(0.05)
-        again = Host(str(link))
+        again = HostProbe(str(link))
         try:
-            assert again.wait_for(is_("HELLO"), 10).boot_count == \
+            assert again.wait_name("HELLO", 10).boot_count == \
                 host.seen[0].boot_count                           # the robot kept running
         finally:
             again.close()
@@ -181,9 +138,9 @@ def test_unplug_fault_repoints_the_link_and_the_old_port_dies(tmp_path):
 def test_baud_pacing_holds_the_byte_rate(tmp_path):
     with emulate("--baud", "9600", "--telemetry-rate", "200",
                  "--eeprom", str(tmp_path / "e.json")) as (_, path):
-        host = Host(path)
+        host = HostProbe(path)
         try:
-            host.wait_for(is_("HELLO"), 10)
+            host.wait_name("HELLO", 10)
             received = 0
             start = time.monotonic()
             while time.monotonic() - start < 1.5:

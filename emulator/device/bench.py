@@ -10,13 +10,11 @@ from __future__ import annotations
 
 import json
 import time
-from collections import deque
 from pathlib import Path
 
-import serial
+from protocol import enum_value
 
-import protocol
-from protocol import StreamDecoder, encode, enum_value
+from emulator.device.host_probe import HostProbe
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 CLASSIC_DIR = REPO_ROOT.parent / "shared" / "mazefiles" / "classic"
@@ -37,49 +35,9 @@ def register_bench(targets) -> None:
     parser.set_defaults(func=run_bench)
 
 
-class PtyHost:
-    """A bare pyserial host for the benchmarks: send typed messages, read decoded packets."""
-
-    def __init__(self, path: str) -> None:
-        self.port = serial.Serial(path, 115200, timeout=0.05)
-        self.decoder = StreamDecoder()
-        self.seq = 0
-        self.pending: deque = deque()
-
-    def send(self, message) -> int:
-        seq = self.seq
-        self.port.write(encode(message, seq))
-        self.seq = (seq + 1) & 0xFF
-        return seq
-
-    def packets(self) -> list:
-        return self.decoder.feed(self.port.read(max(1, self.port.in_waiting)))
-
-    def wait_for(self, predicate, timeout_s: float, on_packet=None):
-        """The first message from now on that matches; later ones wait for the next call."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if not self.pending:
-                self.pending.extend(self.packets())
-            while self.pending:
-                packet = self.pending.popleft()
-                if on_packet is not None:
-                    on_packet(packet)
-                if predicate(packet.message):
-                    return packet.message
-        raise TimeoutError("the emulator did not answer in time")
-
-    def close(self) -> None:
-        self.port.close()
-
-
 def _final_ack(seq: int):
     return lambda m: m.SCHEMA.name == "ACK" and m.acked_seq == seq and \
         m.result != enum_value("Result", "IN_PROGRESS")
-
-
-def _command(name: str, arg_a=0, arg_b=0, arg_c=0, arg_value=0):
-    return protocol.Command(enum_value("Command", name), arg_a, arg_b, arg_c, arg_value)
 
 
 def bench_direct(maze, seed: int) -> dict:
@@ -104,7 +62,7 @@ def bench_fast_over_pty(maze_path: str, seed: int, timeout_s: float = 900.0) -> 
     emulator = Emulator(options, PtyPort())
     emulator.board.params.set(emulator.board.params.index_of("explore_until_proven"), 1)
     emulator.start()
-    host = PtyHost(emulator.port.path)
+    host = HostProbe(emulator.port.path)
     collisions = 0
 
     def count(packet):
@@ -113,11 +71,11 @@ def bench_fast_over_pty(maze_path: str, seed: int, timeout_s: float = 900.0) -> 
         if message.SCHEMA.name == "EVENT" and message.kind == enum_value("EventKind", "COLLISION"):
             collisions += 1
     try:
-        host.wait_for(lambda m: m.SCHEMA.name == "HELLO", 5.0)
+        host.wait_name("HELLO")
         wall_0, board_0 = time.monotonic(), emulator.board.uptime_ms
-        seq = host.send(_command("START_EXPLORE", 0, 255, 255))
+        seq = host.command("START_EXPLORE", 0, 255, 255)
         explore = host.wait_for(_final_ack(seq), timeout_s, count)
-        seq = host.send(_command("SPEED_RUN"))
+        seq = host.command("SPEED_RUN")
         speed = host.wait_for(_final_ack(seq), timeout_s, count)
         wall_s = time.monotonic() - wall_0
         sim_s = (emulator.board.uptime_ms - board_0) / 1000.0
@@ -135,14 +93,14 @@ def bench_telemetry(rate_hz: int, seconds: float, maze: str = "paper-4x4") -> di
     from emulator.device.server import Emulator, EmulatorOptions
 
     emulator = Emulator(EmulatorOptions(maze=maze, telemetry_rate_hz=rate_hz), PtyPort()).start()
-    host = PtyHost(emulator.port.path)
+    host = HostProbe(emulator.port.path)
     frames = gaps = lost = 0
     last_seq = None
     try:
-        host.wait_for(lambda m: m.SCHEMA.name == "HELLO", 5.0)
+        host.wait_name("HELLO")
         start = time.monotonic()
         while time.monotonic() - start < seconds:
-            for packet in host.packets():
+            for packet in host.decoder.feed(host.port.read(max(1, host.port.in_waiting))):
                 if last_seq is not None and packet.seq != (last_seq + 1) & 0xFF:
                     gaps += 1
                     lost += (packet.seq - last_seq - 1) & 0xFF

@@ -3,11 +3,11 @@
 The emulator keeps the master; the host opens the slave (`/dev/pts/N`) with pyserial like any
 serial port. The slave is set raw at once and kept open here, so the master never reads EIO when
 a client closes. Packet mode (TIOCPKT) with EXTPROC on the slave tells the emulator when a client
-configures the port (pyserial does it when it opens): that stands in for the DTR pulse a real
-board sees, and the board answers with a HELLO.
+opens the port (pyserial configures it, then flushes its input): that stands in for the DTR pulse
+a real board sees, and the board answers with a HELLO.
 
 `unplug()` closes both ends (a client sees its port vanish); `replug()` opens a new pair. Linux
-hands out a new /dev/pts number, so with `link_path` the emulator keeps a stable symlink pointed
+may hand out another /dev/pts number (it does while the old one is still held open), so with `link_path` the emulator keeps a stable symlink pointed
 at the current slave (as udev does with /dev/serial/by-id) and removes it while unplugged.
 """
 from __future__ import annotations
@@ -18,11 +18,14 @@ import os
 import select
 import struct
 import termios
+import time
 import tty
 from pathlib import Path
 
 TIOCPKT_DATA = 0x00
+TIOCPKT_FLUSHREAD = 0x01
 TIOCPKT_IOCTL = 0x40
+OPEN_FLUSH_WAIT_S = 0.1     # after a client configured the port, how long to wait for its flush
 EXTPROC = getattr(termios, "EXTPROC", 0o200000)   # Linux value; Python does not export it
 READ_BYTES = 4096
 
@@ -34,6 +37,7 @@ class PtyPort:
         self.slave: int | None = None
         self.path: str | None = None
         self._opened = False
+        self._configured_at: float | None = None
         self.opens = 0
         self.open()
 
@@ -78,7 +82,14 @@ class PtyPort:
         self.open()
 
     def take_opened(self) -> bool:
-        """True once after a client configured the port (opened it)."""
+        """True once after a client opened the port. pyserial's open configures the port
+        (TIOCPKT_IOCTL) and then flushes its input (TIOCPKT_FLUSHREAD): the HELLO must come after
+        the flush or the flush would eat it. A client that configures without flushing counts as
+        opened OPEN_FLUSH_WAIT_S later; a flush alone (mid-session) does not count."""
+        if self._configured_at is not None and \
+                time.monotonic() - self._configured_at > OPEN_FLUSH_WAIT_S:
+            self._configured_at = None
+            self._opened = True
         opened, self._opened = self._opened, False
         return opened
 
@@ -104,6 +115,9 @@ class PtyPort:
         if packet[0] == TIOCPKT_DATA:
             return packet[1:]
         if packet[0] & TIOCPKT_IOCTL:
+            self._configured_at = time.monotonic()
+        if packet[0] & TIOCPKT_FLUSHREAD and self._configured_at is not None:
+            self._configured_at = None
             self._opened = True
             self.opens += 1
         return b""
