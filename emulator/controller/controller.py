@@ -12,9 +12,7 @@ import math
 from time import perf_counter_ns
 
 from emulator.controller.geometry import CELL_MM, RobotGeometry
-from emulator.controller.motion import (
-    MOTION_NONE, MOTOR_SHORT_BRAKE, Motion,
-)
+from emulator.controller.motion import MOTION_NONE, Motion
 from emulator.controller.navigator import (
     FAIL_LOST, FAIL_STUCK, OUTCOME_CONTINUE, OUTCOME_FINISHED, RUN_NONE, RUN_PHASE_EXPLORE,
     RUN_PHASE_FINISHED, RUN_PHASE_NONE, RUN_PHASE_RETURN, RUN_PHASE_SEARCH, RUN_PHASE_SPEED_RUN,
@@ -199,7 +197,7 @@ class Controller:
         self.wall_flags = self.walls.update(sensors.ir_raw, params)
         motion = self.motion
         if self.estop_latched:
-            motion._output_brake()
+            motion.output_brake()
         else:
             self._run_state_machine(left, right, dt_ms)
         actuators = ActuatorFrame(motion.pwm_left, motion.pwm_right, motion.mode_left,
@@ -211,12 +209,12 @@ class Controller:
         state = self.state
         motion = self.motion
         if state == STATE_IDLE:
-            motion._output_brake()
+            motion.output_brake()
         elif state == STATE_SENSE_UPDATE:
-            motion._output_brake()
+            motion.output_brake()
             self._sense_update()
         elif state == STATE_REACHED_GOAL:
-            motion._output_brake()
+            motion.output_brake()
             self._reached_goal()
         else:
             motion.update(left, right, self.odometry.delta_left_counts,
@@ -391,7 +389,7 @@ class Controller:
     def _end_run(self, phase: int) -> None:
         self.navigator.end_run()
         self.motion.kind = MOTION_NONE
-        self.motion._output_brake()
+        self.motion.output_brake()
         self.state = STATE_IDLE
         self.return_requested = False
         self._set_phase(phase)
@@ -428,7 +426,7 @@ class Controller:
         self.estop_latched = True
         self.navigator.end_run()
         self.motion.kind = MOTION_NONE
-        self.motion._output_brake()
+        self.motion.output_brake()
         self.state = STATE_IDLE
         self.return_requested = False
         self._emit(EVENT_ESTOP, 0, 0)

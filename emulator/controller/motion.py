@@ -182,7 +182,7 @@ class Motion:
         if self.stage == STAGE_BRAKE:
             self._brake(encoder_left, encoder_right, delta_left, delta_right)
         if self.stage == STAGE_DONE:
-            self._output_brake()
+            self.output_brake()
 
     def _forward(self, encoder_left, encoder_right, delta_left, delta_right, walls, params):
         self.progress_counts = 0.5 * ((encoder_left - self.start_left)
@@ -236,7 +236,7 @@ class Motion:
             self.align_distance_error_mm += distance_error / ALIGN_MEASURE_TICKS
             self.align_rotation_error_mm += rotation_error / ALIGN_MEASURE_TICKS
             self.align_measure_ticks += 1
-            self._output_brake()
+            self.output_brake()
             if self.align_measure_ticks == ALIGN_MEASURE_TICKS:
                 mean_distance_mm = self.align_distance_error_mm + self.align_target_mm
                 if mean_distance_mm >= walls.front_threshold_mm:
@@ -258,7 +258,7 @@ class Motion:
             if self.settled_ticks >= ALIGN_SETTLE_TICKS:
                 self._enter_brake()
                 return
-            self._output_brake()
+            self.output_brake()
             return
         self.settled_ticks = 0
         if self.elapsed_ms >= ALIGN_TIMEOUT_MS:
@@ -287,10 +287,10 @@ class Motion:
         self.brake_ticks = 0
         self.still_ticks = 0
         self.profile.pwm = 0.0
-        self._output_brake()
+        self.output_brake()
 
     def _brake(self, encoder_left, encoder_right, delta_left, delta_right):
-        self._output_brake()
+        self.output_brake()
         self.brake_ticks += 1
         if delta_left == 0 and delta_right == 0:
             self.still_ticks += 1
@@ -314,7 +314,7 @@ class Motion:
         self.mode_left = MOTOR_DRIVE
         self.mode_right = MOTOR_DRIVE
 
-    def _output_brake(self) -> None:
+    def output_brake(self) -> None:
         self.pwm_left = 0
         self.pwm_right = 0
         self.mode_left = MOTOR_SHORT_BRAKE

@@ -17,6 +17,7 @@ from emulator.planners import (
     choose_next_direction, speed_run_path,
 )
 from emulator.planners.known_map import DX, DY
+from protocol.schema import ENUM_BY_NAME
 
 RUN_NONE = 0
 RUN_STRATEGY = 1  # search / explore / return of start_explore
@@ -34,17 +35,17 @@ FAIL_NO_WAY_HOME = 3  # no known way back to the start
 FAIL_STUCK = 4  # a motion made no progress (set by the controller)
 FAIL_LOST = 5  # the planned move goes through a wall the robot just sensed (set by the controller)
 
-# RunPhase wire values (protocol/schema.py)
-RUN_PHASE_NONE = 0
-RUN_PHASE_SEARCH = 1
-RUN_PHASE_EXPLORE = 2
-RUN_PHASE_RETURN = 3
-RUN_PHASE_SPEED_RUN = 4
-RUN_PHASE_FINISHED = 6
+_RUN_PHASE = ENUM_BY_NAME["RunPhase"]
+RUN_PHASE_NONE = _RUN_PHASE.value("NONE")
+RUN_PHASE_SEARCH = _RUN_PHASE.value("SEARCH")
+RUN_PHASE_EXPLORE = _RUN_PHASE.value("EXPLORE")
+RUN_PHASE_RETURN = _RUN_PHASE.value("RETURN")
+RUN_PHASE_SPEED_RUN = _RUN_PHASE.value("SPEED_RUN")
+RUN_PHASE_FINISHED = _RUN_PHASE.value("FINISHED")
 
-STRATEGY_TO_RUN_PHASE = {Phase.SEARCH: RUN_PHASE_SEARCH, Phase.EXPLORE: RUN_PHASE_EXPLORE,
-                         Phase.RETURN: RUN_PHASE_RETURN, Phase.SPEED_RUN: RUN_PHASE_SPEED_RUN,
-                         Phase.DONE: RUN_PHASE_FINISHED}
+# RunPhase of each strategy Phase (SEARCH, EXPLORE, RETURN, SPEED_RUN, DONE), indexed by Phase
+STRATEGY_TO_RUN_PHASE = (RUN_PHASE_SEARCH, RUN_PHASE_EXPLORE, RUN_PHASE_RETURN,
+                         RUN_PHASE_SPEED_RUN, RUN_PHASE_FINISHED)
 
 START_X = 0
 START_Y = 0
@@ -131,7 +132,7 @@ class Navigator:
     # -- one cell centre ----------------------------------------------------------------------------
     def phase(self) -> int:
         if self.mode == RUN_STRATEGY:
-            return STRATEGY_TO_RUN_PHASE[self.strategy.phase]
+            return STRATEGY_TO_RUN_PHASE[int(self.strategy.phase)]
         if self.mode == RUN_RETURN:
             return RUN_PHASE_RETURN
         if self.mode == RUN_SPEED:
