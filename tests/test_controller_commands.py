@@ -7,7 +7,7 @@ import pytest
 
 from emulator.controller import Controller
 from emulator.controller.closed_loop import ClosedLoop, robot_params
-from emulator.maze import load_maze
+from emulator.maze import Direction, Maze, load_maze
 from emulator.physics import MotorMode
 from emulator.planners.known_map import KNOWN_BITS, WALL_BITS, KnownMap
 from protocol import enum_value
@@ -210,3 +210,38 @@ def test_telemetry_fields_follow_the_motion(loop):
     assert max(pwms) > 30 and max(speeds) > 100
     assert c.pose_mm[1] == pytest.approx(loop.physics.pose.y_mm, abs=3.0)
     assert isinstance(c.pd_error, int) and isinstance(c.loop_time_us, int)
+
+
+@pytest.mark.parametrize("algorithm, reason", [(0, 1), (1, 2)], ids=["floodfill", "dfs"])
+def test_a_walled_off_target_ends_the_run_with_run_failed(algorithm, reason):
+    maze = Maze.bordered(3, 3)
+    for d in range(4):  # close every side of the centre cell
+        maze.set_wall(1, 1, Direction(d))
+    loop = ClosedLoop(maze, seed=2, goal_cells=frozenset({(1, 1)}))
+    c = loop.controller
+    assert c.start_explore(algorithm, None) == ("OK", -1)
+    assert loop.run_until_idle(300.0)
+    failed = [e for e in loop.events if e.kind == EVENT["RUN_FAILED"]]
+    assert [e.count for e in failed] == [reason]
+    assert EVENT["GOAL_REACHED"] not in [e.kind for e in loop.events]
+    assert c.phase == PHASE["FINISHED"] and c.state == IDLE
+    assert loop.physics.collisions == []
+    assert c.speed_run() == ("BAD_STATE", -1)
+
+
+def test_after_a_speed_run_return_to_start_brings_the_robot_home(loop):
+    c = loop.controller
+    c.start_explore(0, None)
+    assert loop.run_until_idle(120.0)
+    assert c.speed_run() == ("OK", -1)
+    assert c.speed_run() == ("BUSY", -1)
+    assert loop.run_until_idle(60.0) and c.cell == (1, 2)
+    loop.events.clear()
+    assert c.return_to_start() == ("OK", -1)
+    assert c.phase == PHASE["RETURN"]
+    assert loop.run_until_idle(60.0)
+    kinds = [e.kind for e in loop.events]
+    assert EVENT["START_REACHED"] in kinds and EVENT["RUN_FINISHED"] in kinds
+    assert c.cell == (0, 0) and loop.physics.collisions == []
+    true = loop.physics.pose
+    assert (int(true.x_mm // 180), int(true.y_mm // 180)) == (0, 0)
