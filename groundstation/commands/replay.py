@@ -1,8 +1,10 @@
 """`gs replay FILE [--speed X] [--pause]`: play a recording through the live link's decoder.
 
-`--speed 2` plays twice as fast, `--speed 0` as fast as possible; `--pause` starts paused and
-steps one frame per Enter (`c` Enter continues). Until the TUI takes over, this prints the
-session like `gs connect`.
+Opens the TUI (the same screens as a live board; `p` pauses, `n` steps a frame, `[` and `]`
+change the speed). `--speed 2` plays twice as fast, `--speed 0` as fast as possible; `--pause`
+starts paused; `--maze NAME|FILE` draws the true maze beneath. With `--print` (or a stdout that
+is not a terminal) it prints the session like `gs connect --print` instead, and with `--pause`
+steps one frame per Enter (`c` Enter continues).
 """
 from __future__ import annotations
 
@@ -20,7 +22,10 @@ def register(subparsers) -> None:
     parser.add_argument("file", metavar="FILE")
     parser.add_argument("--speed", type=float, default=1.0, metavar="X",
                         help="playback speed (1 = as recorded, 0 = as fast as possible)")
-    parser.add_argument("--pause", action="store_true", help="start paused; Enter steps a frame")
+    parser.add_argument("--pause", action="store_true", help="start paused")
+    parser.add_argument("--print", action="store_true", help="print instead of opening the TUI")
+    parser.add_argument("--maze", default=None, metavar="NAME|FILE",
+                        help="the true maze, drawn faintly beneath the learned walls")
     parser.set_defaults(func=run)
 
 
@@ -44,10 +49,19 @@ def _step_on_enter(replay: ReplaySource, stop: threading.Event) -> None:
 
 
 def run(args) -> int:
+    from groundstation.commands.connect import load_true_maze, wants_tui
+
+    true_maze = load_true_maze(args.maze)
     replay = open_replay(args)
     if replay.damaged_bytes or replay.truncated_bytes:
         print(f"note: {replay.damaged_bytes} damaged and {replay.truncated_bytes} cut-off bytes "
               f"skipped in {args.file}", file=sys.stderr)
+    if wants_tui(args):
+        from groundstation.tui import run_tui
+        from groundstation.tui.source import ReplayBoardSource
+        hello = replay.hello
+        return run_tui(ReplayBoardSource(replay, true_maze=true_maze), true_maze,
+                       getattr(hello, "maze_width", 16) or 16, getattr(hello, "maze_height", 16) or 16)
     stop = threading.Event()
     if args.pause:
         threading.Thread(target=_step_on_enter, args=(replay, stop), daemon=True).start()

@@ -101,6 +101,8 @@ class RobotView:
 
     def _on_hello(self, m) -> None:
         self.hello = m
+        if not self.params and m.maze_width and m.maze_height and self.true_walls is None:
+            self.resize(m.maze_width, m.maze_height)   # until the parameters say otherwise
         self.version_telemetry += 1
 
     def _on_telemetry(self, m) -> None:
