@@ -95,7 +95,7 @@ HOST_CXX ?= g++
 NATIVE_SOURCES := $(SKETCH_SOURCES) $(wildcard $(NATIVE_DIR)/*.cpp)
 NATIVE_LIB := $(BUILD_DIR)/native/libmicromouse.so
 NATIVE_FLAGS := -std=gnu++11 -O2 -g -Wall -Wextra -Werror -fPIC -shared -fno-exceptions \
-	-I$(SKETCH_DIR) -I$(NATIVE_DIR) -DMICROMOUSE_NATIVE=1
+	-Wno-stringop-truncation -I$(SKETCH_DIR) -I$(NATIVE_DIR) -DMICROMOUSE_NATIVE=1
 native: $(NATIVE_LIB)
 $(NATIVE_LIB): $(NATIVE_SOURCES) $(SKETCH_HEADERS) $(wildcard $(NATIVE_DIR)/*.h)
 	@mkdir -p $(dir $@)

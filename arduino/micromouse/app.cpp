@@ -69,12 +69,12 @@ void app_hil_sensor(const HilSensorMsg &frame) {
   MEASURE_END();
   record_tick_cycles(start);
   plan_if_needed();
-  link_flush_events();
   uint8_t buffer[FRAME_BUFFER_BYTES];
   HilActuatorMsg m = {frame.tick, app_actuators.pwm_left, app_actuators.pwm_right,
                       app_actuators.mode_left, app_actuators.mode_right, 0, controller.state};
   hil_actuator_pack(&m, buffer + FRAME_HEADER_BYTES);
-  link_send(MSG_HIL_ACTUATOR, buffer, MSG_HIL_ACTUATOR_PAYLOAD_BYTES);
+  link_send(MSG_HIL_ACTUATOR, buffer, MSG_HIL_ACTUATOR_PAYLOAD_BYTES); /* the lock-step answer first */
+  link_flush_events();
 }
 
 uint8_t app_set_mode(uint8_t new_mode) {
@@ -84,6 +84,7 @@ uint8_t app_set_mode(uint8_t new_mode) {
   mode = new_mode;
   motors_brake();
   controller.motion.reset();
+  controller.walls.reset(); /* readings of the other mode must not be averaged in */
   last_hil_ms = board_millis();
   hil_failsafe_done = false;
   last_tick_ms = board_millis();
@@ -106,8 +107,6 @@ void app_maze_params_changed() {
   }
 }
 
-static const char LOG_DEFAULTS[] PROGMEM = "EEPROM settings invalid: defaults restored";
-
 void app_setup() {
   board_init();
   app_stats = AppStats();
@@ -123,7 +122,7 @@ void app_setup() {
   mode = BOARD_MODE_NORMAL;
   link_init();
   link_send_hello();
-  if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_log(SEVERITY_WARNING, LOG_DEFAULTS);
+  if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
   last_hil_ms = last_tick_ms;
   hil_failsafe_done = false;

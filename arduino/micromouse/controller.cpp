@@ -98,6 +98,7 @@ void Controller::begin_run(uint8_t new_phase) {
   next_action = ACTION_NONE;
   stop_at_start = false;
   motion.reset();
+  walls.reset(); /* the first SENSE_UPDATE averages readings of this run only */
   state = ROBOT_STATE_SENSE_UPDATE;
   plan_pending = true;
   if (phase != new_phase) {

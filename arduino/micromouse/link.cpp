@@ -16,6 +16,9 @@ LinkStats link_stats;
 static FrameDecoder decoder;
 static uint8_t tx_seq;
 static uint32_t last_heartbeat_ms, last_hello_ms, next_telemetry_ms;
+static bool telemetry_pending;   /* due, waiting for TX space */
+static SensorFrame telemetry_sensors;
+static bool defaults_log_pending; /* the boot warning, waiting for TX space */
 
 /* Retried requests: the last few answered (type, seq, crc) and their final result. */
 #define DEDUPE_ENTRIES 3
@@ -34,6 +37,8 @@ static uint8_t answered_next;
 static struct {
   uint8_t kind, type, seq, map_kind;
   uint16_t next, end;
+  uint8_t result; /* the final ACK's */
+  int16_t detail;
 } transfer;
 
 /* CALIBRATE_SAMPLE in progress. */
@@ -63,6 +68,7 @@ void link_init() {
   last_heartbeat_ms = last_hello_ms = next_telemetry_ms = 0;
   walls_cell = -1;
   walls_pending = 0;
+  telemetry_pending = defaults_log_pending = false;
 }
 
 uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
@@ -211,7 +217,16 @@ void link_tick(const SensorFrame &s) {
   if (rate_hz) {
     uint32_t interval_ms = 1000UL / rate_hz;
     if ((int32_t)(s.time_ms - next_telemetry_ms) >= 0) {
-      send_telemetry(s);
+      /* queued: sent now if it fits (in HIL mode with room left for this tick's HIL_ACTUATOR
+       * answer), else from link_poll as soon as it does; a newer one replaces it */
+      if (telemetry_pending) link_stats.tx_frames_dropped++;
+      telemetry_pending = true;
+      telemetry_sensors = s;
+      uint16_t reserve = app_mode() == BOARD_MODE_HIL ? MSG_HIL_ACTUATOR_PAYLOAD_BYTES + 7 : 0;
+      if (board_serial_available_for_write() >= MSG_TELEMETRY_PAYLOAD_BYTES + 7 + reserve) {
+        send_telemetry(s);
+        telemetry_pending = false;
+      }
       next_telemetry_ms += interval_ms;
       if ((int32_t)(s.time_ms - next_telemetry_ms) >= 0) next_telemetry_ms = s.time_ms + interval_ms;
     }
@@ -262,24 +277,39 @@ static void continue_transfer() {
   while (transfer.kind != TRANSFER_NONE) {
     if (transfer.next >= transfer.end) {
       if (!room_for(MSG_ACK_PAYLOAD_BYTES)) return;
-      send_ack(transfer.type, transfer.seq, RESULT_OK, 100, -1);
+      send_ack(transfer.type, transfer.seq, transfer.result, 100, transfer.detail);
       transfer.kind = TRANSFER_NONE;
       return;
     }
     if (transfer.kind == TRANSFER_PARAMS) {
-      if (!room_for(MSG_PARAM_VALUE_PAYLOAD_BYTES + 8)) return;
+      if (!room_for(MSG_PARAM_VALUE_PAYLOAD_BYTES)) return;
       FrameBuffer buffer;
       send_param_value((uint8_t)transfer.next, buffer);
       if (!link_send(MSG_PARAM_VALUE, buffer, MSG_PARAM_VALUE_PAYLOAD_BYTES)) return;
       transfer.next++;
     } else {
-      if (!room_for(MSG_MAP_CHUNK_PAYLOAD_BYTES + 8)) return;
+      if (!room_for(MSG_MAP_CHUNK_PAYLOAD_BYTES)) return;
       uint16_t left = (uint16_t)(transfer.end - transfer.next);
       uint8_t count = (uint8_t)(left > 48 ? 48 : left);
       if (!send_map_chunk(transfer.map_kind, transfer.next, count)) return;
       transfer.next = (uint16_t)(transfer.next + count);
     }
   }
+}
+
+/* Start a paced transfer answered by a final ACK (result, detail); false when one is running. */
+static bool start_transfer(uint8_t kind, uint8_t type, uint8_t seq, uint16_t first, uint16_t end,
+                           uint8_t result, int16_t detail) {
+  if (transfer.kind != TRANSFER_NONE) return false;
+  transfer.kind = kind;
+  transfer.type = type;
+  transfer.seq = seq;
+  transfer.next = first;
+  transfer.end = end;
+  transfer.result = result;
+  transfer.detail = detail;
+  continue_transfer();
+  return true;
 }
 
 /* ---- requests ---- */
@@ -297,10 +327,10 @@ static void handle_param_set(uint8_t seq, uint16_t crc, const uint8_t *payload) 
   if (shapes_run && controller.run_active()) result = RESULT_BUSY;
   else result = param_set(m.index, m.value);
   if (result == RESULT_OK && shapes_maze && param_value(m.index) != before) app_maze_params_changed();
-  FrameBuffer buffer;
-  send_param_value(m.index, buffer);
-  link_send(MSG_PARAM_VALUE, buffer, MSG_PARAM_VALUE_PAYLOAD_BYTES);
-  answer(MSG_PARAM_SET, seq, crc, result, m.index);
+  remember_answer(MSG_PARAM_SET, seq, crc, result, m.index);
+  /* PARAM_VALUE (the value now in force), then the ACK, paced by the TX space */
+  if (!start_transfer(TRANSFER_PARAMS, MSG_PARAM_SET, seq, m.index, (uint16_t)(m.index + 1), result, m.index))
+    send_ack(MSG_PARAM_SET, seq, result, 100, m.index);
 }
 
 static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
@@ -374,13 +404,8 @@ static void handle_map_request(uint8_t seq, const uint8_t *payload) {
   uint16_t count = m.count ? m.count : (uint16_t)(cells - m.offset);
   if (count > cells - m.offset) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 2); return; }
   if (transfer.kind != TRANSFER_NONE) { send_ack(MSG_MAP_REQUEST, seq, RESULT_BUSY, 100, -1); return; }
-  transfer.kind = TRANSFER_MAP;
-  transfer.type = MSG_MAP_REQUEST;
-  transfer.seq = seq;
   transfer.map_kind = m.kind;
-  transfer.next = m.offset;
-  transfer.end = (uint16_t)(m.offset + count);
-  continue_transfer();
+  start_transfer(TRANSFER_MAP, MSG_MAP_REQUEST, seq, m.offset, (uint16_t)(m.offset + count), RESULT_OK, -1);
 }
 
 static void handle_frame() {
@@ -430,21 +455,14 @@ static void handle_frame() {
     case MSG_PARAM_GET: {
       uint8_t index = payload[0];
       if (index >= PARAM_COUNT) { send_ack(type, seq, RESULT_UNKNOWN_PARAM, 100, index); break; }
-      FrameBuffer buffer;
-      send_param_value(index, buffer);
-      link_send(MSG_PARAM_VALUE, buffer, MSG_PARAM_VALUE_PAYLOAD_BYTES);
-      send_ack(type, seq, RESULT_OK, 100, index);
+      if (!start_transfer(TRANSFER_PARAMS, type, seq, index, (uint16_t)(index + 1), RESULT_OK, index))
+        send_ack(type, seq, RESULT_BUSY, 100, -1);
       break;
     }
     case MSG_PARAM_SET: handle_param_set(seq, crc, payload); break;
     case MSG_PARAM_LIST:
-      if (transfer.kind != TRANSFER_NONE) { send_ack(type, seq, RESULT_BUSY, 100, -1); break; }
-      transfer.kind = TRANSFER_PARAMS;
-      transfer.type = type;
-      transfer.seq = seq;
-      transfer.next = 0;
-      transfer.end = PARAM_COUNT;
-      continue_transfer();
+      if (!start_transfer(TRANSFER_PARAMS, type, seq, 0, PARAM_COUNT, RESULT_OK, -1))
+        send_ack(type, seq, RESULT_BUSY, 100, -1);
       break;
     case MSG_PARAM_SAVE: answer(type, seq, crc, params_save(), -1); break;
     case MSG_PARAM_RESET: {
@@ -516,13 +534,28 @@ void link_flush_events() {
   }
 }
 
+void link_report_defaults_restored() { defaults_log_pending = true; }
+
+static const char LOG_DEFAULTS[] PROGMEM = "EEPROM settings invalid: defaults restored";
+
 void link_poll() {
-  for (uint8_t budget = 0; budget < 64; budget++) { /* bounded: the loop must come round */
+  /* Backpressure: a request is read only when its whole answer fits the TX buffer; until then
+   * its bytes wait in the RX buffer. Bounded, so the loop comes round. */
+  for (uint8_t budget = 0; budget < 64; budget++) {
+    if (board_serial_available_for_write() < FRAME_WIRE_BYTES) break;
     int16_t byte = board_serial_read();
     if (byte < 0) break;
     if (decoder.feed((uint8_t)byte) == FRAME_OK) handle_frame();
   }
   continue_transfer();
+  if (telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
+    send_telemetry(telemetry_sensors);
+    telemetry_pending = false;
+  }
+  if (defaults_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
+    link_log(SEVERITY_WARNING, LOG_DEFAULTS);
+    defaults_log_pending = false;
+  }
   link_flush_events();
   uint32_t now = board_millis();
   if (now - last_heartbeat_ms >= HEARTBEAT_PERIOD_MS) {

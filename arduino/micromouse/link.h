@@ -22,6 +22,8 @@ void link_init();
 /* Read and handle every waiting byte, continue transfers, send heartbeats and queued events. */
 void link_poll();
 void link_send_hello();
+/* The EEPROM settings were invalid at boot: a LOG warning goes out when there is room. */
+void link_report_defaults_restored();
 /* Called from the control tick: telemetry when due, the next calibration sample. */
 void link_tick(const SensorFrame &sensors);
 /* Send queued controller events and wall updates (as many as fit). */
