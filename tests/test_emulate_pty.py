@@ -70,22 +70,23 @@ def test_hello_param_explore_telemetry_and_goal_over_a_real_pty(tmp_path):
             value = host.wait_name("PARAM_VALUE", 5)
             assert (value.index, value.value, value.name) == (index, 0.0, "explore_until_proven")
             assert host.ack(seq).result == OK
-            seq = host.command("SET_TELEMETRY_RATE", arg_value=50)
+            seq = host.command("SET_TELEMETRY_RATE", arg_value=500)
             assert host.ack(seq).result == OK
-            seq = host.command("START_EXPLORE", 0, 255, 255)
-            assert host.ack(seq, final=False).result == IN_PROGRESS
-            final = host.ack(seq, 150)                       # the run ended (OK or FAILED)
-            events = [m for m in host.seen if m.SCHEMA.name == "EVENT"]
-            goals = [m for m in events if m.kind == enum_value("EventKind", "GOAL_REACHED")]
-            assert goals, f"no GOAL_REACHED; events: {events}"
-            assert (goals[0].cell_x, goals[0].cell_y) == (1, 2)     # paper-4x4's goal
-            assert final.result == OK, f"run failed; events: {events}"
-            telemetry = [m for m in host.seen if m.SCHEMA.name == "TELEMETRY"]
-            assert len(telemetry) > 10
-            assert {m.phase for m in telemetry} & {enum_value("RunPhase", "SEARCH")}
-            collisions = [m for m in host.seen if m.SCHEMA.name == "EVENT"
-                          and m.kind == enum_value("EventKind", "COLLISION")]
-            assert collisions == []
+            for algorithm in (0, 1):                           # flood fill, then DFS
+                del host.seen[:]
+                seq = host.command("START_EXPLORE", algorithm, 255, 255)
+                assert host.ack(seq, final=False).result == IN_PROGRESS
+                final = host.ack(seq, 150)                   # the run ended (OK or FAILED)
+                events = [m for m in host.seen if m.SCHEMA.name == "EVENT"]
+                goals = [m for m in events if m.kind == enum_value("EventKind", "GOAL_REACHED")]
+                assert goals, f"algorithm {algorithm}: no GOAL_REACHED; events: {events}"
+                assert (goals[0].cell_x, goals[0].cell_y) == (1, 2)     # paper-4x4's goal
+                assert final.result == OK, f"algorithm {algorithm} failed; events: {events}"
+                assert enum_value("EventKind", "RUN_FINISHED") in [m.kind for m in events]
+                assert [m for m in events if m.kind == enum_value("EventKind", "COLLISION")] == []
+                telemetry = [m for m in host.seen if m.SCHEMA.name == "TELEMETRY"]
+                assert len(telemetry) >= 5        # --fast: telemetry follows the wall clock
+                assert enum_value("RunPhase", "SEARCH") in {m.phase for m in telemetry}
         finally:
             host.close()
 

@@ -8,6 +8,7 @@ figures are printed beside them.
 from __future__ import annotations
 
 from emulator.device.maze_run import make_robot, run_exploration
+from emulator.params import ParamStore
 
 MAZE = "paper-4x4"
 START = (0, 0)
@@ -17,15 +18,18 @@ PAPER_DFS_TO_TARGET_S = (29.0, 43.84, 25.45, 50.11, 19.60)               # Table
 PAPER_DFS_BACK_S = (17.0, 10.0, 18.20, 7.22, 12.42)                      # Table 3
 
 
-def run_paper_experiment(seed: int = 0, maze=None, max_sim_s: float = 600.0) -> list[dict]:
-    """One row per (algorithm, target): ours beside the paper's."""
+def run_paper_experiment(seed: int = 0, maze=None, max_sim_s: float = 600.0,
+                         overrides: dict[str, float] | None = None) -> list[dict]:
+    """One row per (algorithm, target): ours beside the paper's. `overrides`: board parameters
+    by name for every run (checked by ParamStore: ValueError on a refused value)."""
     if maze is None:
         from emulator.maze import load_maze
         maze = load_maze(MAZE)
     rows = []
     for algorithm in ("floodfill", "dfs"):
         for number, target in enumerate(TARGETS):
-            robot = make_robot(maze, seed=seed, explore_until_proven=False)
+            robot = make_robot(maze, seed=seed, explore_until_proven=False,
+                               params=ParamStore(overrides))
             report = run_exploration(robot, algorithm, target, max_sim_s=max_sim_s)
             paper_to = (PAPER_FLOODFILL_TO_TARGET_S if algorithm == "floodfill"
                         else PAPER_DFS_TO_TARGET_S)[number]
