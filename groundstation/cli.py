@@ -13,6 +13,7 @@ import sys
 from groundstation import __version__
 
 COMMAND_MODULES = [
+    "groundstation.commands.firmware",
     "groundstation.commands.sim",
     "groundstation.commands.hil",
     "groundstation.commands.bench",

@@ -9,7 +9,9 @@
 #include <avr/wdt.h>
 #include "config.h"
 
-#define STACK_PAINT 0xC5
+/* The paint: the same address-dependent pattern as the simavr harness (sim/harness/probes.c), so
+ * the firmware's own paint does not count as stack use there. */
+#define STACK_PAINT(address) ((uint8_t)(0xA5 ^ ((uint16_t)(address) & 0xFF) ^ ((uint16_t)(address) >> 8)))
 
 extern uint8_t _end;  /* first byte after the static data (linker) */
 uint8_t reset_cause_at_boot __attribute__((section(".noinit")));
@@ -19,7 +21,9 @@ void board_early_init() {
   reset_cause_at_boot = MCUSR;
   MCUSR = 0;
   wdt_disable(); /* a watchdog reset leaves the watchdog running */
-  for (uint8_t *p = &_end; p <= (uint8_t *)RAMEND; p++) *p = STACK_PAINT;
+#if !defined(NO_STACK_PAINT) /* -DNO_STACK_PAINT: leave the measuring to the simavr harness */
+  for (uint8_t *p = &_end; p <= (uint8_t *)RAMEND; p++) *p = STACK_PAINT(p);
+#endif
 }
 
 void board_init() {
@@ -45,7 +49,7 @@ uint8_t board_reset_cause() { return reset_cause_at_boot; }
 
 uint16_t board_stack_free_bytes() {
   uint16_t count = 0;
-  for (const uint8_t *p = &_end; p <= (const uint8_t *)RAMEND && *p == STACK_PAINT; p++) count++;
+  for (const uint8_t *p = &_end; p <= (const uint8_t *)RAMEND && *p == STACK_PAINT(p); p++) count++;
   return count;
 }
 #endif

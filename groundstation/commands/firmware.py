@@ -1,0 +1,135 @@
+"""`gs firmware build|size|flash PORT`: build the sketch with avr-gcc, check it against the Nano's
+budgets, and upload it with avrdude.
+
+- build: `make -C arduino` (Debian's gcc-avr, avr-libc and arduino-core-avr).
+- size: flash (.text + .data) <= 24,576 B and static RAM (.data + .bss + .noinit) <= 1,280 B;
+  exits 1 when a budget is broken, so CI fails.
+- flash: avrdude -c arduino -p m328p at 115200 baud (Optiboot, the new Nano bootloader), then at
+  57600 (the old bootloader) when the first attempt fails.
+"""
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+from groundstation.cli import UserError
+
+ARDUINO_DIR = Path(__file__).resolve().parent.parent.parent / "arduino"
+ELF_PATH = ARDUINO_DIR / "build" / "micromouse.elf"
+HEX_PATH = ARDUINO_DIR / "build" / "micromouse.hex"
+FLASH_BUDGET_BYTES = 24_576
+RAM_BUDGET_BYTES = 1_280
+SRAM_BYTES = 2_048
+BOOTLOADER_BAUDS = (115_200, 57_600)
+
+TOOL_PACKAGES = {"make": "make", "avr-gcc": "gcc-avr", "avr-g++": "gcc-avr", "avr-size": "binutils-avr",
+                 "avr-objcopy": "binutils-avr", "avrdude": "avrdude"}
+
+
+def require(tool: str) -> str:
+    path = shutil.which(tool)
+    if path is None:
+        raise UserError(f"{tool} is not installed: apt-get install {TOOL_PACKAGES.get(tool, tool)}")
+    return path
+
+
+def build(quiet: bool = False) -> Path:
+    """Build the ELF and HEX; returns the ELF path; UserError with the compiler's last lines."""
+    for tool in ("make", "avr-g++", "avr-gcc", "avr-objcopy", "avr-size"):
+        require(tool)
+    core = Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino/Arduino.h")
+    if not core.exists():
+        raise UserError(f"the Arduino core is missing ({core}): apt-get install arduino-core-avr")
+    done = subprocess.run(["make", "-C", str(ARDUINO_DIR), "-j2"], capture_output=True, text=True)
+    if done.returncode != 0:
+        tail = "; ".join((done.stderr or done.stdout).strip().splitlines()[-3:])
+        raise UserError(f"the sketch does not build: {tail}")
+    if not quiet:
+        print(ELF_PATH)
+    return ELF_PATH
+
+
+def section_sizes(elf: Path) -> dict[str, int]:
+    """Section name -> bytes, from `avr-size -A`."""
+    out = subprocess.run([require("avr-size"), "-A", str(elf)], capture_output=True, text=True,
+                         check=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].startswith(".") and parts[1].isdigit():
+            sizes[parts[0]] = int(parts[1])
+    return sizes
+
+
+def budget_report(elf: Path) -> dict:
+    sizes = section_sizes(elf)
+    flash = sizes.get(".text", 0) + sizes.get(".data", 0)
+    ram = sizes.get(".data", 0) + sizes.get(".bss", 0) + sizes.get(".noinit", 0)
+    return {"elf": str(elf), "flash_bytes": flash, "flash_budget_bytes": FLASH_BUDGET_BYTES,
+            "static_ram_bytes": ram, "static_ram_budget_bytes": RAM_BUDGET_BYTES,
+            "sram_left_for_stack_bytes": SRAM_BYTES - ram,
+            "within_budget": flash <= FLASH_BUDGET_BYTES and ram <= RAM_BUDGET_BYTES}
+
+
+def _build_command(args) -> int:
+    build()
+    return 0
+
+
+def _size_command(args) -> int:
+    elf = Path(args.elf) if args.elf else build(quiet=True)
+    if not elf.exists():
+        raise UserError(f"{elf}: no such ELF (run `gs firmware build`)")
+    report = budget_report(elf)
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(f"flash        {report['flash_bytes']:6d} B of {FLASH_BUDGET_BYTES} "
+              f"({100 * report['flash_bytes'] / FLASH_BUDGET_BYTES:.1f}%)")
+        print(f"static RAM   {report['static_ram_bytes']:6d} B of {RAM_BUDGET_BYTES} "
+              f"({100 * report['static_ram_bytes'] / RAM_BUDGET_BYTES:.1f}%), "
+              f"{report['sram_left_for_stack_bytes']} B of SRAM left for the stack")
+        print("within budget" if report["within_budget"] else "BUDGET BROKEN")
+    return 0 if report["within_budget"] else 1
+
+
+def flash_commands(port: str, hex_path: Path) -> list[list[str]]:
+    """The avrdude invocations tried in order: new bootloader, then old."""
+    return [["avrdude", "-c", "arduino", "-p", "m328p", "-P", port, "-b", str(baud), "-D",
+             "-U", f"flash:w:{hex_path}:i"] for baud in BOOTLOADER_BAUDS]
+
+
+def _flash_command(args) -> int:
+    require("avrdude")
+    hex_path = Path(args.hex) if args.hex else (build(quiet=True) and HEX_PATH)
+    if not hex_path.exists():
+        raise UserError(f"{hex_path}: no such HEX file")
+    errors = []
+    for command in flash_commands(args.port, hex_path):
+        print(" ".join(command))
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode == 0:
+            print(f"flashed {hex_path} at {command[command.index('-b') + 1]} baud")
+            return 0
+        lines = (done.stderr or "").strip().splitlines()
+        meaningful = [line for line in lines if "error" in line.lower() or "can't" in line.lower()
+                      or "not in sync" in line.lower() or "failed" in line.lower()]
+        errors.append((meaningful or lines or ["(no output)"])[0].strip())
+    raise UserError(f"avrdude failed on {args.port} at 115200 and 57600 baud: {errors[-1]}")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("firmware", help="build, size-check and flash the sketch")
+    sub = parser.add_subparsers(dest="firmware_command", metavar="ACTION", required=True)
+    p = sub.add_parser("build", help="make -C arduino: build/micromouse.elf and .hex")
+    p.set_defaults(func=_build_command)
+    p = sub.add_parser("size", help="flash and static RAM against the budgets (exit 1 when broken)")
+    p.add_argument("--elf", help="check this ELF instead of building")
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.set_defaults(func=_size_command)
+    p = sub.add_parser("flash", help="upload with avrdude (115200, then 57600 baud)")
+    p.add_argument("port", help="serial port, e.g. /dev/ttyUSB0")
+    p.add_argument("--hex", help="upload this HEX instead of building")
+    p.set_defaults(func=_flash_command)
