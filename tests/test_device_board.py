@@ -252,3 +252,37 @@ def test_reboot_keeps_eeprom_and_sends_a_new_hello(host, board):
     assert hello.boot_count == first.boot_count + 1
     assert board.params["kp_straight"] == PARAMS[board.params.index_of("kp_straight")].default
     assert math.isclose(board.uptime_ms, 0.0)
+
+
+def test_calibration_bench_rig_reads_nearer_targets_higher(host, board):
+    host.take()
+    means = {}
+    for distance_mm in (30, 100):
+        seq = host.command("CALIBRATE_SAMPLE", arg_b=distance_mm, arg_value=15)
+        out = host.take() + host.run(20 * board.robot.period_ms)
+        samples = of(out, "CALIBRATION")
+        assert len(samples) == 15 and acks(out, seq)[-1].result == RESULT["OK"]
+        means[distance_mm] = [sum(s.ir_raw[i] for s in samples) / 15 for i in range(4)]
+    assert all(near > far for near, far in zip(means[30], means[100]))
+
+
+def test_exploration_acks_in_progress_then_final_and_return_cuts_it_short(host, board):
+    host.take()
+    seq = host.command("START_EXPLORE", arg_a=0, arg_b=3, arg_c=3)
+    assert acks(host.take(), seq)[0].result == RESULT["IN_PROGRESS"]
+    busy = host.command("SPEED_RUN")
+    assert acks(host.take(), busy)[0].result == RESULT["BUSY"]
+    out = host.run(3000)
+    back = host.command("RETURN_TO_START")
+    out += host.take()
+    assert acks(out, back)[0].result == RESULT["OK"]
+    for _ in range(120):
+        out += host.run(1000)
+        if [a for a in acks(out, seq) if a.result != RESULT["IN_PROGRESS"]]:
+            break
+    final = [a for a in acks(out, seq) if a.result != RESULT["IN_PROGRESS"]]
+    assert final and final[0].result == RESULT["OK"]
+    kinds = [e.kind for e in of(out, "EVENT")]
+    assert enum_value("EventKind", "START_REACHED") in kinds
+    assert enum_value("EventKind", "GOAL_REACHED") not in kinds    # turned home before (3,3)
+    assert board.robot.controller.cell == (0, 0)

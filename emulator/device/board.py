@@ -497,6 +497,10 @@ class Board:
         if name is None:
             return self._reply(packet, "UNKNOWN_COMMAND", detail=0)
         controller = self.robot.controller
+        if name == "RETURN_TO_START" and self.long_command is not None and \
+                self.long_command.command == "START_EXPLORE":
+            # cut an exploration short: the running run turns home and owes the final ACK
+            return self._reply_result(packet, controller.return_to_start())
         if name in MOTION_COMMANDS and self.long_command is not None:
             return self._reply(packet, "BUSY")
         if name == "START_EXPLORE":

@@ -89,7 +89,13 @@ def run_tui(port_url: str, true_maze) -> bool:
     if importlib.util.find_spec("groundstation.tui") is None:
         return False
     from groundstation import tui
-    tui.run(port_url, true_maze=true_maze)
+    from groundstation.link import LinkError
+
+    try:
+        tui.run(port_url, true_maze=true_maze)
+    except LinkError as error:
+        raise UserError(f"the TUI could not connect to the emulator on {port_url}: {error}") \
+            from None
     return True
 
 
