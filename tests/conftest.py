@@ -19,3 +19,9 @@ def require_tools(*tools: str) -> None:
         if IN_CI:
             pytest.fail(message)
         pytest.skip(message)
+
+
+def pytest_addoption(parser):
+    """--board for the HIL suite (its fixtures are in tests/hil/conftest.py)."""
+    parser.addoption("--board", default="emu", metavar="emu|sim|PORT",
+                     help="board for tests/hil: emu (default), sim (firmware in simavr) or a port")
