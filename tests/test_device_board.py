@@ -286,3 +286,27 @@ def test_exploration_acks_in_progress_then_final_and_return_cuts_it_short(host, 
     assert enum_value("EventKind", "START_REACHED") in kinds
     assert enum_value("EventKind", "GOAL_REACHED") not in kinds    # turned home before (3,3)
     assert board.robot.controller.cell == (0, 0)
+
+
+def test_diagnostics_count_what_came_in(host, board):
+    host.take()
+    board.receive(b"\x00\x05\x01\x02\x00")                       # a bad frame
+    seq = host.command("REQUEST_DIAGNOSTICS")
+    out = host.take()
+    diagnostics = of(out, "DIAGNOSTICS")[0]
+    assert diagnostics.rx_frames_ok == board.rx_frames_ok >= 1
+    assert diagnostics.rx_frames_bad == 1
+    assert acks(out, seq)[0].result == RESULT["OK"]
+
+
+def test_estop_latches_and_ends_the_run_with_failed(host, board):
+    host.take()
+    seq = host.command("START_EXPLORE", arg_a=1, arg_b=255, arg_c=255)
+    host.run(1500)
+    stop = host.command("ESTOP")
+    out = host.take() + host.run(2 * board.robot.period_ms)
+    assert acks(out, stop)[0].result == RESULT["OK"]
+    assert acks(out, seq)[-1].result == RESULT["FAILED"]
+    assert board.robot.last_actuators.mode_left == 1 and board.robot.last_actuators.mode_right == 1
+    telemetry = host.board.telemetry()
+    assert telemetry.flags & 8 and telemetry.phase == enum_value("RunPhase", "ESTOPPED")

@@ -1,6 +1,8 @@
 """The in-process `emu://` pyserial handler and the link faults, seen from a pyserial host."""
 from __future__ import annotations
 
+import time
+
 import pytest
 import serial
 
@@ -116,3 +118,21 @@ def test_fault_grammar():
                          ("drop:x", "not a number"), ("drop:1,,", "empty")):
         with pytest.raises(FaultSpecError, match=message):
             parse_faults(bad)
+
+
+def test_speed_scales_board_time(hosts):
+    host = hosts("emu://paper-4x4?speed=4&rate=20")
+    host.wait_name("HELLO")
+    frames = [m for m in host.collect(1.0) if m.SCHEMA.name == "TELEMETRY"]
+    span_ms = frames[-1].time_ms - frames[0].time_ms
+    assert 2500 <= span_ms <= 4600          # about 4 board seconds in one wall second
+    assert 50 <= len(frames) <= 90          # 20 per board second
+
+
+def test_delay_fault_holds_every_frame(hosts):
+    host = hosts("emu://paper-4x4?faults=delay:300&rate=0")
+    host.wait_name("HELLO", 3)
+    sent = time.monotonic()
+    host.send(protocol.Ping(9))
+    assert host.wait_name("PONG", 3).nonce == 9
+    assert time.monotonic() - sent >= 0.29
