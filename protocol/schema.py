@@ -392,7 +392,7 @@ PARAMS: tuple[Param, ...] = tuple([
           "a side sensor reading nearer than this is a wall"),
     Param("wall_front_threshold_mm", "F32", 150.0, 10.0, 300.0, "mm",
           "a front reading (mean of the two front sensors) nearer than this is a wall"),
-    Param("align_front_target_mm", "F32", 40.0, 5.0, 150.0, "mm",
+    Param("align_front_target_mm", "F32", 30.0, 5.0, 150.0, "mm",
           "ALIGN_FRONT drives until the front sensors read this"),
     Param("align_kp", "F32", 2.0, 0.0, 50.0, "pwm/mm", "ALIGN_FRONT gain"),
     Param("side_kp", "F32", 0.0, 0.0, 10.0, "pwm/mm", "wall-following correction (0 = the paper's "

@@ -43,7 +43,7 @@
 #endif
 
 #define PROTOCOL_VERSION 1
-#define SCHEMA_HASH 0x6F639693UL
+#define SCHEMA_HASH 0x9D6B4020UL
 #define MAX_PAYLOAD_BYTES 56
 /* type + seq + payload + crc */
 #define MAX_RAW_FRAME_BYTES (2 + MAX_PAYLOAD_BYTES + 2)
@@ -1415,7 +1415,7 @@ const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
   {PARAM_NAME_15, PARAM_UNIT_15, 1, 1.0f, 10000.0f, 420.0f},  /* 15 encoder_counts_per_rev */
   {PARAM_NAME_16, PARAM_UNIT_16, 3, 10.0f, 300.0f, 110.0f},  /* 16 wall_side_threshold_mm */
   {PARAM_NAME_17, PARAM_UNIT_17, 3, 10.0f, 300.0f, 150.0f},  /* 17 wall_front_threshold_mm */
-  {PARAM_NAME_18, PARAM_UNIT_18, 3, 5.0f, 150.0f, 40.0f},  /* 18 align_front_target_mm */
+  {PARAM_NAME_18, PARAM_UNIT_18, 3, 5.0f, 150.0f, 30.0f},  /* 18 align_front_target_mm */
   {PARAM_NAME_19, PARAM_UNIT_19, 3, 0.0f, 50.0f, 2.0f},  /* 19 align_kp */
   {PARAM_NAME_20, PARAM_UNIT_20, 3, 0.0f, 10.0f, 0.0f},  /* 20 side_kp */
   {PARAM_NAME_21, PARAM_UNIT_21, 0, 1.0f, 16.0f, 16.0f},  /* 21 maze_width */
