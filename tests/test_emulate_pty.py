@@ -32,8 +32,13 @@ def emulate(*args: str, first_line_timeout_s: float = 30.0):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     try:
         line = read_line(process, first_line_timeout_s)
-        assert line.startswith("PTY /dev/pts/"), (line, process.stderr.read1(4096)
-                                                  if process.poll() is not None else b"")
+        if not line.startswith("PTY /dev/pts/"):
+            try:
+                process.wait(5)
+            except subprocess.TimeoutExpired:
+                pass
+            errors = process.stderr.read1(8192).decode() if process.poll() is not None else ""
+            pytest.fail(f"gs emulate printed {line!r} instead of PTY ...; stderr: {errors}")
         yield process, line.split()[1]
     finally:
         if process.poll() is None:

@@ -125,6 +125,7 @@ class Board:
         self.rx_frames_ok = self.rx_frames_bad = self.rx_bytes_dropped = 0
         self.tx_frames_dropped = self.ticks_overrun = 0
         self.tx_frames = 0
+        self.tick_errors = 0
         self.tick_us_last = self.tick_us_max = self.flood_us_last = 0
         self.battery_warned = False
         self.send_hello()
@@ -273,7 +274,14 @@ class Board:
 
     def _control_tick(self) -> None:
         started = time.perf_counter()
-        result = self.robot.tick()
+        try:
+            result = self.robot.tick()
+        except Exception as error:      # a controller or physics bug: report it, keep serving
+            self.tick_errors += 1
+            if self.tick_errors <= 3:
+                self.log("ERROR", f"tick: {type(error).__name__}: {error}"[:48])
+            self.robot.last_actuators = BRAKED
+            return
         self._after_tick(result)
         self.tick_us_last = int((time.perf_counter() - started) * 1e6)
         self.tick_us_max = max(self.tick_us_max, self.tick_us_last)
