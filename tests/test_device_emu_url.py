@@ -136,3 +136,20 @@ def test_delay_fault_holds_every_frame(hosts):
     host.send(protocol.Ping(9))
     assert host.wait_name("PONG", 3).nonce == 9
     assert time.monotonic() - sent >= 0.29
+
+
+def test_host_side_faults_drop_and_corrupt_what_the_board_receives(hosts):
+    deaf = hosts("emu://paper-4x4?faults=drop-rx:100&rate=0")
+    deaf.wait_name("HELLO")
+    for nonce in range(5):
+        deaf.send(protocol.Ping(nonce))
+    assert [m for m in deaf.collect(0.6) if m.SCHEMA.name == "PONG"] == []
+    assert deaf.port.emulator.runner.injector.frames_dropped_in == 5
+    noisy = hosts("emu://paper-4x4?faults=corrupt-rx:0.02&rate=0")
+    noisy.wait_name("HELLO")
+    for nonce in range(200):
+        noisy.send(protocol.Ping(nonce))
+    pongs = [m for m in noisy.collect(1.0) if m.SCHEMA.name == "PONG"]
+    board = noisy.port.emulator.board
+    assert board.rx_frames_bad > 0 and 0 < len(pongs) < 200
+    assert all(0 <= p.nonce < 200 for p in pongs)
