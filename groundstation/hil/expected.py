@@ -10,9 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from emulator.cellsim import optimal_cells, simulate
+from protocol import enum_value
 
 Move = tuple[int, int, int]     # (x, y, heading) of a CELL_ENTERED event
 EXPLORATION_PHASES = ("search", "explore", "return")
+CELL_ENTERED = enum_value("EventKind", "CELL_ENTERED")
 
 
 @dataclass(frozen=True)
@@ -39,3 +41,29 @@ def first_difference(actual: list[Move], expected: list[Move]) -> str | None:
     if len(actual) != len(expected):
         return f"{len(actual)} moves, expected {len(expected)}"
     return None
+
+
+def emulator_run(maze, algorithm: str, target: tuple[int, int] | None, seed: int = 0,
+                 max_sim_s: float = 1800.0) -> tuple[list[Move], list[Move]]:
+    """The moves of the emulator's own full-physics run (its Python controller closing the loop
+    through the physics in this process, no link): (exploration, speed run)."""
+    from emulator.device.maze_run import ALGORITHMS, make_robot
+
+    robot = make_robot(maze, seed=seed)
+    runs: list[list[Move]] = []
+    for start in (lambda: robot.controller.start_explore(ALGORITHMS[algorithm], target),
+                  robot.controller.speed_run):
+        moves: list[Move] = []
+        runs.append(moves)
+        result, _ = start()
+        if result != "OK":
+            break
+        for _ in range(int(max_sim_s * 1000 / robot.period_ms)):
+            for event in robot.tick().events:
+                if event.kind == CELL_ENTERED:
+                    moves.append((event.cell_x, event.cell_y, event.heading))
+            if not robot.run_active:
+                break
+    while len(runs) < 2:
+        runs.append([])
+    return runs[0], runs[1]

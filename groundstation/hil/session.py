@@ -33,6 +33,8 @@ SIM_S_PER_MOVE_LIMIT = 10.0      # a run slower than this per expected move has 
 SIM_S_SLACK = 60.0
 POLL_S = 0.02
 PROGRESS_EVERY_MOVES = 25
+FINAL_ACK_WAIT_S = 2.0
+OK = ENUM_BY_NAME["Result"].value("OK")
 
 
 @dataclass
@@ -79,6 +81,16 @@ class _EventLog:
             name = ENUM_BY_NAME["EventKind"].name_of(kind)
             self.say(f"  {name} at {where}, count {event.count}, {sim_s:.1f} s simulated")
 
+    def run_end(self, index: int) -> str | None:
+        """'RUN_FINISHED' or 'RUN_FAILED' when such an event came after event `index`."""
+        with self.lock:
+            for _, event in self.events[index:]:
+                if event.kind == EVENT["RUN_FINISHED"]:
+                    return "RUN_FINISHED"
+                if event.kind == EVENT["RUN_FAILED"]:
+                    return "RUN_FAILED"
+        return None
+
     def since(self, index: int) -> list[tuple[float, object]]:
         with self.lock:
             return self.events[index:]
@@ -88,11 +100,21 @@ class _EventLog:
             return len(self.events)
 
 
-def _wait(operation, thread, plant, client, limit_sim_s: float, wall_timeout_s: float,
-          what: str) -> tuple[str, str | None]:
-    """Keep the plant running until the operation's final ACK; (result name, failure)."""
+def _wait(operation, log, first_event: int, thread, plant, client, limit_sim_s: float,
+          wall_timeout_s: float, what: str) -> tuple[str, str | None]:
+    """Keep the plant running until the run ends; (result name, failure).
+
+    The run ends with its RUN_FINISHED or RUN_FAILED event, or with a final ACK other than OK.
+    A board that answers the long command with OK at once (instead of IN_PROGRESS, then the
+    final ACK) is followed by its events alone."""
     start_sim_s, start_wall = plant.sim_s, time.monotonic()
-    while not operation.done:
+    while True:
+        ended = log.run_end(first_event)
+        if ended is not None:
+            break
+        if operation.done and operation.ack.result != OK:
+            ended = "FAILED"
+            break
         if thread.error is not None:
             return "ERROR", f"{what}: {thread.error}"
         if plant.sim_s - start_sim_s > limit_sim_s:
@@ -102,9 +124,16 @@ def _wait(operation, thread, plant, client, limit_sim_s: float, wall_timeout_s: 
             _stop_quietly(client)
             return "TIMEOUT", f"{what} still running after {wall_timeout_s:.0f} s wall clock"
         time.sleep(POLL_S)
-    ack = operation.ack
-    result = ENUM_BY_NAME["Result"].name_of(ack.result)
-    return result, None if result == "OK" else f"{what} ended with {result}"
+    deadline = time.monotonic() + FINAL_ACK_WAIT_S   # the final ACK follows the last event
+    while not operation.done and time.monotonic() < deadline:
+        time.sleep(POLL_S)
+    if not operation.done:
+        return "NO_FINAL_ACK", (f"{what}: the board sent {ended} but no final ACK within "
+                                f"{FINAL_ACK_WAIT_S} s")
+    result = ENUM_BY_NAME["Result"].name_of(operation.ack.result)
+    if result == "OK" and ended != "RUN_FINISHED":
+        return "FAILED", f"{what} ended with {ended} although the board's ACK says OK"
+    return result, None if result == "OK" else f"{what} ended with {result} ({ended})"
 
 
 def _stop_quietly(client) -> None:
@@ -181,8 +210,9 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
         first = len(log)
         explore = client.explore(options.algorithm, options.target)
         limit = SIM_S_SLACK + options.max_sim_s_per_move * max(1, len(expected.exploration))
-        outcome.exploration_result, failure = _wait(explore, thread, plant, client, limit,
-                                                    options.wall_timeout_s, "the exploration")
+        outcome.exploration_result, failure = _wait(
+            explore, log, first, thread, plant, client, limit, options.wall_timeout_s,
+            "the exploration")
         _fold_exploration(outcome, log.since(first), sim_start)
         outcome.exploration_sim_s = plant.sim_s - sim_start
         if failure:
@@ -193,8 +223,9 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
             say("speed run")
             speed = client.speed_run()
             limit = SIM_S_SLACK + options.max_sim_s_per_move * max(1, expected.shortest_cells or 1)
-            outcome.speed_run_result, failure = _wait(speed, thread, plant, client, limit,
-                                                      options.wall_timeout_s, "the speed run")
+            outcome.speed_run_result, failure = _wait(
+                speed, log, first, thread, plant, client, limit, options.wall_timeout_s,
+                "the speed run")
             _fold_speed_run(outcome, log.since(first))
             outcome.speed_run_sim_s = plant.sim_s - speed_start
             if failure:

@@ -13,6 +13,7 @@ import pytest
 
 from conftest import IN_CI, require_tools
 from hil.boards import BoardPool, build_firmware
+from hil.mazes import maze_name
 
 
 def _sim_firmware():
@@ -62,3 +63,40 @@ def board(board_for):
 @pytest.fixture
 def client(board):
     return board.client
+
+
+@pytest.fixture(scope="session")
+def protocol_runs(board_pool):
+    """protocol_runs(maze) -> the HilOutcome of a full protocol-HIL run on the session's board
+    (floodfill to the maze's goal), run once per maze and shared by the tests that judge it."""
+    from emulator.maze import load_maze
+    from groundstation.hil import HilOptions, run_protocol
+
+    outcomes = {}
+
+    def run(name: str):
+        if name not in outcomes:
+            path = maze_name(name)
+            board = board_pool.board_for(path)
+            outcomes[name] = run_protocol(board.client, load_maze(path), HilOptions(), say=print)
+        return outcomes[name]
+    return run
+
+
+@pytest.fixture(scope="session")
+def pin_runs(board_kind, firmware_elf):
+    """pin_runs(maze) -> the HilOutcome of a full pin-level co-simulation of the firmware (its
+    own harness process, ended before this returns), once per maze; only with --board sim."""
+    from emulator.maze import load_maze
+    from groundstation.hil import HilOptions, PinCosim
+
+    if board_kind != "sim":
+        pytest.skip("pin-level co-simulation runs the firmware ELF in simavr: use --board sim")
+    outcomes = {}
+
+    def run(name: str):
+        if name not in outcomes:
+            with PinCosim(firmware_elf, load_maze(maze_name(name))) as cosim:
+                outcomes[name] = cosim.run(HilOptions(), say=print)
+        return outcomes[name]
+    return run

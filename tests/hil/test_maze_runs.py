@@ -12,12 +12,12 @@ import pytest
 from emulator.maze import load_maze
 from groundstation.hil import HilOptions, run_protocol
 from hil.boards import GS, REPO
-from hil.mazes import HIL_MAZES, maze_name
+from hil.mazes import HIL_MAZES
 
 pytestmark = pytest.mark.timeout(900)
 
 
-def _assert_solved(outcome) -> None:
+def assert_solved(outcome) -> None:
     report = "\n".join(outcome.lines())
     assert outcome.reached_goal, report
     assert outcome.returned, report
@@ -30,13 +30,11 @@ def _assert_solved(outcome) -> None:
 
 
 @pytest.mark.parametrize("name", HIL_MAZES)
-def test_protocol_hil_solves_the_maze(board_for, name, record_property):
-    path = maze_name(name)
-    board = board_for(path)
-    outcome = run_protocol(board.client, load_maze(path), HilOptions(), say=print)
+def test_protocol_hil_solves_the_maze(protocol_runs, name, record_property):
+    outcome = protocol_runs(name)
     print("\n".join(outcome.lines()))
     record_property("sim_s_per_wall_s", round(outcome.sim_s_per_wall_s, 2))
-    _assert_solved(outcome)
+    assert_solved(outcome)
     assert outcome.diagnostics is not None
 
 
@@ -44,7 +42,7 @@ def test_protocol_hil_with_dfs_to_a_target(board_for):
     board = board_for("paper-4x4")
     outcome = run_protocol(board.client, load_maze("paper-4x4"),
                            HilOptions(algorithm="dfs", target=(3, 0)))
-    _assert_solved(outcome)
+    assert_solved(outcome)
 
 
 def test_gs_hil_command_runs_a_maze_and_prints_json(board_for):
