@@ -28,6 +28,7 @@ COMMAND_MODULES = [
     "groundstation.commands.record",
     "groundstation.commands.replay",
     "groundstation.commands.export",
+    "groundstation.commands.report",
 ]
 
 

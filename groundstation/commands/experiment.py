@@ -2,6 +2,7 @@
 
 `gs experiment paper [--seed N] [--json]`: Tables 2 and 3 of the paper on paper-4x4 (flood fill
 and DFS from (0,0) to five targets and back), our simulated times beside the paper's.
+`gs experiment control ...`: the abstract's control claims (groundstation/commands/experiment_control.py).
 Each experiment is a sub-command registered here.
 """
 from __future__ import annotations
@@ -18,6 +19,8 @@ def register(subparsers) -> None:
     paper.add_argument("--seed", type=int, default=0, help="random seed of the physics")
     paper.add_argument("--json", action="store_true", help="one JSON object per run per line")
     paper.set_defaults(func=run_paper)
+    from groundstation.commands.experiment_control import register_control
+    register_control(experiments)
 
 
 def run_paper(args) -> int:
