@@ -64,6 +64,7 @@ class _EventLog:
         self.say = say
         self.lock = threading.Lock()
         self.events: list[tuple[float, object]] = []
+        self.last_line = ""
 
     def __call__(self, event) -> None:
         sim_s = self.plant.sim_s
@@ -79,7 +80,10 @@ class _EventLog:
                       EVENT["RUN_FINISHED"], EVENT["RUN_FAILED"], EVENT["FAILSAFE"],
                       EVENT["ESTOP"], EVENT["COLLISION"]):
             name = ENUM_BY_NAME["EventKind"].name_of(kind)
-            self.say(f"  {name} at {where}, count {event.count}, {sim_s:.1f} s simulated")
+            line = f"  {name} at {where}, count {event.count}"
+            if line != self.last_line:             # a board repeating itself says it once
+                self.last_line = line
+                self.say(f"{line}, {sim_s:.1f} s simulated")
 
     def run_end(self, index: int) -> str | None:
         """'RUN_FINISHED' or 'RUN_FAILED' when such an event came after event `index`."""
@@ -216,7 +220,7 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
         _fold_exploration(outcome, log.since(first), sim_start)
         outcome.exploration_sim_s = plant.sim_s - sim_start
         if failure:
-            outcome.failures.append(failure)
+            _fail(outcome, failure)
         if options.speed_run and outcome.exploration_result == "OK":
             first = len(log)
             speed_start = plant.sim_s
@@ -229,15 +233,15 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
             _fold_speed_run(outcome, log.since(first))
             outcome.speed_run_sim_s = plant.sim_s - speed_start
             if failure:
-                outcome.failures.append(failure)
+                _fail(outcome, failure)
         try:
             outcome.diagnostics = _diagnostics(client)
         except Exception as error:          # the run is what matters; say what was missing
-            outcome.failures.append(f"no DIAGNOSTICS: {error}")
+            _fail(outcome, f"no DIAGNOSTICS: {error}")
     except (HilError, OSError) as error:
-        outcome.failures.append(str(error))
+        _fail(outcome, str(error))
     except Exception as error:
-        outcome.failures.append(f"{type(error).__name__}: {error}")
+        _fail(outcome, f"{type(error).__name__}: {error}")
     finally:
         subscription.cancel()
         if plant.board_runs_with_plant:      # the MCU answers only while it runs
@@ -245,9 +249,9 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
         try:
             thread.pause()
         except HilError as error:
-            outcome.failures.append(str(error))
+            _fail(outcome, str(error))
         if thread.error is not None and not any(str(thread.error) in f for f in outcome.failures):
-            outcome.failures.append(str(thread.error))
+            _fail(outcome, str(thread.error))
         outcome.sim_s = plant.sim_s - sim_start
         outcome.wall_s = time.monotonic() - wall_start
         outcome.resent_frames = plant.resent_frames
@@ -262,6 +266,12 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
     return outcome
 
 
+def _fail(outcome: HilOutcome, text: str) -> None:
+    """Note a failure once (a board repeating the same bad event would flood the report)."""
+    if text not in outcome.failures:
+        outcome.failures.append(text)
+
+
 def _board_name(client) -> str:
     hello = client.hello
     return BOARD_KIND.name_of(hello.board_kind) if hello is not None else "unknown"
@@ -271,6 +281,7 @@ def _fold_exploration(outcome: HilOutcome, events, sim_start: float) -> None:
     for sim_s, event in events:
         kind = event.kind
         if kind == EVENT["CELL_ENTERED"]:
+            _check_cell(outcome, event)
             outcome.exploration_moves.append((event.cell_x, event.cell_y, event.heading))
             phase = PHASE_NAME.get(event.phase, "other")
             outcome.exploration_cells_by_phase[phase] = \
@@ -282,21 +293,29 @@ def _fold_exploration(outcome: HilOutcome, events, sim_start: float) -> None:
         elif kind == EVENT["PATH_PROVEN"]:
             outcome.proven_cells = event.count
         elif kind == EVENT["RUN_FAILED"]:
-            outcome.failures.append(f"RUN_FAILED at ({event.cell_x},{event.cell_y}), reason "
+            _fail(outcome, f"RUN_FAILED at ({event.cell_x},{event.cell_y}), reason "
                                     f"{event.count}")
         elif kind == EVENT["FAILSAFE"]:
-            outcome.failures.append(f"the board's HIL failsafe stopped the motors at "
+            _fail(outcome, f"the board's HIL failsafe stopped the motors at "
                                     f"({event.cell_x},{event.cell_y})")
+
+
+def _check_cell(outcome: HilOutcome, event) -> None:
+    if event.cell_x >= outcome.width or event.cell_y >= outcome.height or event.heading > 3:
+        _fail(outcome, f"the board reported CELL_ENTERED at ({event.cell_x},{event.cell_y}) "
+                       f"heading {event.heading}: outside the {outcome.width}x{outcome.height} "
+                       f"maze or no heading")
 
 
 def _fold_speed_run(outcome: HilOutcome, events) -> None:
     for _, event in events:
         if event.kind == EVENT["CELL_ENTERED"]:
+            _check_cell(outcome, event)
             outcome.speed_run_moves.append((event.cell_x, event.cell_y, event.heading))
         elif event.kind == EVENT["GOAL_REACHED"]:
             outcome.speed_run_reached_goal = True
         elif event.kind == EVENT["RUN_FAILED"]:
-            outcome.failures.append(f"speed run RUN_FAILED at ({event.cell_x},{event.cell_y}), "
+            _fail(outcome, f"speed run RUN_FAILED at ({event.cell_x},{event.cell_y}), "
                                     f"reason {event.count}")
 
 
@@ -318,4 +337,4 @@ def _restore(client, plant, restore: dict[str, float], outcome: HilOutcome) -> N
         for name, value in restore.items():
             client.params.set(name, value)
     except Exception as error:
-        outcome.failures.append(f"could not restore the board after the run: {error}")
+        _fail(outcome, f"could not restore the board after the run: {error}")
