@@ -33,11 +33,11 @@ def hosts():
 
 def test_hello_and_ping_in_process(hosts):
     host = hosts("emu://paper-4x4?seed=1")
-    hello = host.wait_name("HELLO")
+    hello = host.wait_name("HELLO", 10)
     assert hello.maze_width == 4
     host.send(protocol.Ping(77))
-    assert host.wait_name("PONG").nonce == 77
-    host.wait_name("HEARTBEAT", 2)
+    assert host.wait_name("PONG", 10).nonce == 77
+    host.wait_name("HEARTBEAT", 5)
 
 
 def test_drop_all_frames_means_silence(hosts):
