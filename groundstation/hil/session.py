@@ -29,8 +29,9 @@ EVENT = {name: value for name, value, _ in ENUM_BY_NAME["EventKind"].members}
 PHASE_NAME = {1: "search", 2: "explore", 3: "return", 4: "speed_run"}
 BOARD_KIND = ENUM_BY_NAME["BoardKind"]
 MAZE_PARAMS = ("maze_width", "maze_height", "goal_x", "goal_y", "goal_width", "goal_height")
-SIM_S_PER_MOVE_LIMIT = 10.0      # a run slower than this per expected move has gone wrong
-SIM_S_SLACK = 60.0
+SIM_S_PER_MOVE_LIMIT = 5.0       # a run slower than this per expected move has gone wrong
+SIM_S_SLACK = 30.0
+COLLISION_LIMIT = 10             # more wall contacts than this in one run: the robot is lost
 POLL_S = 0.02
 PROGRESS_EVERY_MOVES = 25
 FINAL_ACK_WAIT_S = 2.0
@@ -44,6 +45,7 @@ class HilOptions:
     hil_timeout_ms: int = 2000           # the board's failsafe during the run (protocol HIL)
     wall_timeout_s: float = 1800.0       # per phase
     max_sim_s_per_move: float = SIM_S_PER_MOVE_LIMIT
+    max_collisions: int = COLLISION_LIMIT
     speed_run: bool = True
 
 
@@ -105,13 +107,15 @@ class _EventLog:
 
 
 def _wait(operation, log, first_event: int, thread, plant, client, limit_sim_s: float,
-          wall_timeout_s: float, what: str) -> tuple[str, str | None]:
+          options: HilOptions, what: str) -> tuple[str, str | None]:
     """Keep the plant running until the run ends; (result name, failure).
 
     The run ends with its RUN_FINISHED or RUN_FAILED event, or with a final ACK other than OK.
     A board that answers the long command with OK at once (instead of IN_PROGRESS, then the
     final ACK) is followed by its events alone."""
     start_sim_s, start_wall = plant.sim_s, time.monotonic()
+    wall_timeout_s, max_collisions = options.wall_timeout_s, options.max_collisions
+    collisions_before = len(plant.physics.collisions)
     while True:
         ended = log.run_end(first_event)
         if ended is not None:
@@ -121,6 +125,9 @@ def _wait(operation, log, first_event: int, thread, plant, client, limit_sim_s: 
             break
         if thread.error is not None:
             return "ERROR", f"{what}: {thread.error}"
+        if len(plant.physics.collisions) - collisions_before > max_collisions:
+            _stop_quietly(client)
+            return "STUCK", f"{what} stopped after {max_collisions} collisions with the walls"
         if plant.sim_s - start_sim_s > limit_sim_s:
             _stop_quietly(client)
             return "TIMEOUT", f"{what} still running after {limit_sim_s:.0f} s simulated"
@@ -215,7 +222,7 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
         explore = client.explore(options.algorithm, options.target)
         limit = SIM_S_SLACK + options.max_sim_s_per_move * max(1, len(expected.exploration))
         outcome.exploration_result, failure = _wait(
-            explore, log, first, thread, plant, client, limit, options.wall_timeout_s,
+            explore, log, first, thread, plant, client, limit, options,
             "the exploration")
         _fold_exploration(outcome, log.since(first), sim_start)
         outcome.exploration_sim_s = plant.sim_s - sim_start
@@ -228,7 +235,7 @@ def run_maze(client, maze, plant, thread, options: HilOptions | None = None,
             speed = client.speed_run()
             limit = SIM_S_SLACK + options.max_sim_s_per_move * max(1, expected.shortest_cells or 1)
             outcome.speed_run_result, failure = _wait(
-                speed, log, first, thread, plant, client, limit, options.wall_timeout_s,
+                speed, log, first, thread, plant, client, limit, options,
                 "the speed run")
             _fold_speed_run(outcome, log.since(first))
             outcome.speed_run_sim_s = plant.sim_s - speed_start
