@@ -37,9 +37,10 @@ def test_handshake_names_a_board_of_this_protocol(board):
     assert hello.schema_hash == SCHEMA_HASH
     assert hello.param_count == len(PARAMS)
     assert hello.maze_width >= 4 and hello.maze_height >= 4
-    expected_kind = {"emu": "EMULATOR", "sim": "SIMAVR"}.get(board.kind)
-    if expected_kind is not None:
-        assert hello.board_kind == enum_value("BoardKind", expected_kind)
+    # the sketch cannot tell simavr from a Nano: under simavr it may say FIRMWARE or SIMAVR
+    expected_kinds = {"emu": ("EMULATOR",), "sim": ("FIRMWARE", "SIMAVR"),
+                      "port": ("FIRMWARE",)}[board.kind]
+    assert hello.board_kind in [enum_value("BoardKind", kind) for kind in expected_kinds]
     assert board.client.ping() < 1.0
 
 
