@@ -121,7 +121,8 @@ def _percent_less(value, reference):
 def pd_step_response(result: MoveResult, period_ms: int) -> dict:
     """From a recorded move with a disturbance: the PD error's peak, the time to it, the latency
     of the first correction and the time until |error| stays within 5 % of the peak (at least
-    one count), all from the disturbance's first tick, while the profile and PD drive."""
+    one count), all from the disturbance's first tick, while the profile and PD drive; times in
+    whole control ticks of `period_ms` (the trace has one row per tick)."""
     trace = result.trace
     if trace is None or True not in trace.disturbed:
         raise ValueError("pd_step_response needs a recorded move with a disturbance")
@@ -130,7 +131,6 @@ def pd_step_response(result: MoveResult, period_ms: int) -> dict:
     while end < len(trace.running) and trace.running[end]:
         end += 1
     errors = trace.pd_error_counts[start:end]
-    t0 = trace.time_s[start]
     peak_index = max(range(len(errors)), key=lambda i: abs(errors[i])) if errors else 0
     peak = abs(errors[peak_index]) if errors else 0.0
     band = max(SETTLE_BAND_FRACTION * peak, SETTLE_BAND_MIN_COUNTS)
@@ -141,12 +141,11 @@ def pd_step_response(result: MoveResult, period_ms: int) -> dict:
                              if trace.pwm_left[i] != trace.pwm_right[i]), None)
     return {
         "peak_error_counts": peak,
-        "time_to_peak_ms": (trace.time_s[start + peak_index] - t0) * 1000.0,
+        "time_to_peak_ms": float(peak_index * period_ms),
         "first_correction_ms": (None if correction_index is None
-                                else (trace.time_s[correction_index] - t0) * 1000.0),
+                                else float((correction_index - start) * period_ms)),
         "settle_band_counts": band,
-        "settle_time_ms": ((trace.time_s[start + last_outside + 1] - t0) * 1000.0
-                           if settled else None),
+        "settle_time_ms": float((last_outside + 1) * period_ms) if settled else None,
         "settled": settled,
         "disturbance_ms": disturbance_ticks * period_ms,
         "final_heading_error_deg": result.heading_error_deg,

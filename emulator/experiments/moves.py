@@ -100,6 +100,7 @@ class MoveTrace:
     speed_left_mm_s: list = field(default_factory=list)  # from the encoders (what the robot sees)
     speed_right_mm_s: list = field(default_factory=list)
     ground_speed_mm_s: list = field(default_factory=list)  # the body's true forward speed
+    wheel_surface_mm_s: list = field(default_factory=list)  # true tyre surface speed, wheel mean
     profile_pwm: list = field(default_factory=list)
     pd_error_counts: list = field(default_factory=list)
     pwm_left: list = field(default_factory=list)
@@ -245,6 +246,8 @@ class MoveRig:
         trace.speed_left_mm_s.append(self.odometry.speed_left_mm_s)
         trace.speed_right_mm_s.append(self.odometry.speed_right_mm_s)
         trace.ground_speed_mm_s.append(physics.forward_speed_mm_s)
+        trace.wheel_surface_mm_s.append(0.25 * physics.config.wheel_diameter_mm
+                                        * (physics.left.speed_rad_s + physics.right.speed_rad_s))
         trace.profile_pwm.append(motion.profile.pwm if motion.is_active() else 0.0)
         trace.pd_error_counts.append(motion.pd.error if motion.is_active() else 0.0)
         trace.pwm_left.append(actuators[0])  # as applied (a disturbance overrides one wheel)

@@ -190,6 +190,8 @@ def pd_error_figure(plt, trace: RunTrace, title: str, path: Path, disturbance=No
         if settle_s is not None:
             ax.axvline(settle_s, color="tab:green", linewidth=1.2,
                        label=f"settled ({(settle_s - start_s) * 1000:.0f} ms)")
+        ax.set_xlim(max(trace.time_s[0], start_s - 0.15),
+                    min(trace.time_s[-1], (settle_s or start_s + 1.0) + 0.4))
     _mark_events(ax, trace)
     result = _finish(fig, ax, path)
     plt.close(fig)

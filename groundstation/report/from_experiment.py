@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from groundstation.report.figures import (
-    FIGURE_DPI, TIME_LABEL, draw_maze, load_pyplot, write_run_figures,
+    FIGURE_DPI, draw_maze, load_pyplot, write_run_figures,
 )
 from groundstation.report.trace import RunTrace
 
@@ -78,22 +78,28 @@ def _moves_maze_figure(plt, moves: dict, maze, path: Path) -> Path:
 
 
 def _speed_comparison(plt, straights: dict, path: Path) -> Path:
-    fig, ax = plt.subplots(figsize=(10, 4.2), dpi=FIGURE_DPI)
+    fig, (ax, slip_ax) = plt.subplots(2, 1, figsize=(10, 6.2), dpi=FIGURE_DPI, sharex=True,
+                                      gridspec_kw={"height_ratios": (2.2, 1.0)})
     for mode, result in straights.items():
         colour, style, label = MODE_STYLE[mode]
         move = result.trace
         ax.plot(move.time_s, move.ground_speed_mm_s, color=colour, linestyle=style, linewidth=1.5,
                 label=f"{label}: body over ground")
-        wheel = [0.5 * (a + b) for a, b in zip(move.speed_left_mm_s, move.speed_right_mm_s)]
-        ax.plot(move.time_s, wheel, color=colour, linestyle=":", linewidth=1.0,
-                label=f"{label}: wheels (encoders)")
+        ax.plot(move.time_s, move.wheel_surface_mm_s, color=colour, linestyle=":",
+                linewidth=1.2, label=f"{label}: tyre surface (mean of the wheels)")
+        slip = [w - g for w, g in zip(move.wheel_surface_mm_s, move.ground_speed_mm_s)]
+        slip_ax.plot(move.time_s, slip, color=colour, linestyle=style, linewidth=1.2, label=label)
     spec = next(iter(straights.values())).spec
-    ax.set_title(f"{spec.label}: speed with the profile and with the step baseline "
-                 "(the gap between wheels and body is slip)")
-    ax.set_xlabel(TIME_LABEL)
+    ax.set_title(f"{spec.label} from cell ({spec.x},{spec.y}): speed with the profile and with "
+                 "the step baseline (true, from the physics)")
     ax.set_ylabel("speed (mm/s)")
     ax.grid(True, color="#e6e6e6", linewidth=0.6)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
+    ax.legend(loc="upper right", ncol=1, fontsize=8, frameon=False)
+    slip_ax.axhline(0.0, color="#888888", linewidth=0.8)
+    slip_ax.set_ylabel("slip (mm/s)\ntyre - body")
+    slip_ax.set_xlabel("time from the start of the move (s)")
+    slip_ax.grid(True, color="#e6e6e6", linewidth=0.6)
+    slip_ax.legend(loc="lower right", fontsize=8, frameon=False)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -140,8 +146,9 @@ def _bars_figure(plt, report: dict, path: Path) -> Path:
         ax.set_ylabel(unit)
         ax.set_ylim(0, max(values) * 1.2 if max(values) > 0 else 1.0)
         ax.grid(True, axis="y", color="#e6e6e6", linewidth=0.6)
-    fig.suptitle(f"Trapezoid profile against the step baseline ({report['maze']}, "
-                 f"{report['runs']} run(s))")
+    runs = f"{report['runs']} run" + ("s" if report["runs"] != 1 else "")
+    fig.suptitle(f"Trapezoid profile against the step baseline ({report['maze']}, {runs}, "
+                 "same moves)")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
