@@ -204,7 +204,8 @@ class StreamDecoder:
 
     Counts what it dropped and why (`dropped`, a Counter by reason, and `bytes_dropped`) and keeps
     the last few drops with their details in `recent_drops`. Never raises on bad input. The work
-    is done by protocol.framing.FrameSplitter (the C extension when it is built).
+    is done by protocol.framing.FrameSplitter (the C extension when it is built). One decoder per
+    byte stream, fed from one thread.
     """
 
     def __init__(self, keep_recent_drops: int = 16, splitter_type=None) -> None:

@@ -12,7 +12,8 @@ not part of a good frame (delimiters of good frames excepted).
 
 Two implementations with identical results: the C extension `protocol._framing` (built by
 `pip install -e .` when a C compiler and the Python headers are there) and `PyFrameSplitter`
-below, used automatically when the extension is missing. The tests check that both agree.
+below, used automatically when the extension is missing (or when the environment variable
+MICROMOUSE_PURE_PYTHON is set). The tests check that both agree.
 """
 from __future__ import annotations
 
