@@ -111,12 +111,12 @@ def test_step_baseline_steps_to_the_cruise_pwm_at_once(maze):
 
 
 def test_pd_step_response_settles_and_fails_without_the_pd(maze):
-    response = pd_step_response(run_disturbance(maze, ParamStore(), seed=0), 16)
+    response = pd_step_response(*run_disturbance(maze, ParamStore(), seed=0), 16)
     assert response["peak_error_counts"] >= 5
     assert response["first_correction_ms"] == 16.0  # the next control tick reacts
     assert response["settled"] and 16.0 < response["settle_time_ms"] < 1000.0
     no_pd = ParamStore({"kp_straight": 0.0, "kd_straight": 0.0})
-    open_loop = pd_step_response(run_disturbance(maze, no_pd, seed=0), 16)
+    open_loop = pd_step_response(*run_disturbance(maze, no_pd, seed=0), 16)
     assert not open_loop["settled"]  # nothing steers the error back: the measurement can fail
 
 
@@ -133,10 +133,12 @@ def test_parameter_overrides_are_checked_by_the_schema():
 
 def test_cli_prints_json_with_the_overrides_in_force(capsys):
     assert main(["experiment", "control", "--runs", "1", "--no-solve", "--json",
-                 "--set", "kp_rotation=8", "--set", "turn_max_pwm=60"]) == 0
+                 "--set", "kp_rotation=8", "--set", "turn_max_pwm=60", "--mismatch", "5"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["overrides"] == {"kp_rotation": 8.0, "turn_max_pwm": 60.0}
     assert report["parameters"]["kp_rotation"] == 8.0
+    assert report["motor_mismatch_pct"] == 5.0
+    assert report["profile"]["straight_heading_error_deg"]["worst"] > 0.05  # the weak motor pulls
     assert {c["claim"] for c in report["claims"]} >= {"position accuracy", "PD responsiveness"}
     assert report["solve"] is None
 

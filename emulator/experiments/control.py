@@ -118,27 +118,38 @@ def _percent_less(value, reference):
     return 100.0 * (reference - value) / reference
 
 
-def pd_step_response(result: MoveResult, period_ms: int) -> dict:
-    """From a recorded move with a disturbance: the PD error's peak, the time to it, the latency
-    of the first correction and the time until |error| stays within 5 % of the peak (at least
-    one count), all from the disturbance's first tick, while the profile and PD drive; times in
-    whole control ticks of `period_ms` (the trace has one row per tick)."""
-    trace = result.trace
-    if trace is None or True not in trace.disturbed:
-        raise ValueError("pd_step_response needs a recorded move with a disturbance")
+def disturbance_response(disturbed: MoveResult, reference: MoveResult) -> list[float]:
+    """Per tick, the PD error of the disturbed move minus that of the same move undisturbed
+    (the dynamics are deterministic, so the difference is the disturbance's effect alone; with
+    a motor mismatch the PD holds a speed-dependent error of its own, which this removes)."""
+    ours, theirs = disturbed.trace.pd_error_counts, reference.trace.pd_error_counts
+    return [e - (theirs[i] if i < len(theirs) else 0.0) for i, e in enumerate(ours)]
+
+
+def pd_step_response(disturbed: MoveResult, reference: MoveResult, period_ms: int) -> dict:
+    """From a recorded move with a disturbance and the same move without it: the peak of the
+    disturbance's effect on the PD error, the time to it, the latency of the first correction
+    and the time until the effect stays within 5 % of the peak (at least one count), all from
+    the disturbance's first tick, while the profile and PD drive; times in whole control ticks
+    of `period_ms` (the traces have one row per tick)."""
+    trace = disturbed.trace
+    if trace is None or True not in trace.disturbed or reference.trace is None:
+        raise ValueError("pd_step_response needs two recorded moves, one with a disturbance")
     start = trace.disturbed.index(True)
     end = start
     while end < len(trace.running) and trace.running[end]:
         end += 1
-    errors = trace.pd_error_counts[start:end]
+    errors = disturbance_response(disturbed, reference)[start:end]
     peak_index = max(range(len(errors)), key=lambda i: abs(errors[i])) if errors else 0
     peak = abs(errors[peak_index]) if errors else 0.0
     band = max(SETTLE_BAND_FRACTION * peak, SETTLE_BAND_MIN_COUNTS)
     last_outside = max((i for i, e in enumerate(errors) if abs(e) > band), default=-1)
     settled = last_outside + 1 < len(errors)
     disturbance_ticks = sum(trace.disturbed)
+    reference_pwm = reference.trace
     correction_index = next((i for i in range(start + disturbance_ticks, end)
-                             if trace.pwm_left[i] != trace.pwm_right[i]), None)
+                             if trace.pwm_left[i] - trace.pwm_right[i]
+                             != reference_pwm.pwm_left[i] - reference_pwm.pwm_right[i]), None)
     return {
         "peak_error_counts": peak,
         "time_to_peak_ms": float(peak_index * period_ms),
@@ -148,35 +159,40 @@ def pd_step_response(result: MoveResult, period_ms: int) -> dict:
         "settle_time_ms": float((last_outside + 1) * period_ms) if settled else None,
         "settled": settled,
         "disturbance_ms": disturbance_ticks * period_ms,
-        "final_heading_error_deg": result.heading_error_deg,
-        "final_cross_error_mm": result.cross_error_mm,
+        "final_heading_error_deg": disturbed.heading_error_deg,
+        "final_cross_error_mm": disturbed.cross_error_mm,
     }
 
 
 # -- the experiment -----------------------------------------------------------------------------
 def run_moves(maze, params: ParamStore, runs: int, seed: int, config=None,
-              record: bool = False) -> dict:
+              record: bool = False, left_pwm_scale: float = 1.0) -> dict:
     """The suite `runs` times with both modes; each run on a fresh robot seeded `seed + run`."""
     suite = build_suite(maze)
     baseline = step_baseline_params(params)
     results = {"profile": [], "step": []}
     for run in range(runs):
         for mode, mode_params in (("profile", params), ("step", baseline)):
-            rig = MoveRig(maze, params, config=config, seed=seed + run)
+            rig = MoveRig(maze, params, config=config, seed=seed + run,
+                          left_pwm_scale=left_pwm_scale)
             for spec in suite:
                 results[mode].append(rig.run(spec, mode_params, mode, record=record and run == 0))
     return {"suite": suite, "results": results}
 
 
-def run_disturbance(maze, params: ParamStore, seed: int, config=None) -> MoveResult:
-    """The longest straight of the suite with the left wheel short-braked for one tick half a
-    cell in (profile mode), recorded."""
+def run_disturbance(maze, params: ParamStore, seed: int, config=None,
+                    left_pwm_scale: float = 1.0) -> tuple[MoveResult, MoveResult]:
+    """The longest straight of the suite (profile mode) with the left wheel short-braked for one
+    tick half a cell in, and the same move undisturbed; both recorded."""
     suite = build_suite(maze)
     straight = max((s for s in suite if s.kind == "forward"), key=lambda s: s.amount)
-    rig = MoveRig(maze, params, config=config, seed=seed)
+    rig = MoveRig(maze, params, config=config, seed=seed, left_pwm_scale=left_pwm_scale)
     rig.geometry.load(params)
     disturbance = Disturbance(wheel="left", after_counts=rig.geometry.cell_counts / 2, ticks=1)
-    return rig.run(straight, params, "profile", disturbance=disturbance, record=True)
+    disturbed = rig.run(straight, params, "profile", disturbance=disturbance, record=True)
+    reference = MoveRig(maze, params, config=config, seed=seed,
+                        left_pwm_scale=left_pwm_scale).run(straight, params, "profile", record=True)
+    return disturbed, reference
 
 
 def run_solve(runs: int, seed: int, overrides: dict) -> dict:
@@ -205,18 +221,25 @@ def run_solve(runs: int, seed: int, overrides: dict) -> dict:
 
 
 def run_control_experiment(maze, overrides: dict | None = None, runs: int = 3, seed: int = 0,
-                           record: bool = False, solve: bool = True, config=None) -> dict:
+                           record: bool = False, solve: bool = True, config=None,
+                           mismatch_pct: float = 0.0) -> dict:
     """Everything `gs experiment control` prints; with `record`, the moves of the first run and
-    the disturbance run keep their traces (report["traces"])."""
+    the disturbance run keep their traces (report["traces"]). `mismatch_pct`: the left motor
+    that much weaker than the right in the move suite (0 = the emulator's default robot)."""
     if runs < 1:
         raise ValueError(f"runs = {runs}: at least 1")
+    if not 0.0 <= mismatch_pct < 100.0:
+        raise ValueError(f"motor mismatch {mismatch_pct} %: must be in 0..100")
     overrides = dict(overrides or {})
     params = ParamStore(overrides)
-    moves = run_moves(maze, params, runs, seed, config=config, record=record)
+    scale = 1.0 - mismatch_pct / 100.0
+    moves = run_moves(maze, params, runs, seed, config=config, record=record,
+                      left_pwm_scale=scale)
     profile = summarize(moves["results"]["profile"])
     step = summarize(moves["results"]["step"])
-    disturbed = run_disturbance(maze, params, seed, config=config)
-    pd = pd_step_response(disturbed, int(params["control_period_ms"]))
+    disturbed, undisturbed = run_disturbance(maze, params, seed, config=config,
+                                             left_pwm_scale=scale)
+    pd = pd_step_response(disturbed, undisturbed, int(params["control_period_ms"]))
     solve_figures = run_solve(runs, seed, overrides) if solve else None
     comparison = {
         "slip_reduction_pct": _percent_less(profile["slip_mm_total"], step["slip_mm_total"]),
@@ -231,6 +254,7 @@ def run_control_experiment(maze, overrides: dict | None = None, runs: int = 3, s
     }
     report = {
         "maze": maze.name, "runs": runs, "seed": seed, "overrides": overrides,
+        "motor_mismatch_pct": mismatch_pct,
         "parameters": {name: params[name] for name in (
             "kp_straight", "kd_straight", "kp_rotation", "kd_rotation", "profile_start_pwm",
             "profile_max_pwm", "profile_accel_pwm", "profile_decel_pwm", "profile_decel_counts",
@@ -246,7 +270,7 @@ def run_control_experiment(maze, overrides: dict | None = None, runs: int = 3, s
         report["traces"] = {
             "moves": {mode: [r for r in rows if r.trace is not None]
                       for mode, rows in moves["results"].items()},
-            "disturbance": disturbed,
+            "disturbance": (disturbed, undisturbed),
         }
     return report
 
@@ -348,9 +372,11 @@ def format_report(report: dict) -> str:
              "turns": sum(1 for s in suite if s["kind"] == "turn")}
     overrides = ", ".join(f"{k}={v:g}" for k, v in report["overrides"].items()) or "none"
     p = report["parameters"]
+    mismatch = (f", left motor {report['motor_mismatch_pct']:g} % weaker"
+                if report["motor_mismatch_pct"] else "")
     lines = [
         f"gs experiment control: maze {report['maze']}, {report['runs']} run(s), seed "
-        f"{report['seed']}, overrides: {overrides}",
+        f"{report['seed']}, overrides: {overrides}{mismatch}",
         f"parameters: kp_straight {p['kp_straight']:g}, kd_straight {p['kd_straight']:g}, "
         f"kp_rotation {p['kp_rotation']:g}, kd_rotation {p['kd_rotation']:g}; profile start "
         f"{p['profile_start_pwm']:g} +{p['profile_accel_pwm']:g}/-{p['profile_decel_pwm']:g} "

@@ -15,7 +15,9 @@ and the motion's final short brake stops the robot. No controller code is change
 
 A `Disturbance` replaces the controller's output of one wheel for some ticks (between the
 controller and the physics), e.g. a short brake of the left wheel during a straight: the PD
-straight's step response is read from the PD error that follows.
+straight's step response is read from the PD error that follows. `left_pwm_scale` < 1 makes
+the left motor weaker than the right (its PWM is scaled on the way to the physics), the
+mismatch every real pair of motors has and the PD straight exists for.
 """
 from __future__ import annotations
 
@@ -138,9 +140,12 @@ class MoveRig:
     """The physics and the controller's motion, one move at a time."""
 
     def __init__(self, maze, params: ParamStore, config: RobotConfig | None = None,
-                 seed: int = 0) -> None:
+                 seed: int = 0, left_pwm_scale: float = 1.0) -> None:
+        if not 0.0 < left_pwm_scale <= 1.0:
+            raise ValueError(f"left_pwm_scale = {left_pwm_scale}: must be in (0, 1]")
         self.maze = maze
         self.params = params
+        self.left_pwm_scale = left_pwm_scale  # < 1: a weaker left motor (its PWM scaled)
         self.physics = RobotPhysics(maze, config or RobotConfig(), seed)
         self.geometry = RobotGeometry()
         self.motion = Motion()
@@ -201,6 +206,8 @@ class MoveRig:
                 actuators[side], actuators[2 + side] = disturbance.pwm, disturbance.mode
                 disturbed_ticks += 1
                 disturbed = True
+            if self.left_pwm_scale != 1.0:
+                actuators[0] = int(actuators[0] * self.left_pwm_scale)
             if trace is not None:
                 self._sample(trace, frame, start_s, start_slip, start_motor, actuators, disturbed)
             if motion.is_done():

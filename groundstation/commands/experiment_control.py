@@ -1,7 +1,7 @@
 """`gs experiment control`: the paper's control claims measured in the emulator (docs/EXPERIMENTS.md).
 
     gs experiment control [--maze NAME|FILE] [--runs N] [--seed S] [--plot DIR] [--json]
-                          [--set NAME=VALUE ...] [--no-solve]
+                          [--set NAME=VALUE ...] [--mismatch PCT] [--no-solve]
 
 Runs one-cell moves, multi-cell moves and 90-degree turns with full physics, with the paper's
 trapezoidal profile and with a step baseline; measures position and heading errors against the
@@ -34,6 +34,9 @@ def register_control(experiments) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         dest="overrides", help="override a board parameter (repeatable), e.g. "
                                                "--set kp_straight=2.0")
+    parser.add_argument("--mismatch", type=float, default=0.0, metavar="PCT",
+                        help="make the left motor PCT %% weaker than the right in the move suite "
+                             "(default 0: the emulator's default robot)")
     parser.add_argument("--no-solve", action="store_true",
                         help="skip the paper-4x4 solve (the move suite only)")
     parser.set_defaults(func=run_control)
@@ -45,6 +48,8 @@ def run_control(args) -> int:
 
     if args.runs < 1:
         raise UserError(f"--runs {args.runs}: at least 1")
+    if not 0.0 <= args.mismatch < 100.0:
+        raise UserError(f"--mismatch {args.mismatch:g}: a percentage in 0..100 (exclusive)")
     try:
         overrides = parse_overrides(args.overrides)
     except ValueError as error:
@@ -58,7 +63,8 @@ def run_control(args) -> int:
             raise UserError(str(error)) from None
     try:
         report = run_control_experiment(maze, overrides, runs=args.runs, seed=args.seed,
-                                        record=args.plot is not None, solve=not args.no_solve)
+                                        record=args.plot is not None, solve=not args.no_solve,
+                                        mismatch_pct=args.mismatch)
     except ValueError as error:
         raise UserError(f"maze {args.maze}: {error}") from None
     written = []

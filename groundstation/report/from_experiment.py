@@ -14,6 +14,7 @@ from groundstation.report.figures import (
     FIGURE_DPI, draw_maze, load_pyplot, write_run_figures,
 )
 from groundstation.report.trace import RunTrace
+from emulator.experiments.control import disturbance_response
 
 MODE_STYLE = {"profile": ("tab:blue", "-", "trapezoid profile (paper)"),
               "step": ("tab:red", "--", "step baseline")}
@@ -107,7 +108,7 @@ def _speed_comparison(plt, straights: dict, path: Path) -> Path:
 
 
 def _disturbance_figure(report: dict, maze, out_dir: Path) -> Path:
-    result = report["traces"]["disturbance"]
+    result, reference = report["traces"]["disturbance"]
     pd = report["pd_step_response"]
     move = result.trace
     start = move.disturbed.index(True)
@@ -115,8 +116,9 @@ def _disturbance_figure(report: dict, maze, out_dir: Path) -> Path:
     end_s = start_s + pd["disturbance_ms"] / 1000.0
     settle_s = None if pd["settle_time_ms"] is None else start_s + pd["settle_time_ms"] / 1000.0
     trace = trace_from_move(result, maze)
+    trace.pd_error = disturbance_response(result, reference)
     trace.source = (f"{result.spec.label}, left wheel short-braked {pd['disturbance_ms']} ms "
-                    "half a cell in")
+                    "half a cell in\n(PD error minus that of the undisturbed move)")
     path = write_run_figures(trace, out_dir, prefix="disturbance-", title=trace.source,
                              disturbance=(start_s, end_s, pd["settle_band_counts"], settle_s),
                              kinds=("pd_error",))
