@@ -48,10 +48,15 @@ async def test_calibration_session_reproduces_table1_then_calibrates(tmp_path, m
             # the uncalibrated table of the emulated sensor (LEFT stands for the paper's sensor)
             rows = session.table(0)
             assert [r.ruler_cm for r in rows] == [float(d) for d in range(1, 11)]
+            # within the spread of Table 1: each emulated average lies within the range of the
+            # paper's ten readings at that distance, with a comparable scatter (ten samples per
+            # row are noisy; tests/test_physics_ir.py checks the means on 100 readings)
             for row in rows:
                 paper = TABLE1_READINGS_CM[int(row.ruler_cm)]
                 assert len(row.readings_cm) == 10
-                assert abs(row.average_cm - statistics.fmean(paper)) <= statistics.stdev(paper), row
+                assert min(paper) <= row.average_cm <= max(paper), row
+                spread = statistics.stdev(row.readings_cm)
+                assert statistics.stdev(paper) / 4 <= spread <= statistics.stdev(paper) * 4, row
             assert session.mean_abs_error_pct(0) > 10     # the paper's sensor reads low
             await pilot.click("#cal-fit-button")
             assert session.fits is not None

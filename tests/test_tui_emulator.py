@@ -16,7 +16,7 @@ pytestmark = pytest.mark.timeout(120)
 
 @pytest.fixture
 def emulated_client(tmp_path):
-    link = Link(f"emu://paper-4x4?seed=3&speed=fast&eeprom={tmp_path / 'eeprom.json'}")
+    link = Link(f"emu://paper-4x4?seed=3&speed=3&eeprom={tmp_path / 'eeprom.json'}")
     link.open(wait=True)
     client = BoardClient(link)
     try:
@@ -44,8 +44,7 @@ async def test_keys_run_the_emulated_robot_and_the_maze_fills_in(emulated_client
         await wait_for(pilot, lambda: view.telemetry is not None, 10, "telemetry")
         known_before = sum(1 for b in view.walls if b & 0xF0)
         await pilot.press("e")
-        await wait_for(pilot, lambda: view.state_name() not in ("IDLE", "?"), 10,
-                       "the robot to leave IDLE")
+        await wait_for(pilot, lambda: view.phase_name() == "SEARCH", 10, "the search to start")
         await wait_for(pilot, lambda: sum(1 for b in view.walls if b & 0xF0) > known_before + 2,
                        30, "walls to be learned")
         await pilot.press("space")      # emergency stop
