@@ -88,7 +88,9 @@ def _run(splitter_type, data: bytes, chunk_sizes) -> dict:
         packets += decoder.feed(data[position:position + size])
         position += size
     return {
-        "packets": [(p.seq, p.message, bytes(p.frame)) for p in packets],
+        # repr: exact for floats and equal for NaN (a NaN field is a legal decode)
+        "packets": [(p.seq, repr(p.message), bytes(p.frame)) for p in packets],
+        "messages": [p.message for p in packets],
         "drops": [(d.reason, d.detail) for d in decoder.recent_drops],
         "bytes_in": decoder.bytes_in, "frames_ok": decoder.frames_ok,
         "bytes_dropped": decoder.bytes_dropped,
@@ -103,7 +105,7 @@ def check_stream(data: bytes, chunk_sizes=()) -> dict:
     if CFrameSplitter is not None:
         fast = _run(CFrameSplitter, data, chunk_sizes)
         for key in python:
-            if fast[key] != python[key]:
+            if key != "messages" and fast[key] != python[key]:
                 raise DecoderMismatch(f"C and Python splitters differ in {key} on {data.hex()} "
                                       f"(chunks {chunk_sizes}): C {fast[key]!r}, Python "
                                       f"{python[key]!r}")
@@ -115,7 +117,7 @@ def check_stream(data: bytes, chunk_sizes=()) -> dict:
         raise DecoderMismatch(f"good frames differ from the spec's on {data.hex()}")
     if python["bytes_in"] != len(data) or python["frames_ok"] != len(good):
         raise DecoderMismatch(f"counters {python} do not match {len(data)} bytes, {len(good)} frames")
-    for seq, message, frame in python["packets"]:
+    for (seq, _, frame), message in zip(python["packets"], python["messages"]):
         raw = _cobs_decode(frame)
         if raw[1] != seq or type(message) is not MESSAGE_CLASSES[raw[0]]:
             raise DecoderMismatch(f"packet {message!r} seq {seq} is not frame {frame.hex()}")
