@@ -8,7 +8,7 @@ advances its clock (`run_until`), calls `heartbeat()` twice a wall-clock second 
 from __future__ import annotations
 
 import time
-from collections import OrderedDict, deque
+from collections import Counter, OrderedDict, deque
 from dataclasses import dataclass
 
 from cobs import cobs
@@ -95,7 +95,8 @@ class Board:
         self._rx_buffer = b""
         self._rx_discarding = False
         self._skipped_acks: OrderedDict[bytes, None] = OrderedDict()
-        self.boot(RESET_POWER_ON)
+        self.executed: Counter[str] = Counter()   # frames handled (not answered from the ACK
+        self.boot(RESET_POWER_ON)                 # cache), by message name: exactly-once checks
 
     # =========================================================================================
     # Boot and RAM state
@@ -360,6 +361,7 @@ class Board:
                 return
         handler = getattr(self, f"_on_{name.lower()}", None)
         if handler is not None:
+            self.executed[name] += 1
             handler(packet, message)
         # frames only a board sends (TELEMETRY, ACK, ...) are ignored, as the firmware does
 
