@@ -12,7 +12,7 @@ from binascii import crc_hqx
 from collections import Counter, deque, namedtuple
 from typing import NamedTuple
 
-from cobs import cobs
+from protocol import cobs
 
 from protocol import schema
 from protocol.framing import (  # noqa: F401  (DROP_REASONS, DecodeError: part of this API)

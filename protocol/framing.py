@@ -20,7 +20,7 @@ from __future__ import annotations
 import os
 from binascii import crc_hqx
 
-from cobs import cobs
+from protocol import cobs
 
 DROP_REASONS = ("oversize", "cobs", "too_short", "crc", "unknown_type", "bad_length")
 MIN_RAW_FRAME_BYTES = 4          # type, seq, crc16
@@ -42,7 +42,7 @@ def check_frame(encoded: bytes, classes, max_encoded_bytes: int):
                                       f"{max_encoded_bytes}")
     try:
         raw = cobs.decode(encoded)
-    except cobs.DecodeError:
+    except cobs.CobsError:
         raise DecodeError("cobs", "a length code points past the end of the frame") from None
     if len(raw) < MIN_RAW_FRAME_BYTES:
         raise DecodeError("too_short", f"{len(raw)} bytes decoded, at least "
