@@ -120,7 +120,7 @@ def test_ping_measures_a_round_trip(client):
 
 
 def test_stats_count_lost_frames_and_crc_errors(board, link):
-    from cobs import cobs
+    from protocol import cobs
 
     from protocol import Telemetry, encode
     frames = [encode(Telemetry(time_ms=i), 100 + i) for i in range(10)]

@@ -11,7 +11,7 @@ import time
 from collections import Counter, OrderedDict, deque
 from dataclasses import dataclass
 
-from cobs import cobs
+from protocol import cobs
 
 from protocol import codec
 from protocol.codec import CLASS_BY_NAME, DecodeError, MAX_ENCODED_FRAME_BYTES
