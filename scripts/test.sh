@@ -2,12 +2,26 @@
 # The test command of the README: set up (Python packages) and run every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-python3 -m pip install -q -e ".[test,bench]"
+# Install into the current Python; where the system Python is "externally managed" (Debian's
+# own python3), into a virtual environment in .venv instead.
+PYTHON=python3
+if ! python3 -m pip install -q -e ".[test,bench]" 2>.pip-install.log; then
+    if grep -q externally-managed .pip-install.log; then
+        [ -x .venv/bin/python ] || python3 -m venv .venv
+        PYTHON=.venv/bin/python
+        $PYTHON -m pip install -q -e ".[test,bench]"
+    else
+        cat .pip-install.log >&2
+        exit 1
+    fi
+fi
+rm -f .pip-install.log
+export PATH="$(dirname "$(command -v $PYTHON)"):$PATH"     # `gs` of that environment first
 status=0
-python3 -m pytest -q -p no:cacheprovider "$@" || status=$?
+$PYTHON -m pytest -q -p no:cacheprovider "$@" || status=$?
 # The HIL suite again, against the firmware in simavr (it ran against the emulator above);
 # not when the caller picked tests of their own
 if [ $# -eq 0 ]; then
-    python3 -m pytest -q -p no:cacheprovider tests/hil --board sim || status=$?
+    $PYTHON -m pytest -q -p no:cacheprovider tests/hil --board sim || status=$?
 fi
 exit $status
