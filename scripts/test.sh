@@ -16,7 +16,8 @@ if ! python3 -m pip install -q -e ".[test,bench]" 2>.pip-install.log; then
     fi
 fi
 rm -f .pip-install.log
-export PATH="$(dirname "$(command -v $PYTHON)"):$PATH"     # `gs` of that environment first
+PYTHON_BIN_DIR="$(cd "$(dirname "$(command -v $PYTHON)")" && pwd)"
+export PATH="$PYTHON_BIN_DIR:$PATH"     # the `gs` of that environment first
 status=0
 $PYTHON -m pytest -q -p no:cacheprovider "$@" || status=$?
 # The HIL suite again, against the firmware in simavr (it ran against the emulator above);
