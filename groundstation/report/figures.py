@@ -126,6 +126,28 @@ def _time_axes(plt, title: str, ylabel: str, height_in: float = 4.2):
     return fig, ax
 
 
+STATE_SHADES = ((2, "turning (EXECUTE_TURN)", "#ececec"), (4, "aligning (ALIGN_FRONT)", "#fdf1d6"))
+
+
+def _shade_states(ax, trace: RunTrace) -> None:
+    """Light bands where the robot turned or aligned (the PD error is then the rotation PD's)."""
+    times, states = trace.time_s, trace.state
+    for value, label, colour in STATE_SHADES:
+        first = True
+        i = 0
+        while i < len(states):
+            if states[i] != value:
+                i += 1
+                continue
+            j = i
+            while j + 1 < len(states) and states[j + 1] == value:
+                j += 1
+            end = times[j + 1] if j + 1 < len(times) else times[j]
+            ax.axvspan(times[i], end, color=colour, zorder=-2, label=label if first else None)
+            first = False
+            i = j + 1
+
+
 def _mark_events(ax, trace: RunTrace) -> None:
     for kind, (label, colour) in EVENT_MARKS.items():
         for i, t in enumerate(trace.event_times(kind)):
@@ -167,6 +189,7 @@ def speed_figure(plt, trace: RunTrace, title: str, path: Path) -> Path:
     if trace.ground_speed_mm_s:
         ax.plot(t, trace.ground_speed_mm_s, color="black", linewidth=1.2,
                 label="body over ground (true)")
+    _shade_states(ax, trace)
     _mark_events(ax, trace)
     target = ax.twinx()
     (line,) = target.plot(t, trace.profile_pwm, color="tab:orange", linewidth=1.5,
@@ -192,6 +215,7 @@ def pd_error_figure(plt, trace: RunTrace, title: str, path: Path, disturbance=No
                        label=f"settled ({(settle_s - start_s) * 1000:.0f} ms)")
         ax.set_xlim(max(trace.time_s[0], start_s - 0.15),
                     min(trace.time_s[-1], (settle_s or start_s + 1.0) + 0.4))
+    _shade_states(ax, trace)
     _mark_events(ax, trace)
     result = _finish(fig, ax, path)
     plt.close(fig)
@@ -219,6 +243,7 @@ def pwm_figure(plt, trace: RunTrace, title: str, path: Path) -> Path:
             drawstyle="steps-post")
     ax.plot(trace.time_s, trace.profile_pwm, color="tab:orange", linewidth=1.4, linestyle="--",
             label="profile target")
+    _shade_states(ax, trace)
     _mark_events(ax, trace)
     result = _finish(fig, ax, path)
     plt.close(fig)
