@@ -308,10 +308,13 @@ def _fold_exploration(outcome: HilOutcome, events, sim_start: float) -> None:
 
 
 def _check_cell(outcome: HilOutcome, event) -> None:
-    if event.cell_x >= outcome.width or event.cell_y >= outcome.height or event.heading > 3:
-        _fail(outcome, f"the board reported CELL_ENTERED at ({event.cell_x},{event.cell_y}) "
-                       f"heading {event.heading}: outside the {outcome.width}x{outcome.height} "
-                       f"maze or no heading")
+    """A CELL_ENTERED outside the maze is a broken board state: said once, with the first."""
+    if event.cell_x < outcome.width and event.cell_y < outcome.height and event.heading <= 3:
+        return
+    prefix = "the board reported CELL_ENTERED outside the maze"
+    if not any(failure.startswith(prefix) for failure in outcome.failures):
+        _fail(outcome, f"{prefix} ({outcome.width}x{outcome.height}) or with no heading, first "
+                       f"at ({event.cell_x},{event.cell_y}) heading {event.heading}")
 
 
 def _fold_speed_run(outcome: HilOutcome, events) -> None:
