@@ -1,7 +1,6 @@
 """The calibration pane against the emulator: Table 1 sampled, fitted, saved to board and file."""
 from __future__ import annotations
 
-import asyncio
 import csv
 import json
 import statistics
@@ -14,17 +13,11 @@ from groundstation.link import BoardClient, Link
 from groundstation.tui import view_for_maze
 from groundstation.tui.app import GroundStationApp
 from groundstation.tui.source import ClientSource
+from tests.tui_sources import wait_for
 
 pytestmark = pytest.mark.timeout(180)
 
 
-async def wait_for(pilot, predicate, timeout_s: float, what: str) -> None:
-    loop = asyncio.get_running_loop()
-    deadline = loop.time() + timeout_s
-    while not predicate():
-        if loop.time() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        await pilot.pause(0.05)
 
 
 async def test_calibration_session_reproduces_table1_then_calibrates(tmp_path, monkeypatch):

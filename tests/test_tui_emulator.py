@@ -1,7 +1,6 @@
 """The TUI through Textual's pilot against the real emulator (in-process emu:// port)."""
 from __future__ import annotations
 
-import asyncio
 
 import pytest
 
@@ -10,6 +9,7 @@ from groundstation.link import BoardClient, Link
 from groundstation.tui import view_for_maze
 from groundstation.tui.app import GroundStationApp
 from groundstation.tui.source import ClientSource
+from tests.tui_sources import wait_for
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -26,13 +26,6 @@ def emulated_client(tmp_path):
         link.close()
 
 
-async def wait_for(pilot, predicate, timeout_s: float, what: str) -> None:
-    loop = asyncio.get_running_loop()
-    deadline = loop.time() + timeout_s
-    while not predicate():
-        if loop.time() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
-        await pilot.pause(0.1)
 
 
 async def test_keys_run_the_emulated_robot_and_the_maze_fills_in(emulated_client):

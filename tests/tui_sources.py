@@ -66,3 +66,14 @@ def param_value(name: str, value: float):
                                type=["U8", "U16", "I16", "F32"].index(p.type), value=float(value),
                                min=float(p.min), max=float(p.max), default=float(p.default),
                                unit=p.unit, name=p.name)
+
+
+async def wait_for(pilot, predicate, timeout_s: float, what: str) -> None:
+    """Let the app run until `predicate()` holds; fail naming `what` after `timeout_s`."""
+    import asyncio
+    loop = asyncio.get_running_loop()
+    deadline = loop.time() + timeout_s
+    while not predicate():
+        if loop.time() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        await pilot.pause(0.05)
