@@ -50,6 +50,8 @@ class NativeFirmware:
         lib.mm_pd_update.argtypes = [ctypes.c_float] * 3
         lib.mm_param.restype = ctypes.c_float
         lib.mm_time_ms.restype = ctypes.c_uint32
+        lib.mm_ir_distance.restype = ctypes.c_float
+        lib.mm_ir_distance.argtypes = [ctypes.c_int, ctypes.c_float, ctypes.c_float, ctypes.c_float]
 
     # -- the whole firmware --------------------------------------------------------------
     def power_on(self, keep_eeprom: bool = False) -> None:
@@ -153,6 +155,9 @@ class NativeFirmware:
 
     def stopping_counts(self, pwm, floor_pwm, decel, speed) -> float:
         return self.lib.mm_stopping_counts(pwm, floor_pwm, decel, speed)
+
+    def ir_distance_mm(self, raw: int, a: float, b: float, c: float) -> float:
+        return self.lib.mm_ir_distance(raw, a, b, c)
 
     def pd_reset(self):
         self.lib.mm_pd_reset()

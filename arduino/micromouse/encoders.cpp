@@ -2,7 +2,8 @@
  * encoders_init(), our own ISRs (shorter than attachInterrupt's dispatcher). */
 #if defined(__AVR__)
 #include "encoders.h"
-#include <Arduino.h>
+#include <avr/interrupt.h>
+#include <avr/io.h>
 #include <util/atomic.h>
 #include "config.h"
 
@@ -21,10 +22,8 @@ ISR(INT1_vect) { /* right A (PD3) changed; B is PD5 */
 }
 
 void encoders_init() {
-  pinMode(PIN_ENCODER_LEFT_A, INPUT_PULLUP);
-  pinMode(PIN_ENCODER_RIGHT_A, INPUT_PULLUP);
-  pinMode(PIN_ENCODER_LEFT_B, INPUT_PULLUP);
-  pinMode(PIN_ENCODER_RIGHT_B, INPUT_PULLUP);
+  DDRD &= (uint8_t)~(_BV(PD2) | _BV(PD3) | _BV(PD4) | _BV(PD5));
+  PORTD |= _BV(PD2) | _BV(PD3) | _BV(PD4) | _BV(PD5); /* pull-ups */
   EICRA = (uint8_t)((EICRA & ~0x0F) | _BV(ISC00) | _BV(ISC10)); /* any logical change */
   EIFR = _BV(INTF0) | _BV(INTF1);
   EIMSK |= _BV(INT0) | _BV(INT1);

@@ -1,64 +1,52 @@
-/* motors.cpp: motors.h on the TB6612FNG. Direction pins by direct port writes (a tick sets four
- * of them); PWM with analogWrite on Timer1 (OC1A/OC1B, 8-bit phase-correct, TOP 255: the
- * simavr harness reads OCR1A/OCR1B, docs/SIM.md). */
+/* motors.cpp: motors.h on the TB6612FNG. Direction pins by direct port writes; PWM on Timer1's
+ * compare outputs OC1A (D9, left) and OC1B (D10, right), connected once in motors_init: the
+ * Arduino core's 8-bit phase-correct mode (TOP 255, about 490 Hz), the duty written straight to
+ * OCR1A/OCR1B (0 = always low, 255 = always high), as docs/SIM.md's harness reads it. */
 #if defined(__AVR__)
 #include "motors.h"
-#include <Arduino.h>
+#include <avr/io.h>
 #include "config.h"
 #include "protocol_generated.h"
 
 /* AIN1 PD6, AIN2 PD7, BIN1 PB0, BIN2 PB3, STBY PB4 (config.h pins 6, 7, 8, 11, 12). */
-static void left_inputs(bool in1, bool in2) {
-  uint8_t port = PORTD & (uint8_t)~(_BV(PD6) | _BV(PD7));
-  PORTD = (uint8_t)(port | (in1 ? _BV(PD6) : 0) | (in2 ? _BV(PD7) : 0));
-}
-
-static void right_inputs(bool in1, bool in2) {
-  uint8_t port = PORTB & (uint8_t)~(_BV(PB0) | _BV(PB3));
-  PORTB = (uint8_t)(port | (in1 ? _BV(PB0) : 0) | (in2 ? _BV(PB3) : 0));
-}
-
 void motors_init() {
-  pinMode(PIN_MOTOR_LEFT_IN1, OUTPUT);
-  pinMode(PIN_MOTOR_LEFT_IN2, OUTPUT);
-  pinMode(PIN_MOTOR_RIGHT_IN1, OUTPUT);
-  pinMode(PIN_MOTOR_RIGHT_IN2, OUTPUT);
-  pinMode(PIN_MOTOR_LEFT_PWM, OUTPUT);
-  pinMode(PIN_MOTOR_RIGHT_PWM, OUTPUT);
-  pinMode(PIN_MOTOR_STBY, OUTPUT);
+  DDRD |= _BV(PD6) | _BV(PD7);
+  DDRB |= _BV(PB0) | _BV(PB1) | _BV(PB2) | _BV(PB3) | _BV(PB4);
+  TCCR1A = (uint8_t)(_BV(COM1A1) | _BV(COM1B1) | _BV(WGM10)); /* phase-correct 8-bit, non-inverting */
+  TCCR1B = (uint8_t)(_BV(CS11) | _BV(CS10));                  /* clk/64, as the core */
   motors_brake();
-  digitalWrite(PIN_MOTOR_STBY, HIGH);
+  PORTB |= _BV(PB4); /* STBY high: driver enabled */
 }
 
-static void apply_one(bool left, uint8_t mode, int16_t pwm) {
-  bool in1 = false, in2 = false;
-  uint8_t duty = 0;
-  if (mode == MOTOR_MODE_DRIVE) {
-    if (pwm > 255) pwm = 255;
-    if (pwm < -255) pwm = -255;
-    bool forward = pwm >= 0;
-    in1 = forward;
-    in2 = !forward;
-    duty = (uint8_t)(forward ? pwm : -pwm);
-  } else if (mode == MOTOR_MODE_SHORT_BRAKE) {
-    in1 = in2 = true;
-  } /* STOP: both low, coast */
-  if (left) {
-    left_inputs(in1, in2);
-    analogWrite(PIN_MOTOR_LEFT_PWM, duty);
-  } else {
-    right_inputs(in1, in2);
-    analogWrite(PIN_MOTOR_RIGHT_PWM, duty);
-  }
+/* The IN1/IN2 pair of a mode and PWM sign: bit0 IN1, bit1 IN2. */
+static uint8_t inputs_of(uint8_t mode, int16_t pwm) {
+  if (mode == MOTOR_MODE_DRIVE) return pwm >= 0 ? 1 : 2;
+  if (mode == MOTOR_MODE_SHORT_BRAKE) return 3;
+  return 0; /* STOP: both low, coast */
+}
+
+static uint8_t duty_of(uint8_t mode, int16_t pwm) {
+  if (mode != MOTOR_MODE_DRIVE) return 0;
+  if (pwm < 0) pwm = (int16_t)-pwm;
+  return pwm > 255 ? 255 : (uint8_t)pwm;
 }
 
 void motors_apply(const ActuatorFrame &out) {
-  apply_one(true, out.mode_left, (int16_t)(MOTOR_LEFT_SIGN * out.pwm_left));
-  apply_one(false, out.mode_right, (int16_t)(MOTOR_RIGHT_SIGN * out.pwm_right));
+  int16_t left = (int16_t)(MOTOR_LEFT_SIGN * out.pwm_left), right = (int16_t)(MOTOR_RIGHT_SIGN * out.pwm_right);
+  uint8_t in_left = inputs_of(out.mode_left, left), in_right = inputs_of(out.mode_right, right);
+  OCR1A = duty_of(out.mode_left, left);
+  OCR1B = duty_of(out.mode_right, right);
+  PORTD = (uint8_t)((PORTD & (uint8_t)~(_BV(PD6) | _BV(PD7))) | ((in_left & 1) ? _BV(PD6) : 0) |
+                    ((in_left & 2) ? _BV(PD7) : 0));
+  uint8_t sreg = SREG; /* PORTB also carries the debug pin: no interrupt between read and write */
+  __asm__ __volatile__("cli" ::: "memory");
+  PORTB = (uint8_t)((PORTB & (uint8_t)~(_BV(PB0) | _BV(PB3))) | ((in_right & 1) ? _BV(PB0) : 0) |
+                    ((in_right & 2) ? _BV(PB3) : 0));
+  SREG = sreg;
 }
 
 void motors_brake() {
-  apply_one(true, MOTOR_MODE_SHORT_BRAKE, 0);
-  apply_one(false, MOTOR_MODE_SHORT_BRAKE, 0);
+  ActuatorFrame brake = {0, 0, MOTOR_MODE_SHORT_BRAKE, MOTOR_MODE_SHORT_BRAKE};
+  motors_apply(brake);
 }
 #endif

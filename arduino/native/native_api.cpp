@@ -181,3 +181,7 @@ API int mm_frame_decode(const uint8_t *data, int length, uint8_t *results, int c
   }
   return n;
 }
+
+/* ---- IR conversion (walls.h) ---- */
+#include "walls.h"
+API float mm_ir_distance(int raw, float a, float b, float c) { return ir_distance_mm((uint16_t)raw, a, b, c); }
