@@ -90,6 +90,9 @@ class RobotPhysics:
         self.config = config
         self.seed = seed
         self._rng = NormalStream(seed)
+        # the calibration bench draws its own noise, so its readings depend only on the seed and
+        # not on how many control ticks ran before (in real time that is the wall clock's say)
+        self._bench_rng = NormalStream(seed ^ 0x5EED_BE4C)
         cfg = config
         self.walls = WallGeometry(maze, reach_mm=cfg.bounding_radius_mm + 20.0)
         self.collisions: list[Collision] = []
@@ -440,7 +443,7 @@ class RobotPhysics:
     def ir_reading_at_mm(self, sensor: int, distance_mm: float) -> int:
         """One reading of `sensor` with a target `distance_mm` in front of it (a calibration
         bench: a card held at a ruler distance), with the sensor's own gain and noise."""
-        return self._ir_models[sensor].read(distance_mm, self._rng)
+        return self._ir_models[sensor].read(distance_mm, self._bench_rng)
 
     def sensor_frame(self) -> SensorFrame:
         """The sensors now, as the firmware reads them (IR with noise, encoders, battery)."""
