@@ -75,14 +75,33 @@ uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
 uint16_t link_rx_frames_bad() { return decoder.frames_bad; }
 uint16_t link_rx_bytes_dropped() { return decoder.bytes_dropped; }
 
+/* The frame goes straight from `buffer` into the TX ring, COBS-encoded on the way (each block's
+ * code byte, then its bytes: no second buffer on the stack). A raw frame is shorter than 254
+ * bytes, so its encoding is exactly one byte longer, plus the two delimiters. */
 bool link_send(uint8_t type, uint8_t *buffer, uint8_t payload_length) {
-  uint8_t wire[FRAME_WIRE_BYTES];
-  uint8_t length = frame_encode(buffer, type, tx_seq, payload_length, wire);
-  if (board_serial_available_for_write() < length) {
+  uint8_t raw_length = (uint8_t)(FRAME_HEADER_BYTES + payload_length + 2);
+  if (board_serial_available_for_write() < (uint16_t)(raw_length + 3)) {
     link_stats.tx_frames_dropped++;
     return false;
   }
-  board_serial_write(wire, length);
+  buffer[0] = type;
+  buffer[1] = tx_seq;
+  uint16_t crc = crc16(buffer, (uint16_t)(raw_length - 2));
+  buffer[raw_length - 2] = (uint8_t)crc;
+  buffer[raw_length - 1] = (uint8_t)(crc >> 8);
+  static const uint8_t DELIMITER = 0;
+  board_serial_write(&DELIMITER, 1);
+  uint8_t start = 0;
+  for (;;) {
+    uint8_t end = start;
+    while (end < raw_length && buffer[end] != 0) end++;
+    uint8_t code = (uint8_t)(end - start + 1);
+    board_serial_write(&code, 1);
+    board_serial_write(buffer + start, (uint8_t)(end - start));
+    if (end >= raw_length) break;
+    start = (uint8_t)(end + 1); /* the zero is implied by the code */
+  }
+  board_serial_write(&DELIMITER, 1);
   tx_seq++;
   return true;
 }
