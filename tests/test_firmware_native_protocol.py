@@ -180,7 +180,8 @@ def test_unknown_type_bad_length_and_garbage_get_errors_and_change_nothing(lib, 
     host.send(command("REQUEST_DIAGNOSTICS"))
     host.pump(20)
     diagnostics = host.take(protocol.Diagnostics)[-1]
-    assert diagnostics.rx_frames_bad >= 2 and diagnostics.rx_bytes_dropped > 700
+    # the unknown type and the wrong length count as bad frames too (the SPEC's drop reasons)
+    assert diagnostics.rx_frames_bad >= 4 and diagnostics.rx_bytes_dropped > 700
     assert lib.controller_state()["state"] == enum_value("RobotState", "IDLE")
 
 
@@ -190,7 +191,8 @@ def test_commands_are_deduplicated_by_type_seq_and_crc(lib, host):
     first = host.ack_for(protocol.Command.TYPE_ID, 40)
     lib.send(frame)  # the retry: the same bytes
     second = host.ack_for(protocol.Command.TYPE_ID, 40)
-    assert first.result == second.result == result("OK")  # not BUSY: it did not run twice
+    # a long command: IN_PROGRESS now, the final ACK when the run ends; not BUSY: it did not run twice
+    assert first.result == second.result == result("IN_PROGRESS")
     other = host.ack_for(protocol.Command.TYPE_ID, host.send(command("START_EXPLORE", 0, 255, 255)))
     assert other.result == result("BUSY")
 
@@ -225,6 +227,32 @@ def test_estop_brakes_at_once_and_latches(lib, host):
     assert any(e.kind == enum_value("EventKind", "ESTOP") for e in host.take(protocol.Event))
 
 
+def test_runs_answer_in_progress_then_a_final_ack(lib, host):
+    """START_EXPLORE (and RETURN_TO_START, SPEED_RUN) are long commands: IN_PROGRESS at once, one
+    run at a time, and a final ACK when the run ends: FAILED when a STOP or an ESTOP ended it."""
+    command_type = protocol.Command.TYPE_ID
+    lib.set_sensors((0, 0, 0, 0), 0, 0)
+    for stopper in ("STOP", "ESTOP"):
+        explore = protocol.encode(command("START_EXPLORE", 0, 255, 255), host.seq)
+        seq = host.seq
+        host.seq += 1
+        lib.send(explore)
+        assert host.ack_for(command_type, seq).result == result("IN_PROGRESS")
+        busy = host.ack_for(command_type, host.send(command("SPEED_RUN")))
+        assert busy.result == result("BUSY")
+        host.pump(100)
+        assert not [a for a in host.take(protocol.Ack) if a.acked_seq == seq], "ended too early"
+        stop = host.send(command(stopper))
+        host.pump(20)
+        acks = host.take(protocol.Ack)
+        assert [a.result for a in acks if a.acked_seq == stop] == [result("OK")]
+        assert [(a.result, a.progress_pct < 100) for a in acks if a.acked_seq == seq] == \
+            [(result("FAILED"), True)]
+        lib.send(explore)  # a retry of the finished command gets its final answer, runs nothing
+        assert host.ack_for(command_type, seq).result == result("FAILED")
+        assert lib.controller_state()["state"] == enum_value("RobotState", "IDLE")
+
+
 def test_calibration_streams_samples_with_progress(lib, host):
     lib.set_sensors((100, 200, 300, 400), 0, 0)
     seq = host.send(command("CALIBRATE_SAMPLE", value=20))
@@ -253,7 +281,8 @@ def test_hil_lock_step_and_failsafe(lib, host):
     ack = host.ack_for(protocol.HilSensor.TYPE_ID, host.send(hil))
     assert ack.result == result("NOT_IN_HIL")
     assert host.ack_for(protocol.Command.TYPE_ID, host.send(command("SET_MODE", 1))).result == result("OK")
-    host.ack_for(protocol.Command.TYPE_ID, host.send(command("START_EXPLORE", 0, 255, 255)))
+    explore = host.send(command("START_EXPLORE", 0, 255, 255))
+    assert host.ack_for(protocol.Command.TYPE_ID, explore).result == result("IN_PROGRESS")
     left = right = 0
     for tick in range(1, 60):
         host.send(hil._replace(tick=tick, time_ms=16 * tick, encoder_left=left, encoder_right=right))
@@ -272,6 +301,8 @@ def test_hil_lock_step_and_failsafe(lib, host):
     host.pump(400)  # no HIL frames for longer than hil_timeout_ms (250)
     events = [e.kind for e in host.take(protocol.Event)]
     assert enum_value("EventKind", "FAILSAFE") in events
+    final = [a.result for a in host.take(protocol.Ack) if a.acked_seq == explore]
+    assert final == [result("FAILED")], "the run the failsafe stopped ends with a FAILED ACK"
     assert lib.controller_state()["phase"] == enum_value("RunPhase", "ESTOPPED")
     host.send(hil._replace(tick=99, time_ms=5000, encoder_left=left, encoder_right=right))
     host.pump(3)

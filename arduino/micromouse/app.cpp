@@ -149,6 +149,7 @@ void app_loop() {
     if (controller.run_active() || controller.motion_active()) {
       controller.failsafe();
       app_estop();
+      controller.motion.reset(); /* no frames come to end the brake: the motion is over */
     }
     motors_brake();
   }

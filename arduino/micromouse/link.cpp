@@ -47,6 +47,15 @@ static struct {
   uint16_t crc;
 } calibration;
 
+/* The run a START_EXPLORE, RETURN_TO_START or SPEED_RUN started: answered IN_PROGRESS at once,
+ * then (as the emulator) IN_PROGRESS with the visited share at each cell, and a final ACK when the
+ * run ends: OK when it finished, FAILED when it failed or was stopped (STOP, ESTOP, failsafe). */
+static struct {
+  bool active, failed;
+  uint8_t seq, progress_pct;
+  uint16_t crc;
+} long_command;
+
 /* Wall updates still to send (WALLS): a cell and its four neighbours, one bit each. */
 static int16_t walls_cell = -1;
 static uint8_t walls_pending;
@@ -64,6 +73,7 @@ void link_init() {
   answered_next = 0;
   transfer.kind = TRANSFER_NONE;
   calibration.remaining = 0;
+  long_command.active = false;
   tx_seq = 0;
   last_heartbeat_ms = last_hello_ms = next_telemetry_ms = 0;
   walls_cell = -1;
@@ -140,6 +150,60 @@ static void answer(uint8_t type, uint8_t seq, uint16_t crc, uint8_t result, int1
   send_ack(type, seq, result, 100, detail);
 }
 
+/* 1 when the robot has stood in the cell (MAP_KIND_VISITED, the progress of a run). */
+static uint8_t cell_visited(uint16_t cell) { return (controller.strategy.dfs.visited[cell >> 3] >> (cell & 7)) & 1; }
+
+static uint16_t maze_cells() {
+  return (uint16_t)controller.strategy.known_map.width * controller.strategy.known_map.height;
+}
+
+/* ---- long commands ---- */
+
+static void start_long_command(uint8_t seq, uint16_t crc) {
+  long_command.active = true;
+  long_command.failed = false;
+  long_command.seq = seq;
+  long_command.crc = crc;
+  long_command.progress_pct = 0;
+  remember_answer(MSG_COMMAND, seq, crc, RESULT_IN_PROGRESS, -1);
+  send_ack(MSG_COMMAND, seq, RESULT_IN_PROGRESS, 0, -1);
+}
+
+/* The final ACK; a retry of the command gets it from the dedupe memory from now on. */
+static void finish_long_command(uint8_t result) {
+  if (!long_command.active) return;
+  long_command.active = false;
+  for (uint8_t i = 0; i < DEDUPE_ENTRIES; i++) {
+    AnsweredRequest &a = answered[i];
+    if (a.type == MSG_COMMAND && a.seq == long_command.seq && a.crc == long_command.crc) a.result = result;
+  }
+  send_ack(MSG_COMMAND, long_command.seq, result, result == RESULT_OK ? 100 : long_command.progress_pct, -1);
+}
+
+/* After an event went out: RUN_FAILED marks the run failed; a cell entered updates the progress
+ * (the share of the maze's cells visited, at most 99 % until the end). */
+static void follow_long_command(uint8_t event_kind) {
+  if (!long_command.active) return;
+  if (event_kind == EVENT_KIND_RUN_FAILED) long_command.failed = true;
+  if (event_kind != EVENT_KIND_CELL_ENTERED) return;
+  uint16_t cells = maze_cells(), visited = 0;
+  for (uint16_t i = 0; i < cells; i++) visited += cell_visited(i);
+  uint16_t pct = cells ? (uint16_t)((uint32_t)visited * 100 / cells) : 0;
+  if (pct > 99) pct = 99;
+  if (pct != long_command.progress_pct && room_for(MSG_ACK_PAYLOAD_BYTES)) {
+    long_command.progress_pct = (uint8_t)pct;
+    send_ack(MSG_COMMAND, long_command.seq, RESULT_IN_PROGRESS, (uint8_t)pct, -1);
+  }
+}
+
+/* The run is over (and all its events are out): the final ACK. */
+static void end_long_command_if_done() {
+  if (!long_command.active || controller.event_count || controller.run_active()) return;
+  if (!room_for(MSG_ACK_PAYLOAD_BYTES)) return;
+  bool ok = controller.phase == RUN_PHASE_FINISHED && !long_command.failed;
+  finish_long_command(ok ? RESULT_OK : RESULT_FAILED);
+}
+
 void link_send_hello() {
   FrameBuffer buffer;
   HelloMsg m;
@@ -186,7 +250,7 @@ static void send_telemetry(const SensorFrame &s) {
   FrameBuffer buffer;
   TelemetryMsg m;
   const Controller &c = controller;
-  m.time_ms = s.time_ms;
+  m.time_ms = board_millis(); /* the board's clock, also in HIL mode (as the emulator) */
   m.state = c.state;
   m.phase = c.phase;
   m.cell_x = c.cell_x;
@@ -232,25 +296,21 @@ static void send_calibration_sample(const SensorFrame &s) {
 }
 
 void link_tick(const SensorFrame &s) {
-  uint16_t rate_hz = (uint16_t)param_value(PARAM_TELEMETRY_RATE_HZ);
-  if (rate_hz) {
-    uint32_t interval_ms = 1000UL / rate_hz;
-    if ((int32_t)(s.time_ms - next_telemetry_ms) >= 0) {
-      /* queued: sent now if it fits (in HIL mode with room left for this tick's HIL_ACTUATOR
-       * answer), else from link_poll as soon as it does; a newer one replaces it */
-      if (telemetry_pending) link_stats.tx_frames_dropped++;
-      telemetry_pending = true;
-      telemetry_sensors = s;
-      uint16_t reserve = app_mode() == BOARD_MODE_HIL ? MSG_HIL_ACTUATOR_PAYLOAD_BYTES + 7 : 0;
-      if (board_serial_available_for_write() >= MSG_TELEMETRY_PAYLOAD_BYTES + 7 + reserve) {
-        send_telemetry(s);
-        telemetry_pending = false;
-      }
-      next_telemetry_ms += interval_ms;
-      if ((int32_t)(s.time_ms - next_telemetry_ms) >= 0) next_telemetry_ms = s.time_ms + interval_ms;
-    }
-  }
+  telemetry_sensors = s; /* what the next TELEMETRY reports */
   if (calibration.remaining) send_calibration_sample(s);
+}
+
+/* TELEMETRY at telemetry_rate_hz on the board's clock, in both modes: in HIL mode it goes on
+ * while the host sends no frames (the failsafe's stopped motors are seen). Queued when due, sent
+ * as soon as it fits; a newer one replaces it. */
+static void schedule_telemetry(uint32_t now) {
+  uint16_t rate_hz = (uint16_t)param_value(PARAM_TELEMETRY_RATE_HZ);
+  if (!rate_hz || (int32_t)(now - next_telemetry_ms) < 0) return;
+  if (telemetry_pending) link_stats.tx_frames_dropped++;
+  telemetry_pending = true;
+  uint32_t interval_ms = 1000UL / rate_hz;
+  next_telemetry_ms += interval_ms;
+  if ((int32_t)(now - next_telemetry_ms) >= 0) next_telemetry_ms = now + interval_ms;
 }
 
 /* ---- transfers ---- */
@@ -286,7 +346,7 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
     uint16_t cell = (uint16_t)(offset + i);
     if (kind == MAP_KIND_WALLS) m.data[i] = s.known_map.cells[cell];
     else if (kind == MAP_KIND_FLOOD) m.data[i] = s.flood.dist[cell];
-    else m.data[i] = (s.dfs.visited[cell >> 3] >> (cell & 7)) & 1;
+    else m.data[i] = cell_visited(cell);
   }
   map_chunk_pack(&m, PAYLOAD(buffer));
   return link_send(MSG_MAP_CHUNK, buffer, MSG_MAP_CHUNK_PAYLOAD_BYTES);
@@ -359,18 +419,30 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
   uint8_t result = RESULT_OK;
   switch (m.command) {
     case COMMAND_START_EXPLORE:
-      result = controller.start_explore(m.arg_a, m.arg_b, m.arg_c, &detail);
-      break;
+    case COMMAND_RETURN_TO_START:
+    case COMMAND_SPEED_RUN:
+      if (long_command.active) {
+        /* a return cuts a running exploration short, which still owes its final ACK */
+        if (m.command == COMMAND_RETURN_TO_START) result = controller.return_to_start();
+        else result = RESULT_BUSY;
+        break;
+      }
+      if (m.command == COMMAND_START_EXPLORE) result = controller.start_explore(m.arg_a, m.arg_b, m.arg_c, &detail);
+      else if (m.command == COMMAND_RETURN_TO_START) result = controller.return_to_start();
+      else result = controller.speed_run();
+      if (result != RESULT_OK) break;
+      start_long_command(seq, crc);
+      return; /* the final ACK follows when the run ends */
     case COMMAND_STOP:
       result = controller.stop();
       calibration.remaining = 0;
+      finish_long_command(RESULT_FAILED);
       break;
     case COMMAND_ESTOP:
       app_estop();
+      finish_long_command(RESULT_FAILED);
       result = RESULT_OK;
       break;
-    case COMMAND_RETURN_TO_START: result = controller.return_to_start(); break;
-    case COMMAND_SPEED_RUN: result = controller.speed_run(); break;
     case COMMAND_RESET_MAZE: result = controller.reset_maze(); break;
     case COMMAND_CALIBRATE_SAMPLE:
       if (m.arg_value < 1 || m.arg_value > 255) { result = RESULT_OUT_OF_RANGE; detail = 4; break; }
@@ -427,6 +499,14 @@ static void handle_map_request(uint8_t seq, const uint8_t *payload) {
   start_transfer(TRANSFER_MAP, MSG_MAP_REQUEST, seq, m.offset, (uint16_t)(m.offset + count), RESULT_OK, -1);
 }
 
+/* A frame with a good CRC that the SPEC's receiver still drops (unknown_type, bad_length): counted
+ * as bad, not as received, as the emulator does. */
+static void count_dropped_frame() {
+  decoder.frames_ok--;
+  decoder.frames_bad++;
+  decoder.bytes_dropped = (uint16_t)(decoder.bytes_dropped + decoder.length + 2);
+}
+
 static void handle_frame() {
   const uint8_t *raw = decoder.raw;
   uint8_t type = raw[0], seq = raw[1];
@@ -440,9 +520,17 @@ static void handle_frame() {
                   type == MSG_MAP_REQUEST || type == MSG_PARAM_GET || type == MSG_PARAM_SET ||
                   type == MSG_PARAM_LIST || type == MSG_PARAM_SAVE || type == MSG_PARAM_RESET ||
                   type == MSG_COMMAND || type == MSG_HIL_SENSOR;
-  if (expected < 0 || !accepted) { send_ack(type, seq, RESULT_UNKNOWN_TYPE, 100, type); return; }
+  if (expected < 0 || !accepted) {
+    count_dropped_frame();
+    send_ack(type, seq, RESULT_UNKNOWN_TYPE, 100, type);
+    return;
+  }
   if (type == MSG_HELLO) { link_send_hello(); return; } /* a HELLO from the host asks for ours */
-  if (length != (uint8_t)expected) { send_ack(type, seq, RESULT_BAD_LENGTH, 100, expected); return; }
+  if (length != (uint8_t)expected) {
+    count_dropped_frame();
+    send_ack(type, seq, RESULT_BAD_LENGTH, 100, expected);
+    return;
+  }
   bool changes_state = type == MSG_PARAM_SET || type == MSG_PARAM_SAVE || type == MSG_PARAM_RESET ||
                        type == MSG_COMMAND;
   if (changes_state) {
@@ -507,7 +595,9 @@ static bool send_event(const QueuedEvent &e) {
   m.cell_x = e.cell_x;
   m.cell_y = e.cell_y;
   m.heading = e.heading;
-  m.time_ms = e.time_ms;
+  /* FAILSAFE is the board's own event, noticed when no sensor frame came: stamped with the
+   * board's clock (as the emulator does); the controller's events carry their tick's time */
+  m.time_ms = e.kind == EVENT_KIND_FAILSAFE ? board_millis() : e.time_ms;
   m.count = e.count;
   m.turns = controller.turns;
   m.floods = (uint16_t)(controller.strategy.flood.flood_count - controller.floods_at_start);
@@ -550,7 +640,9 @@ void link_flush_events() {
   while (controller.event_count && room_for(MSG_EVENT_PAYLOAD_BYTES)) {
     controller.pop_event(&e);
     send_event(e);
+    follow_long_command(e.kind);
   }
+  end_long_command_if_done();
 }
 
 void link_report_defaults_restored() { defaults_log_pending = true; }
@@ -567,6 +659,7 @@ void link_poll() {
     if (decoder.feed((uint8_t)byte) == FRAME_OK) handle_frame();
   }
   continue_transfer();
+  schedule_telemetry(board_millis());
   if (telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
     send_telemetry(telemetry_sensors);
     telemetry_pending = false;
@@ -577,8 +670,8 @@ void link_poll() {
   }
   link_flush_events();
   uint32_t now = board_millis();
-  if (now - last_heartbeat_ms >= HEARTBEAT_PERIOD_MS) {
-    last_heartbeat_ms = now;
+  if (now - last_heartbeat_ms >= HEARTBEAT_PERIOD_MS && room_for(MSG_HEARTBEAT_PAYLOAD_BYTES)) {
+    last_heartbeat_ms = now; /* due: waits for TX space (a telemetry frame may just have gone) */
     send_heartbeat(now);
   }
   if (!link_stats.host_seen && now - last_hello_ms >= HELLO_REPEAT_MS) {
