@@ -41,10 +41,12 @@ def tmux_session(tmp_path):
 
 
 def test_emulate_shows_the_maze_and_the_state_machine(tmux_session):
-    screen = wait_for_screen(tmux_session, lambda s: "IDLE" in s and "SENSE_UPDATE" in s, 40)
+    # the state machine, and the first telemetry: the robot in (0, 0) facing north
+    screen = wait_for_screen(tmux_session, lambda s: "▶ IDLE" in s and "SENSE_UPDATE" in s
+                             and "(0, 0) facing N" in s, 40)
     maze_rows = [line for line in screen.splitlines() if line.count("·") >= 5]
     assert len(maze_rows) >= 5, screen          # 4x4: five rows of posts
-    assert "▲" in screen                         # the robot in (0, 0) facing north
+    assert "▲" in screen
     tmux("send-keys", "-t", tmux_session, "e")
     screen = wait_for_screen(tmux_session, lambda s: "▶ IDLE" not in s, 20)
     assert "▶ " in screen                        # some other state is now highlighted
