@@ -359,11 +359,9 @@ def open_emulator_port(workdir: str | os.PathLike):
     """(emulator, pyserial port) of an emulator on a pty; stop both when done."""
     import serial
 
-    from emulator.device.pty_port import PtyPort
-    from emulator.device.server import Emulator, EmulatorOptions
+    from fuzz.pty_emulator import pty_emulator
 
-    path = Path(workdir) / "board"
-    emulator = Emulator(EmulatorOptions(maze="paper-4x4", seed=1), PtyPort(link_path=path))
+    emulator, path = pty_emulator(workdir)
     emulator.start()
     try:
         port = serial.Serial(str(path), 115200, timeout=0.01)
@@ -398,9 +396,11 @@ def build_firmware_elf(arduino_dir: str | os.PathLike, build_dir: str | os.PathL
                        timeout_s: float = 300) -> tuple[Path | None, str]:
     """`make -C arduino BUILD_DIR=...` into a directory of our own (never the firmware
     author's build/); returns (ELF path, "") or (None, what make said)."""
+    import shutil
     import subprocess
 
     build_dir = Path(build_dir).resolve()
+    shutil.rmtree(build_dir, ignore_errors=True)    # stale dependency files name moved headers
     result = subprocess.run(["make", "-s", "-C", str(arduino_dir), f"BUILD_DIR={build_dir}"],
                             capture_output=True, text=True, timeout=timeout_s)
     elf = build_dir / "micromouse.elf"

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import math
 import random
-import threading
 import time
 from collections import Counter
 from dataclasses import asdict, dataclass, field
@@ -384,24 +383,21 @@ def emulator_run(seconds: float = 60.0, faults: str = DEFAULT_FAULTS,
                  telemetry_rate_hz: int = 1000, seed: int = 1, workdir=None) -> EmulatorResult:
     """The emulator experiment (module docstring)."""
     import tempfile
-    from pathlib import Path
 
-    from emulator.device.pty_port import PtyPort
-    from emulator.device.server import Emulator, EmulatorOptions
+    from fuzz.pty_emulator import pty_emulator
     from groundstation.link import BoardClient, Link, ParamError
 
     result = EmulatorResult(seconds, faults, telemetry_rate_hz)
     rng = random.Random(seed)
     with tempfile.TemporaryDirectory(dir=workdir) as folder:
-        port = PtyPort(link_path=Path(folder) / "board")
-        emulator = Emulator(EmulatorOptions(maze="paper-4x4", seed=seed, faults=faults,
-                                            telemetry_rate_hz=telemetry_rate_hz), port)
+        emulator, path = pty_emulator(folder, telemetry_rate_hz=telemetry_rate_hz,
+                                      faults=faults, seed=seed)
         observer = _Observer(emulator.runner.injector)
         tap = _HostTap()
         link = None
         try:
             emulator.start()
-            link = Link(str(Path(folder) / "board"), hello_timeout_s=10.0)
+            link = Link(str(path), hello_timeout_s=10.0)
             link.add_tap(tap)
             link.open()
             client = BoardClient(link, timeout_s=0.15, retries=8)

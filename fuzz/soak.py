@@ -24,6 +24,8 @@ import tracemalloc
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from fuzz.pty_emulator import pty_emulator
+
 PAGE_BYTES = resource.getpagesize()
 
 
@@ -111,8 +113,6 @@ class SoakResult:
 
 def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: float = 5.0,
              warmup_s: float | None = None, workdir=None, trace_heap: bool = True) -> SoakResult:
-    from emulator.device.pty_port import PtyPort
-    from emulator.device.server import Emulator, EmulatorOptions
     from groundstation.link import BoardClient, Link, LinkError, Recorder
     from protocol import Telemetry
 
@@ -124,11 +124,8 @@ def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: fl
     if trace_heap:
         tracemalloc.start(1)
     with tempfile.TemporaryDirectory(dir=workdir) as folder:
-        path = Path(folder) / "board"
+        emulator, path = pty_emulator(folder, telemetry_rate_hz=telemetry_rate_hz)
         recording = Path(folder) / "soak.mrec"
-        emulator = Emulator(EmulatorOptions(maze="paper-4x4", seed=1,
-                                            telemetry_rate_hz=telemetry_rate_hz),
-                            PtyPort(link_path=path))
         link = recorder = None
         counts = {"telemetry": 0}
         try:

@@ -21,6 +21,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from fuzz.pty_emulator import pty_emulator
 from protocol import decode_frame
 
 
@@ -77,8 +78,6 @@ def _wait(condition, timeout_s: float) -> float | None:
 
 def unplug_run(cycles: int = 100, down_s: float = 0.2, telemetry_rate_hz: int = 200,
                frames_between: int = 10, workdir=None) -> UnplugResult:
-    from emulator.device.pty_port import PtyPort
-    from emulator.device.server import Emulator, EmulatorOptions
     from groundstation.link import Link, LinkState, Recorder
 
     result = UnplugResult(cycles, down_s, telemetry_rate_hz)
@@ -90,11 +89,8 @@ def unplug_run(cycles: int = 100, down_s: float = 0.2, telemetry_rate_hz: int = 
     sys.unraisablehook = lambda args: exceptions.append(f"unraisable: {args.exc_value!r}")
     started = time.monotonic()
     with tempfile.TemporaryDirectory(dir=workdir) as folder:
-        path = Path(folder) / "board"
+        emulator, path = pty_emulator(folder, telemetry_rate_hz=telemetry_rate_hz)
         recording = Path(folder) / "session.mrec"
-        emulator = Emulator(EmulatorOptions(maze="paper-4x4", seed=1,
-                                            telemetry_rate_hz=telemetry_rate_hz),
-                            PtyPort(link_path=path))
         link = recorder = None
         try:
             emulator.start()
