@@ -64,4 +64,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # under `python -m groundstation.cli` this module is __main__, a twin of groundstation.cli
+    # whose UserError the commands do not raise: run the real module's main
+    from groundstation.cli import main as package_main
+    sys.exit(package_main())

@@ -32,8 +32,9 @@ void Odometry::update(int32_t left, int32_t right, uint16_t dt_ms, float mm_per_
     encoder_right = right;
     primed = true;
   }
-  int32_t delta_left = left - encoder_left;
-  int32_t delta_right = right - encoder_right;
+  // modular differences: a counter that wraps (or a wild HIL value) must not overflow int32_t
+  int32_t delta_left = (int32_t)((uint32_t)left - (uint32_t)encoder_left);
+  int32_t delta_right = (int32_t)((uint32_t)right - (uint32_t)encoder_right);
   encoder_left = left;
   encoder_right = right;
   delta_left_counts = delta_left;

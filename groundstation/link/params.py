@@ -83,15 +83,18 @@ class Params:
         return info.value
 
     def _get_index(self, index: int) -> ParamInfo:
-        try:
-            _, replies = self._client.exchange(ParamGet(index=index), collect=ParamValue)
-        except BoardRefused as error:
-            raise ParamError(f"the board refused to read parameter {index}: "
-                             f"{error.result_name}") from None
-        replies = [r for r in replies if r.index == index]
-        if not replies:
-            raise ParamError(f"the board acknowledged reading parameter {index} but sent no value")
-        return ParamInfo.from_message(replies[-1])
+        # a PARAM_VALUE can be lost while its ACK arrives: reading is harmless, so ask again
+        for _ in range(1 + self._client.retries):
+            try:
+                _, replies = self._client.exchange(ParamGet(index=index), collect=ParamValue)
+            except BoardRefused as error:
+                raise ParamError(f"the board refused to read parameter {index}: "
+                                 f"{error.result_name}") from None
+            replies = [r for r in replies if r.index == index]
+            if replies:
+                return ParamInfo.from_message(replies[-1])
+        raise ParamError(f"the board acknowledged reading parameter {index} "
+                         f"{1 + self._client.retries} times but its value never arrived")
 
     def check(self, name: str, value: float) -> float:
         """The value as it will be sent, or ParamError saying why it cannot be."""
