@@ -81,7 +81,7 @@ def test_walls_land_on_the_right_sides():
     ("o---o---o\n|   |   |\no   o - o\n| S   G |\no---o---o\n", 3, 6, "bad wall segment"),
     ("o---o---o\n|   |   |\no   x   o\n| S   G |\no---o---o\n", 3, 5, "expected a post"),
     ("o---o---o\n|   | 7 |\no   o   o\n| S   G |\no---o---o\n", 2, 6, "inside cell (1, 1)"),
-    ("o---o---o\n|   |   |\no   o   o\n| S   S |\no---o---o\n", 0, 0, "more than one start"),
+    ("o---o---o\n|   |   |\no   o   o\n| S   S |\no---o---o\n", 4, 7, "more than one start"),
     ("o---o---o\n|   |   |\no   o   o\n|     G |\no---o---o\n", 0, 0, "no start"),
     ("o---o---o\n|   |   |\n", 2, 0, "odd number"),
 ])

@@ -111,7 +111,9 @@ def _check_border(maze: Maze, source: str) -> None:
 
 def _apply_marks(maze: Maze, starts: list, goals: list, source: str) -> None:
     if len(starts) > 1:
-        raise MazeFormatError(source, f"more than one start 'S': cells {starts}")
+        x, y = starts[1]                  # point at the second S in the text
+        raise MazeFormatError(source, f"more than one start 'S': cells {starts}",
+                              line=2 * (maze.height - 1 - y) + 2, column=4 * x + 3)
     if goals and not starts:
         raise MazeFormatError(source, "no start: goal cells are marked 'G' but no cell is "
                               "marked 'S'")
