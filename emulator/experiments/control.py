@@ -6,9 +6,9 @@ cuts wheel slip by up to 90 % and raises energy efficiency by 25 %. Here, with f
 (docs/PHYSICS.md) and the controller's own motion code (emulator/experiments/moves.py):
 
 - a suite of moves in the maze (one-cell moves, multi-cell moves, 90-degree turns, each from rest
-  in a cell centre) with the paper's trapezoidal profile and with the step baseline (the same
-  controller, the PWM stepping straight to the cruise PWM); per move the final true-pose error,
-  wheel slip and battery energy;
+  in a cell centre) with the paper's trapezoidal profile and with a step baseline (the same
+  controller, the PWM stepping at once to full PWM, or with `baseline="cruise"` to the profile's
+  own cruise PWM); per move the final true-pose error, wheel slip and battery energy;
 - the PD straight's step response: a 16 ms short brake of the left wheel half a cell into the
   longest straight; the time until the PD error stays within 5 % of its peak;
 - the time to solve paper-4x4 for the paper's five targets (emulator/device/paper_experiment.py).
@@ -22,8 +22,8 @@ import math
 import statistics
 
 from emulator.experiments.moves import (
-    Disturbance, MoveResult, MoveRig, MoveSpec, longest_straight, step_baseline_params,
-    straight_moves, open_cells_ahead,
+    STEP_BASELINES, Disturbance, MoveResult, MoveRig, MoveSpec, longest_straight,
+    step_baseline_params, straight_moves, open_cells_ahead,
 )
 from emulator.params import ParamStore
 
@@ -32,6 +32,13 @@ MULTI_CELL_MAX = 5
 TURN_CELLS = 2  # 90-degree turns left and right in this many cells
 SETTLE_BAND_FRACTION = 0.05
 SETTLE_BAND_MIN_COUNTS = 1.0  # the encoder difference is an integer: 5 % of a small peak is < 1
+BASELINE_LABELS = {"full": "step to full PWM", "cruise": "step to cruise"}
+BASELINE_DESCRIPTIONS = {
+    "full": "the same controller with profile_start_pwm, profile_max_pwm and turn_max_pwm 255 "
+            "(PWM 0 -> 255 at once, short brake at the target)",
+    "cruise": "the same controller with profile_start_pwm 255 (PWM 0 -> the profile's cruise at "
+              "once, short brake at the target)",
+}
 
 PAPER = {
     "solve_4x4_mean_s": 45.0,
@@ -98,6 +105,8 @@ def summarize(results: list[MoveResult]) -> dict:
         "straight_heading_error_deg": _stats(r.heading_error_deg for r in forwards),
         "turn_heading_error_deg": _stats(r.heading_error_deg for r in turns),
         "turn_position_drift_mm": _stats(r.position_error_mm for r in turns),
+        "odometry_position_error_mm": _stats(r.odometry_position_error_mm for r in forwards),
+        "turn_odometry_heading_error_deg": _stats(r.odometry_heading_error_deg for r in turns),
         "slip_mm_total": sum(r.slip_mm for r in results),
         "slip_mm_per_cell": _ratio(sum(r.slip_mm for r in forwards), cells),
         "slip_mm_per_turn": _ratio(sum(r.slip_mm for r in turns), len(turns)),
@@ -166,13 +175,14 @@ def pd_step_response(disturbed: MoveResult, reference: MoveResult, period_ms: in
 
 # -- the experiment -----------------------------------------------------------------------------
 def run_moves(maze, params: ParamStore, runs: int, seed: int, config=None,
-              record: bool = False, left_pwm_scale: float = 1.0) -> dict:
-    """The suite `runs` times with both modes; each run on a fresh robot seeded `seed + run`."""
+              record: bool = False, left_pwm_scale: float = 1.0, baseline: str = "full") -> dict:
+    """The suite `runs` times with the profile and the `baseline` step ("full" or "cruise",
+    emulator/experiments/moves.py); each run on a fresh robot seeded `seed + run`."""
     suite = build_suite(maze)
-    baseline = step_baseline_params(params)
+    stepped = step_baseline_params(params, baseline)
     results = {"profile": [], "step": []}
     for run in range(runs):
-        for mode, mode_params in (("profile", params), ("step", baseline)):
+        for mode, mode_params in (("profile", params), ("step", stepped)):
             rig = MoveRig(maze, params, config=config, seed=seed + run,
                           left_pwm_scale=left_pwm_scale)
             for spec in suite:
@@ -222,19 +232,24 @@ def run_solve(runs: int, seed: int, overrides: dict) -> dict:
 
 def run_control_experiment(maze, overrides: dict | None = None, runs: int = 3, seed: int = 0,
                            record: bool = False, solve: bool = True, config=None,
-                           mismatch_pct: float = 0.0) -> dict:
+                           mismatch_pct: float = 0.0, baseline: str = "full") -> dict:
     """Everything `gs experiment control` prints; with `record`, the moves of the first run and
     the disturbance run keep their traces (report["traces"]). `mismatch_pct`: the left motor
-    that much weaker than the right in the move suite (0 = the emulator's default robot)."""
+    that much weaker than the right in the move suite (0 = the emulator's default robot).
+    `baseline`: the step the profile is compared with, "full" (0 -> 255 PWM) or "cruise"
+    (0 -> the profile's cruise PWM); report["step"] holds its figures."""
     if runs < 1:
         raise ValueError(f"runs = {runs}: at least 1")
+    if baseline not in STEP_BASELINES:
+        raise ValueError(f"baseline {baseline!r}: expected one of {', '.join(STEP_BASELINES)}")
     if not 0.0 <= mismatch_pct < 100.0:
         raise ValueError(f"motor mismatch {mismatch_pct} %: must be in 0..100")
     overrides = dict(overrides or {})
     params = ParamStore(overrides)
+    stepped_params = step_baseline_params(params, baseline)
     scale = 1.0 - mismatch_pct / 100.0
     moves = run_moves(maze, params, runs, seed, config=config, record=record,
-                      left_pwm_scale=scale)
+                      left_pwm_scale=scale, baseline=baseline)
     profile = summarize(moves["results"]["profile"])
     step = summarize(moves["results"]["step"])
     disturbed, undisturbed = run_disturbance(maze, params, seed, config=config,
@@ -255,6 +270,10 @@ def run_control_experiment(maze, overrides: dict | None = None, runs: int = 3, s
     report = {
         "maze": maze.name, "runs": runs, "seed": seed, "overrides": overrides,
         "motor_mismatch_pct": mismatch_pct,
+        "baseline": {"name": baseline, "label": BASELINE_LABELS[baseline],
+                     "description": BASELINE_DESCRIPTIONS[baseline],
+                     "parameters": {name: stepped_params[name] for name in (
+                         "profile_start_pwm", "profile_max_pwm", "turn_max_pwm")}},
         "parameters": {name: params[name] for name in (
             "kp_straight", "kd_straight", "kp_rotation", "kd_rotation", "profile_start_pwm",
             "profile_max_pwm", "profile_accel_pwm", "profile_decel_pwm", "profile_decel_counts",
@@ -280,7 +299,10 @@ def _move_row(result: MoveResult) -> dict:
             "heading": result.spec.heading, "duration_s": result.duration_s,
             "along_error_mm": result.along_error_mm, "cross_error_mm": result.cross_error_mm,
             "position_error_mm": result.position_error_mm,
-            "heading_error_deg": result.heading_error_deg, "slip_mm": result.slip_mm,
+            "heading_error_deg": result.heading_error_deg,
+            "odometry_position_error_mm": result.odometry_position_error_mm,
+            "odometry_heading_error_deg": result.odometry_heading_error_deg,
+            "slip_mm": result.slip_mm,
             "motor_energy_j": result.motor_energy_j, "battery_energy_j": result.battery_energy_j,
             "collisions": result.collisions, "finished": result.finished}
 
@@ -329,7 +351,8 @@ def claims(report: dict) -> list[dict]:
         "slip reduction by the profile", "up to 90 %",
         f"{_num(slip, '%', 1)} ({report['profile']['slip_mm_total']:.1f} vs "
         f"{report['step']['slip_mm_total']:.1f} mm over all moves)",
-        _direction_verdict(slip, PAPER["slip_reduction_pct"]), "against the step baseline"))
+        _direction_verdict(slip, PAPER["slip_reduction_pct"]),
+        f"against the baseline {report['baseline']['label']}"))
     gain = comparison["energy_efficiency_gain_pct"]
     rows.append(_claim(
         "energy efficiency gain by the profile", "+25 %",
@@ -337,7 +360,8 @@ def claims(report: dict) -> list[dict]:
         f"{report['profile']['motor_energy_j_per_cell']:.2f} vs "
         f"{report['step']['motor_energy_j_per_cell']:.2f} J)",
         _direction_verdict(gain, PAPER["energy_efficiency_gain_pct"]),
-        "cells per joule of motor energy, equal moves; negative: the profile uses more"))
+        f"cells per joule of motor energy, equal moves, against the baseline "
+        f"{report['baseline']['label']}; negative: the profile uses more"))
     return rows
 
 
@@ -385,17 +409,16 @@ def format_report(report: dict) -> str:
         f"moves per run: {kinds['one']} one-cell, {len(kinds['multi'])} multi-cell "
         f"({', '.join(str(n) for n in kinds['multi']) or 'none'} cells), {kinds['turns']} turns "
         "of 90 deg; each from rest in a cell centre, errors from the physics' true pose",
-        "step baseline: the same controller with profile_start_pwm 255 (PWM 0 -> cruise at once, "
-        "short brake at the target)",
+        f"step baseline ({report['baseline']['name']}): {report['baseline']['description']}",
         "",
-        f"{'':38}{'profile':>16}{'step baseline':>16}",
+        f"{'':38}{'profile':>16}{report['baseline']['label']:>18}",
     ]
 
     def row(label, key, sub=None, unit="", digits=2):
         def cell(summary):
             value = summary[key] if sub is None else summary[key][sub]
             return "-" if value is None else f"{value:.{digits}f}{unit}"
-        lines.append(f"{label:38}{cell(profile):>16}{cell(step):>16}")
+        lines.append(f"{label:38}{cell(profile):>16}{cell(step):>18}")
 
     row("position error, one cell: mean", "one_cell_position_error_mm", "mean", " mm")
     row("position error, one cell: worst", "one_cell_position_error_mm", "worst", " mm")
@@ -406,6 +429,8 @@ def format_report(report: dict) -> str:
     row("heading error after turns: worst", "turn_heading_error_deg", "worst", " deg")
     row("heading error after straights: worst", "straight_heading_error_deg", "worst", " deg")
     row("position drift in turns: worst", "turn_position_drift_mm", "worst", " mm")
+    row("odometry position error: worst", "odometry_position_error_mm", "worst", " mm")
+    row("odometry heading error, turns: worst", "turn_odometry_heading_error_deg", "worst", " deg")
     row("wheel slip per cell", "slip_mm_per_cell", None, " mm")
     row("wheel slip per turn", "slip_mm_per_turn", None, " mm")
     row("motor energy per cell", "motor_energy_j_per_cell", None, " J", 3)
@@ -421,7 +446,8 @@ def format_report(report: dict) -> str:
         f"({_num(c['slip_per_cell_reduction_pct'], '%', 1)} per cell)",
         f"energy per cell with the profile: motor {_num(c['motor_energy_per_cell_change_pct'], '%', 1, True)}, "
         f"battery incl. logic {_num(c['battery_energy_per_cell_change_pct'], '%', 1, True)} against "
-        f"the step baseline (efficiency {_num(c['energy_efficiency_gain_pct'], '%', 1, True)})",
+        f"the {report['baseline']['label']} (efficiency "
+        f"{_num(c['energy_efficiency_gain_pct'], '%', 1, True)})",
     ]
     pd = report["pd_step_response"]
     lines += [

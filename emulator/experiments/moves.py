@@ -8,10 +8,13 @@ and the rig ticks until the motion is done and the robot stands still. The resul
 final pose error against the ideal end pose (from the true pose of the physics, not odometry),
 the wheel slip and the energy drawn during the move, and optionally every tick (`MoveTrace`).
 
-The step baseline (`step_baseline_params`) is the same controller with `profile_start_pwm` = 255:
-a start speed at or above the cruise speed leaves the trapezoid nothing to ramp (it starts at the
-cruise PWM and its deceleration floor is the cruise PWM), so the PWM steps from 0 to the cruise
-and the motion's final short brake stops the robot. No controller code is changed for it.
+The step baseline (`step_baseline_params`) is the same controller with the trapezoid given nothing
+to ramp: `profile_start_pwm` at or above the cruise speed makes the profile start at the cruise
+PWM and keeps its deceleration floor there, so the PWM steps from 0 to the cruise at once and the
+motion's final short brake stops the robot. Two baselines: "full" (the issue's: the cruise PWMs
+`profile_max_pwm` and `turn_max_pwm` raised to 255 too, so forward moves and turns step straight
+to full PWM) and "cruise" (only the start raised: the step goes to the profile's own cruise PWM,
+the same top speed as the profile). No controller code is changed for either.
 
 A `Disturbance` replaces the controller's output of one wheel for some ticks (between the
 controller and the physics), e.g. a short brake of the left wheel during a straight: the PD
@@ -35,16 +38,26 @@ from emulator.physics import ActuatorFrame, MotorMode, RobotConfig, RobotPhysics
 HEADING_THETA_RAD = (math.pi / 2, 0.0, -math.pi / 2, math.pi)  # N, E, S, W (docs/CONVENTIONS.md)
 STEP_DX = (0, 1, 0, -1)
 STEP_DY = (1, 0, -1, 0)
-STEP_START_PWM = 255  # the step baseline's profile_start_pwm: at or above any cruise PWM
+FULL_PWM = 255  # the top of the U8 PWM parameters (protocol/schema.py)
+# The step baselines: the parameters each one sets (the start at or above any cruise PWM).
+STEP_BASELINES = {
+    "full": {"profile_start_pwm": FULL_PWM, "profile_max_pwm": FULL_PWM, "turn_max_pwm": FULL_PWM},
+    "cruise": {"profile_start_pwm": FULL_PWM},
+}
 REST_SPEED_MM_S = 0.5  # the robot counts as standing still below this (body and wheels)
 REST_TICKS_MAX = 20  # after the motion is done, wait at most this long for the body to stop
 
 
-def step_baseline_params(params: ParamStore) -> ParamStore:
-    """A copy of `params` whose profile steps to the cruise PWM at once (see the module doc)."""
-    baseline = ParamStore(params.as_dict())
-    baseline.set(baseline.index_of("profile_start_pwm"), STEP_START_PWM)
-    return baseline
+def step_baseline_params(params: ParamStore, baseline: str = "full") -> ParamStore:
+    """A copy of `params` whose profile steps at once to full PWM ("full") or to its own cruise
+    PWM ("cruise"); see the module doc."""
+    if baseline not in STEP_BASELINES:
+        raise ValueError(f"step baseline {baseline!r}: expected one of "
+                         f"{', '.join(STEP_BASELINES)}")
+    stepped = ParamStore(params.as_dict())
+    for name, value in STEP_BASELINES[baseline].items():
+        stepped.set(stepped.index_of(name), value)
+    return stepped
 
 
 @dataclass(frozen=True)
@@ -124,6 +137,8 @@ class MoveResult:
     cross_error_mm: float  # signed, + = to the left of the ideal line
     position_error_mm: float  # distance of the final true position from the ideal one
     heading_error_deg: float  # signed, + = counter-clockwise of the ideal heading
+    odometry_position_error_mm: float  # where the robot believes it is minus where it is
+    odometry_heading_error_deg: float  # signed: the robot's heading belief minus the true heading
     slip_mm: float  # both wheels
     motor_energy_j: float  # both motor channels, from the battery
     battery_energy_j: float  # everything drawn, logic included
@@ -276,10 +291,15 @@ class MoveRig:
         along = dx * math.cos(travel_theta) + dy * math.sin(travel_theta)
         cross = -dx * math.sin(travel_theta) + dy * math.cos(travel_theta)
         heading_error = math.degrees(wrap_angle_rad(pose.theta_rad - ideal_theta))
+        odometry = self.odometry
         return MoveResult(
             spec=spec, mode=mode, duration_s=physics.time_s - start_s,
             along_error_mm=along if spec.kind == "forward" else 0.0, cross_error_mm=cross,
             position_error_mm=math.hypot(dx, dy), heading_error_deg=heading_error,
+            odometry_position_error_mm=math.hypot(odometry.x_mm - pose.x_mm,
+                                                  odometry.y_mm - pose.y_mm),
+            odometry_heading_error_deg=math.degrees(wrap_angle_rad(odometry.theta_rad
+                                                                   - pose.theta_rad)),
             slip_mm=physics.slip_distance_mm - start_slip,
             motor_energy_j=physics.motor_energy_j - start_motor,
             battery_energy_j=physics.battery_energy_j - start_battery,

@@ -1,10 +1,12 @@
 """`gs experiment control`: the paper's control claims measured in the emulator (docs/EXPERIMENTS.md).
 
     gs experiment control [--maze NAME|FILE] [--runs N] [--seed S] [--plot DIR] [--json]
-                          [--set NAME=VALUE ...] [--mismatch PCT] [--no-solve]
+                          [--set NAME=VALUE ...] [--mismatch PCT] [--baseline full|cruise]
+                          [--no-solve]
 
 Runs one-cell moves, multi-cell moves and 90-degree turns with full physics, with the paper's
-trapezoidal profile and with a step baseline; measures position and heading errors against the
+trapezoidal profile and with a step baseline (`--baseline full`, the default: the PWM steps from
+0 to 255 at once; `cruise`: to the profile's own cruise PWM); measures position and heading errors against the
 true pose, the PD step response, wheel slip and energy per cell, and the time to solve
 paper-4x4 for the paper's five targets; prints them beside the paper's claims. The logic is in
 emulator/experiments/control.py; `--plot` writes figures (groundstation/report/).
@@ -37,6 +39,10 @@ def register_control(experiments) -> None:
     parser.add_argument("--mismatch", type=float, default=0.0, metavar="PCT",
                         help="make the left motor PCT %% weaker than the right in the move suite "
                              "(default 0: the emulator's default robot)")
+    parser.add_argument("--baseline", choices=("full", "cruise"), default="full",
+                        help="the step the profile is compared with: straight to full PWM 255 "
+                             "(default) or to the profile's own cruise PWM (profile_max_pwm, "
+                             "turn_max_pwm)")
     parser.add_argument("--no-solve", action="store_true",
                         help="skip the paper-4x4 solve (the move suite only)")
     parser.set_defaults(func=run_control)
@@ -64,7 +70,7 @@ def run_control(args) -> int:
     try:
         report = run_control_experiment(maze, overrides, runs=args.runs, seed=args.seed,
                                         record=args.plot is not None, solve=not args.no_solve,
-                                        mismatch_pct=args.mismatch)
+                                        mismatch_pct=args.mismatch, baseline=args.baseline)
     except ValueError as error:
         raise UserError(f"maze {args.maze}: {error}") from None
     written = []
