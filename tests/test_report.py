@@ -13,7 +13,7 @@ import pytest
 import protocol
 from groundstation.cli import main
 from groundstation.link import BoardClient, Link, Recorder
-from groundstation.link.recording import RecordKind, encode_json_record, encode_record
+from groundstation.link.recording import HEADER, TRAILER, RecordKind, encode_json_record, encode_record
 from groundstation.report.from_recording import trace_from_recording
 from groundstation.report.summary import summarize_trace
 
@@ -88,7 +88,12 @@ def test_a_frame_only_recording_gives_the_same_run(recording, tmp_path):
 def test_a_cut_recording_still_reports_what_it_holds(recording, tmp_path, capsys):
     cut = tmp_path / "cut.rec"
     data = recording.read_bytes()
-    cut.write_bytes(data[: len(data) // 2 + 7])
+    # cut 7 bytes into the first record that starts past the middle (never on a boundary)
+    boundary = 0
+    while boundary < len(data) // 2:
+        length = int.from_bytes(data[boundary + 3:boundary + 5], "little")
+        boundary += HEADER.size + length + TRAILER.size
+    cut.write_bytes(data[: boundary + 7])
     out = tmp_path / "cut-report"
     assert main(["report", str(cut), "-o", str(out), "--json"]) == 0
     import json
