@@ -81,7 +81,7 @@ MAZE_CASES = (
     MazeCase("a bad vertical wall", "vertical.txt", _edit(4, 5, "#"), 4, 5, "for a wall"),
     MazeCase("text inside a cell", "cell-text.txt", _edit(6, 3, "Q"), 6, 2, "inside cell"),
     MazeCase("an open border", "border.txt", _edit(4, 17, " "), 4, 17, "open border"),
-    MazeCase("two starts", "two-starts.txt", _edit(2, 3, "S"), 0, 0, "more than one start"),
+    MazeCase("two starts", "two-starts.txt", _edit(2, 3, "S"), 8, 3, "more than one start"),
     MazeCase("a goal without a start", "no-start.txt", _edit(8, 3, " "), 0, 0, "no start"),
     MazeCase("too big", "big.txt", ("o" + "---o" * 40 + "\n" + "|" + "    " * 39 + "   |\n"
                                     + "o" + "---o" * 40 + "\n").encode(), 1, 0, "at most"),
