@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
@@ -578,6 +579,11 @@ static void install_signals(void)
 int main(int argc, char **argv)
 {
 	harness_t *h = &harness;
+	/* end with whoever started us, even when it was killed outright (a test runner's kill):
+	 * a simulator left running would eat a core */
+	prctl(PR_SET_PDEATHSIG, SIGTERM);
+	if (getppid() == 1)
+		return 1;
 	if (parse_options(argc, argv, &h->options) < 0)
 		return 2;
 	log_verbose = h->options.verbose;
