@@ -101,10 +101,24 @@ int cosim_set_adc_mv(cosim_t *cosim, int channel, uint32_t off_mv, uint32_t on_m
 
 static void drive_pin(cosim_t *cosim, char port, int bit, int level)
 {
+	cosim->driven_level[port - 'B'][bit] = (int8_t)level;
+	/* A driven input keeps its level when the firmware writes the PORT register: simavr
+	 * re-raises every input pin whose PORT bit is set (the internal pull-up) with 1 on each
+	 * PORT write, unless the pin is declared external with its level. Without this, a sketch
+	 * with pull-ups on its encoder inputs sees a false edge at every write to that port. */
+	avr_ioport_external_t external = {.name = (unsigned long)port, .mask = 0, .value = 0};
+	for (int b = 0; b < 8; b++) {
+		int8_t driven = cosim->driven_level[port - 'B'][b];
+		if (driven >= 0) {
+			external.mask |= 1u << b;
+			if (driven)
+				external.value |= 1u << b;
+		}
+	}
+	avr_ioctl(cosim->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &external);
 	avr_irq_t *pin = avr_io_getirq(cosim->avr, AVR_IOCTL_IOPORT_GETIRQ(port), bit);
 	if (pin)
 		avr_raise_irq(pin, (uint32_t)level);
-	cosim->driven_level[port - 'B'][bit] = (int8_t)level;
 }
 
 void cosim_reapply_inputs(cosim_t *cosim)
