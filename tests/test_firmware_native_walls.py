@@ -29,8 +29,10 @@ def fw():
     return firmware_native.load()
 
 
-def close(got: float, want: float) -> bool:
-    return abs(got - want) <= TOLERANCE_MM + TOLERANCE_RELATIVE * abs(want)
+def close(got: float, want: float, c: float = 0.0) -> bool:
+    # the relative error is the power term's, a * raw**-b = want - c: after the offset c cancels
+    # most of it, what is left may be far smaller than that error
+    return abs(got - want) <= TOLERANCE_MM + TOLERANCE_RELATIVE * (abs(want) + abs(c))
 
 
 def test_default_calibration_every_count(fw):
@@ -38,7 +40,7 @@ def test_default_calibration_every_count(fw):
     for raw in range(0, 1024):
         want = raw_to_distance_mm(raw, cal.a, cal.b, cal.c)
         got = fw.ir_distance_mm(raw, cal.a, cal.b, cal.c)
-        assert close(got, want), f"raw {raw}: firmware {got} mm, Python {want} mm"
+        assert close(got, want, cal.c), f"raw {raw}: firmware {got} mm, Python {want} mm"
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -47,7 +49,7 @@ def test_any_calibration_equals_python(fw, raw, a, b, c):
     a, b, c = (struct.unpack("<f", struct.pack("<f", v))[0] for v in (a, b, c))  # the board's f32
     want = raw_to_distance_mm(raw, a, b, c)
     got = fw.ir_distance_mm(raw, a, b, c)
-    assert close(got, want), f"raw {raw} a {a} b {b} c {c}: firmware {got} mm, Python {want} mm"
+    assert close(got, want, c), f"raw {raw} a {a} b {b} c {c}: firmware {got} mm, Python {want} mm"
 
 
 def test_generated_tables_are_current():
