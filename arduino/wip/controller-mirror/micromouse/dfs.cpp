@@ -1,0 +1,97 @@
+/* dfs.cpp: DFS backtracking explorer (see dfs.h). */
+#include "dfs.h"
+#include <string.h>
+
+void DfsExplorer::init(KnownMap *map, const GoalArea &goals) {
+  known_map = map;
+  width = map->width;
+  capacity = (uint16_t)map->width * map->height;
+  goal_cells = goals;
+  memset(stack_heading, 0, sizeof stack_heading);
+  memset(visited, 0, sizeof visited);
+  depth = 0;
+  max_depth = 0;
+  reached_target = false;
+  state = DFS_INIT;
+}
+
+bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const {
+  uint16_t index = (uint16_t)y * width + x;
+  return visited[index >> 3] & (1u << (index & 7));
+}
+
+void DfsExplorer::mark_visited(uint8_t x, uint8_t y) {
+  uint16_t index = (uint16_t)y * width + x;
+  visited[index >> 3] |= (uint8_t)(1u << (index & 7));
+}
+
+void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
+  (void)x; /* the cell is implied by the start and the directions (dfs.h) */
+  (void)y;
+  if (depth >= capacity) return; /* cannot happen: each push enters an unvisited cell */
+  uint8_t shift = (uint8_t)((depth & 3) * 2);
+  uint8_t *slot = &stack_heading[depth >> 2];
+  *slot = (uint8_t)((*slot & ~(3u << shift)) | ((heading & 3u) << shift));
+  depth++;
+  if (depth > max_depth) max_depth = depth;
+}
+
+uint8_t DfsExplorer::heading_at(uint16_t entry) const {
+  return (uint8_t)((stack_heading[entry >> 2] >> ((entry & 3) * 2)) & 3);
+}
+
+uint8_t DfsExplorer::pop_direction() {
+  depth--;
+  return opposite(heading_at(depth));
+}
+
+uint8_t DfsExplorer::step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask) {
+  known_map->record_walls(x, y, seen_mask, walls_mask);
+  return next_direction(x, y, heading);
+}
+
+uint8_t DfsExplorer::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
+  if (state == DFS_DONE || state == DFS_FAILED) return DIRECTION_NONE;
+  if (reached_target) return return_step();
+  mark_visited(x, y);
+  state = DFS_TARGET_CHECK;
+  if (goal_cells.contains(x, y)) {
+    reached_target = true;
+    state = DFS_RETURN_INIT;
+    return return_step();
+  }
+  state = DFS_SELECT_DIRECTION;
+  uint8_t direction = select_direction(x, y, heading);
+  if (direction != DIRECTION_NONE) {
+    push(x, y, direction);
+    state = DFS_TURN;
+    return direction;
+  }
+  state = DFS_BACKTRACK_SELECT;
+  if (depth == 0) {
+    state = DFS_FAILED;
+    return DIRECTION_NONE;
+  }
+  state = DFS_BACKTRACK_TURN;
+  return pop_direction();
+}
+
+uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) const {
+  uint8_t byte = known_map->cells[(uint16_t)y * width + x];
+  const uint8_t order[3] = {turn_left(heading), heading, turn_right(heading)};
+  for (uint8_t i = 0; i < 3; i++) {
+    uint8_t d = order[i];
+    if (!(byte & known_bit(d)) || (byte & wall_bit(d))) continue;
+    if (!is_visited((uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)))) return d;
+  }
+  return DIRECTION_NONE;
+}
+
+uint8_t DfsExplorer::return_step() {
+  if (depth == 0) {
+    state = DFS_DONE;
+    return DIRECTION_NONE;
+  }
+  state = DFS_RETURN_TURN;
+  return pop_direction();
+}

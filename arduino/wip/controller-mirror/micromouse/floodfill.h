@@ -1,0 +1,58 @@
+/* floodfill.h: flood fill (the paper's section E; mirror of emulator/planners/floodfill.py):
+ * BFS distances to a goal area over the known map, with a circular queue. Distances are u8,
+ * 255 = unreachable (mazes up to 16x16).
+ *
+ * Memory (docs/FIRMWARE.md): the Python queue has one slot per cell; the firmware's has
+ * FLOOD_QUEUE_CAPACITY (64) one-byte slots, on the stack during the flood, which holds the BFS frontier (two adjacent distance
+ * levels) of every real maze: 192 bytes of SRAM saved. Should a frontier ever be larger, the
+ * cell that does not fit keeps its (correct, upper-bound) distance and a repair pass re-relaxes
+ * every cell until nothing changes (Bellman-Ford on the same graph), so the distances are
+ * always exactly the BFS distances, only slower (queue_overflows counts such floods). */
+#ifndef MICROMOUSE_FLOODFILL_H
+#define MICROMOUSE_FLOODFILL_H
+
+#include <stdint.h>
+#include "known_map.h"
+
+#define UNREACHABLE_U8 255
+#ifndef FLOOD_QUEUE_CAPACITY
+#define FLOOD_QUEUE_CAPACITY 64 /* a power of two */
+#endif
+
+class FloodFill {
+ public:
+  uint8_t width;
+  uint8_t height;
+  uint16_t cell_count;
+  uint16_t flood_count;     /* how many times flood() ran */
+  uint16_t queue_overflows; /* floods that needed the repair pass */
+  /* The distances live in the owner's storage (MAZE_MAX_CELLS bytes): the navigator's three
+   * floods (strategy, home, speed run) share one array, as only one is in use at a time
+   * (docs/FIRMWARE.md). The BFS queue is a local array of flood() (on the stack). */
+  uint8_t *dist;
+
+  void init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage);
+  /* BFS from every cell of `goals` through sides that are not blocked: known walls, and with
+   * unknown_is_wall also unknown sides. Marked as measured region 2 (measure.h). */
+  void flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall);
+  uint8_t distance(uint8_t x, uint8_t y) const { return dist[(uint16_t)y * width + x]; }
+};
+
+/* A side blocks the flood when it is a known wall, or unknown while unknown counts as wall. */
+static inline bool side_is_blocked(uint8_t cell_byte, uint8_t d, bool unknown_is_wall) {
+  if (cell_byte & wall_bit(d)) return true;
+  return unknown_is_wall && !(cell_byte & known_bit(d));
+}
+
+/* The open side of (x, y) leading to the strictly lowest distance, or DIRECTION_NONE. Ties go to
+ * the first in the order forward, right, left, back (relative to heading). */
+uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,
+                              uint8_t heading, bool unknown_is_wall);
+
+/* The directions from (x, y) down `dist` (a flood with unknown sides closed) over known-open
+ * sides until distance 0, written to out (at most capacity; out = 0: only counted); returns how
+ * many, 0 when no known path exists (Python: speed_run_path). */
+uint16_t speed_run_path(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,
+                        uint8_t heading, uint8_t *out, uint16_t capacity);
+
+#endif /* MICROMOUSE_FLOODFILL_H */

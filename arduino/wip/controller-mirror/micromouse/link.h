@@ -1,0 +1,42 @@
+/* link.h: the protocol handler (protocol/SPEC.md): frames in through the FrameDecoder, every
+ * request answered (ACK with a Result; bad frames, unknown types, bad lengths, out-of-range and
+ * NaN values get an error result and change nothing), retried requests deduplicated by
+ * (type, seq, CRC), HELLO at boot, heartbeats, telemetry, events, parameter and map transfers
+ * paced by the free TX space, calibration sampling. Never blocks: a frame that does not fit the
+ * serial TX buffer is dropped and counted (DIAGNOSTICS.tx_frames_dropped). */
+#ifndef MICROMOUSE_LINK_H
+#define MICROMOUSE_LINK_H
+
+#include <stdint.h>
+#include "tick_io.h"
+
+struct LinkStats {
+  uint16_t tx_frames_dropped;
+  uint32_t last_rx_ms;
+  bool host_seen;
+};
+
+extern LinkStats link_stats;
+
+void link_init();
+/* Read and handle every waiting byte, continue transfers, send heartbeats and queued events. */
+void link_poll();
+void link_send_hello();
+/* The EEPROM settings were invalid at boot: a LOG warning goes out when there is room. */
+void link_report_defaults_restored();
+/* HIL link lost while a run was active: a LOG warning goes out when there is room. */
+void link_report_failsafe();
+/* The HIL_ACTUATOR answer to the HIL_SENSOR frame `tick` (app_actuators). */
+void link_send_hil_actuator(uint32_t tick);
+/* Called from the control tick: queues telemetry when due and the next calibration sample
+ * (link_poll sends them). */
+void link_tick(const SensorFrame &sensors);
+/* Send queued controller events and wall updates (as many as fit). */
+void link_flush_events();
+bool link_send(uint8_t type, uint8_t *buffer, uint8_t payload_length);
+void link_log(uint8_t severity, const char *text_P);
+uint32_t link_rx_frames_ok();
+uint16_t link_rx_frames_bad();
+uint16_t link_rx_bytes_dropped();
+
+#endif /* MICROMOUSE_LINK_H */

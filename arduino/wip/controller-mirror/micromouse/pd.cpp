@@ -1,0 +1,16 @@
+/* pd.cpp: see pd.h. */
+#include "pd.h"
+
+void PdController::reset() {
+  error = 0.0f;
+  previous_error = 0.0f;
+  primed = false;
+}
+
+float PdController::update(float new_error, float kp, float kd) {
+  float derivative = primed ? new_error - error : 0.0f;
+  previous_error = primed ? error : new_error;
+  error = new_error;
+  primed = true;
+  return kp * new_error + kd * derivative;
+}

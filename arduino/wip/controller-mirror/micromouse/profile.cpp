@@ -1,0 +1,50 @@
+/* profile.cpp: see profile.h. */
+#include "profile.h"
+
+float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
+  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f)
+    return speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  float ticks = (pwm - floor_pwm) / decel_pwm;
+  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (2.0f * pwm);
+  return ticks * mean_speed + speed_counts_per_tick * PROFILE_LAG_TICKS;
+}
+
+void TrapezoidProfile::init(float total, float start, float max, float accel, float decel,
+                            float decel_at_counts) {
+  total_counts = total;
+  start_pwm = start < max ? start : max;
+  max_pwm = max;
+  accel_pwm = accel;
+  decel_pwm = decel;
+  decel_counts = decel_at_counts;
+  brake_lead_counts = 0.0f;
+  pwm = start_pwm;
+  phase = total > 0.0f ? PROFILE_ACCEL : PROFILE_DONE;
+  if (phase == PROFILE_DONE) pwm = 0.0f;
+}
+
+float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
+  if (phase == PROFILE_DONE) return 0.0f;
+  float remaining = total_counts - travelled_counts;
+  brake_lead_counts = brake_lead;
+  if (remaining <= brake_lead) {
+    phase = PROFILE_DONE;
+    pwm = 0.0f;
+    return 0.0f;
+  }
+  if (phase != PROFILE_DECEL) {
+    float needed = stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick);
+    if (remaining <= decel_counts || remaining <= needed + brake_lead) phase = PROFILE_DECEL;
+  }
+  if (phase == PROFILE_ACCEL) {
+    pwm += accel_pwm;
+    if (pwm >= max_pwm) {
+      pwm = max_pwm;
+      phase = PROFILE_CRUISE;
+    }
+  } else if (phase == PROFILE_DECEL) {
+    pwm -= decel_pwm;
+    if (pwm < start_pwm) pwm = start_pwm;
+  }
+  return pwm;
+}

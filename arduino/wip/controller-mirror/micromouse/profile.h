@@ -1,0 +1,38 @@
+/* profile.h: the trapezoidal speed profile of the paper's section G, in PWM per control tick
+ * (mirror of emulator/controller/profile.py and its notes in docs/CONTROLLER.md): start at
+ * start_pwm, add accel_pwm per tick up to max_pwm, from decel_counts before the target (or
+ * earlier, when the measured speed needs longer to slow down) subtract decel_pwm per tick down
+ * to a floor of start_pwm; PROFILE_DONE brake_lead_counts before the target. */
+#ifndef MICROMOUSE_PROFILE_H
+#define MICROMOUSE_PROFILE_H
+
+#define PROFILE_ACCEL 0
+#define PROFILE_CRUISE 1
+#define PROFILE_DECEL 2
+#define PROFILE_DONE 3
+
+/* Motor lag margin: the wheels keep the old speed for about this many ticks. */
+#define PROFILE_LAG_TICKS 2.0f
+
+/* Counts travelled while the speed falls from pwm to floor_pwm at decel_pwm per tick, assuming
+ * speed proportional to PWM, plus the motor lag. */
+float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick);
+
+struct TrapezoidProfile {
+  float total_counts;
+  float start_pwm;
+  float max_pwm;
+  float accel_pwm;
+  float decel_pwm;
+  float decel_counts;
+  float brake_lead_counts;
+  float pwm;
+  unsigned char phase;
+
+  void init(float total, float start, float max, float accel, float decel, float decel_at_counts);
+  /* The PWM for this tick, given the counts travelled since init and the current speed (counts
+   * per tick, >= 0). Returns 0 once the target (minus the brake lead) is reached. */
+  float update(float travelled_counts, float speed_counts_per_tick, float brake_lead = 0.0f);
+};
+
+#endif /* MICROMOUSE_PROFILE_H */

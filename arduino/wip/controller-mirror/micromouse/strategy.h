@@ -1,0 +1,68 @@
+/* strategy.h: the contest strategy, one cell at a time (mirror of
+ * emulator/planners/strategy.py, docs/PLANNERS.md): SEARCH (flood fill or DFS to the goal),
+ * EXPLORE until the shortest path is proven, RETURN to the start, SPEED_RUN over known cells.
+ * The firmware has one instance; it owns the known map, the flood and the DFS explorer. */
+#ifndef MICROMOUSE_STRATEGY_H
+#define MICROMOUSE_STRATEGY_H
+
+#include <stdint.h>
+#include "dfs.h"
+#include "floodfill.h"
+#include "known_map.h"
+
+#define ALGORITHM_FLOODFILL 0
+#define ALGORITHM_DFS 1
+
+enum Phase { PHASE_SEARCH = 0, PHASE_EXPLORE = 1, PHASE_RETURN = 2, PHASE_SPEED_RUN = 3, PHASE_DONE = 4 };
+
+class ContestStrategy {
+ public:
+  KnownMap known_map;
+  FloodFill flood;
+  uint8_t flood_dist[MAZE_MAX_CELLS]; /* flood.dist (and the navigator's other floods) */
+  DfsExplorer dfs; /* used when algorithm == ALGORITHM_DFS (Python: dfs is None otherwise) */
+  uint8_t width;
+  uint8_t start_x, start_y, start_heading;
+  GoalArea goal_cells;
+  uint8_t algorithm;
+  bool explore;
+  uint8_t phase; /* Phase */
+  bool reached_goal;
+  bool proven;
+  uint8_t closed_cost; /* is_proven(): the start's distance with unknown sides closed */
+  uint16_t flood_counts[4]; /* per phase SEARCH..SPEED_RUN */
+  bool flood_stale;         /* the flood must be redone before it is used */
+  int16_t explore_target;   /* cell index, -1 = none chosen */
+  /* Python keeps speed_run_directions (a list); the firmware keeps its length only and
+   * recomputes the directions with speed_run_path() when it needs them. */
+  uint16_t speed_run_length;
+
+  void init(uint8_t width_cells, uint8_t height_cells, uint8_t start_x_cell, uint8_t start_y_cell,
+            const GoalArea &goals, uint8_t algorithm_id, bool explore_until_proven,
+            uint8_t start_heading_dir, bool keep_map = false);
+  /* keep_map: the known map stays as it is (the navigator's begin_strategy keeps the walls
+   * learned so far; Python copies them into the new strategy's map). */
+  /* The one entry point: record the sensed walls, then the next direction (or DIRECTION_NONE). */
+  uint8_t step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
+  uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);
+  /* The first cell on the optimistic shortest path from the start that is not fully known
+   * (cell index), or -1 when the path is known end to end. */
+  int16_t find_explore_target();
+  /* Cost with unknown sides closed equals cost with them open (leaves the closed flood). */
+  bool is_proven();
+  /* Python _begin_speed_run; public so the firmware's SPEED_RUN command can start one. */
+  void begin_speed_run();
+  /* Python _enter. */
+  void enter(uint8_t new_phase);
+
+ private:
+  void flood_to(const GoalArea &targets, bool unknown_is_wall);
+  void after_goal();
+  uint8_t search(uint8_t x, uint8_t y, uint8_t heading);
+  uint8_t explore_step(uint8_t x, uint8_t y, uint8_t heading);
+  uint8_t return_step(uint8_t x, uint8_t y, uint8_t heading);
+  uint8_t speed_run_step(uint8_t x, uint8_t y, uint8_t heading);
+  GoalArea single_cell(uint16_t index) const;
+};
+
+#endif /* MICROMOUSE_STRATEGY_H */
