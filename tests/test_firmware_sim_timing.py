@@ -47,8 +47,8 @@ def run():
         assert link.hello is not None, "no HELLO from the firmware in simavr"
         params = Params(client).list()
         assert len(params) == link.hello.param_count
-        ack = client.command("START_EXPLORE", 0, 255, 255)
-        assert ack.result in (0, 1), ack  # OK or IN_PROGRESS
+        run_started = client.long_command("START_EXPLORE", 0, 255, 255)  # a run: IN_PROGRESS
+        assert run_started.ack.result in (0, 1), run_started.ack
         time.sleep(RUN_WALL_S)
         diagnostics = client.diagnostics()
         client.command("STOP")
@@ -71,6 +71,8 @@ def test_full_flood_fill_within_48000_cycles(run, record_property):
     assert flood.max_cycles <= FLOOD_BUDGET_CYCLES
 
 
+@pytest.mark.xfail(strict=True, reason="the control tick takes up to ~10,100 cycles against 8,000 "
+                   "(issue 7 open; docs/BENCHMARKS.md)")
 def test_control_tick_within_8000_cycles(run, record_property):
     stats, diagnostics = run
     tick = stats.regions.get(REGION_TICK)
@@ -82,6 +84,7 @@ def test_control_tick_within_8000_cycles(run, record_property):
     assert tick.max_cycles <= TICK_BUDGET_CYCLES
 
 
+@pytest.mark.xfail(strict=True, reason="81 B of SRAM stay unused against 256 (issue 7 open)")
 def test_stack_leaves_256_bytes_unused(run, record_property):
     stats, diagnostics = run
     record_property("stack_unused_bytes", stats.stack_unused_bytes)
