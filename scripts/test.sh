@@ -23,7 +23,7 @@ $PYTHON -m pytest -q -p no:cacheprovider "$@" || status=$?
 # The HIL suite again, against the firmware in simavr (it ran against the emulator above);
 # not when the caller picked tests of their own. The firmware's maze runs do not pass yet
 # (issue 8: its controller is not yet the mirror of the Python one, see
-# arduino/wip/controller-mirror/README.md), so CI runs the link and safety tests there; the
+# arduino/wip/controller-mirror.md), so CI runs the link and safety tests there; the
 # whole suite is `python3 -m pytest tests/hil --board sim`.
 if [ $# -eq 0 ]; then
     $PYTHON -m pytest -q -p no:cacheprovider --board sim tests/hil/test_board_link.py \

@@ -24,10 +24,10 @@ from tests.conftest import require_tools
 pytestmark = [
     pytest.mark.timeout(300),
     # The sketch's controller predates the Python reference and diverges from it (issue 7/8).
-    # The faithful mirror in arduino/wip/controller-mirror/ passes this test natively but does
+    # The faithful mirror in arduino/wip/controller-mirror.patch passes this test natively but does
     # not fit the ATmega328P yet. strict: once the sketch matches, this marker must go.
     pytest.mark.xfail(strict=True, reason="the sketch's C++ controller is not yet the mirror of "
-                      "emulator/controller (arduino/wip/controller-mirror/README.md)"),
+                      "emulator/controller (arduino/wip/controller-mirror.md)"),
 ]
 
 CLASSIC = Path(__file__).resolve().parent.parent.parent / "shared" / "mazefiles" / "classic"
