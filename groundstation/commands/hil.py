@@ -53,16 +53,14 @@ def register(subparsers) -> None:
 
 
 def parse_target(text: str | None, maze) -> tuple[int, int] | None:
+    from emulator.maze.cells import parse_cell
+
     if text is None:
         return None
     try:
-        x_text, y_text = text.split(",")
-        x, y = int(x_text), int(y_text)
-    except ValueError:
-        raise UserError(f"--target {text!r}: expected X,Y (two whole numbers, e.g. 7,7)") from None
-    if not (0 <= x < maze.width and 0 <= y < maze.height):
-        raise UserError(f"--target {text}: outside the {maze.width}x{maze.height} maze {maze.name}")
-    return x, y
+        return parse_cell(text, maze.width, maze.height)
+    except ValueError as error:
+        raise UserError(f"--target: {error} {maze.name}".rstrip()) from None
 
 
 def _load_maze(name: str):

@@ -33,16 +33,14 @@ def register(subparsers) -> None:
 
 
 def parse_target(text: str | None) -> tuple[int, int] | None:
+    from emulator.maze.cells import parse_cell
+
     if text is None:
         return None
-    try:
-        x_text, y_text = text.split(",")
-        x, y = int(x_text), int(y_text)
-    except ValueError:
-        raise UserError(f"--target {text!r}: expected two cell numbers X,Y such as 3,2") from None
-    if not (0 <= x < 255 and 0 <= y < 255):
-        raise UserError(f"--target {text!r}: cells are 0..254")
-    return x, y
+    try:       # the board checks it against its maze; 255 means "the goal" on the wire
+        return parse_cell(text, 255, 255)
+    except ValueError as error:
+        raise UserError(f"--target: {error}") from None
 
 
 def run(args) -> int:

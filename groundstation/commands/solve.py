@@ -40,10 +40,12 @@ def register(subparsers) -> None:
 
 def parse_target(text: str) -> tuple[int, int]:
     from argparse import ArgumentTypeError
-    parts = text.split(",")
-    if len(parts) != 2 or not all(part.strip().isdigit() for part in parts):
-        raise ArgumentTypeError(f"target {text!r} is not of the form X,Y (two cell numbers)")
-    return int(parts[0]), int(parts[1])
+
+    from emulator.maze.cells import parse_cell
+    try:
+        return parse_cell(text)        # checked against each maze's size when it is solved
+    except ValueError as error:
+        raise ArgumentTypeError(f"target {error}") from None
 
 
 def expand_mazes(specs: list[str]) -> list[str]:

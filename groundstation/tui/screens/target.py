@@ -1,6 +1,7 @@
 """A small dialog asking for the target cell of an exploration ("X,Y", empty = the goal area)."""
 from __future__ import annotations
 
+from emulator.maze.cells import parse_cell
 from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.screen import ModalScreen
@@ -8,17 +9,9 @@ from textual.widgets import Input, Label
 
 
 def parse_target(text: str, width: int, height: int) -> tuple[int, int] | None:
-    """'3,2' -> (3, 2); '' -> None; raises ValueError saying what is wrong."""
+    """'3,2' -> (3, 2); '' -> None (the maze goal); raises ValueError saying what is wrong."""
     text = text.strip()
-    if not text:
-        return None
-    parts = text.replace(" ", "").split(",")
-    if len(parts) != 2 or not all(p.lstrip("-").isdigit() for p in parts):
-        raise ValueError(f"{text!r}: give the target as X,Y (two whole numbers)")
-    x, y = int(parts[0]), int(parts[1])
-    if not (0 <= x < width and 0 <= y < height):
-        raise ValueError(f"({x},{y}) is outside the {width}x{height} maze")
-    return x, y
+    return parse_cell(text, width, height) if text else None
 
 
 class TargetDialog(ModalScreen):
