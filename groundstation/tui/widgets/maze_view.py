@@ -53,23 +53,27 @@ def _wall(view: RobotView, x: int, y: int, side: int, show_truth: bool) -> str:
     return "unknown"
 
 
+HORIZONTAL_GLYPHS = {"known": ("━━━", KNOWN_STYLE), "open": ("   ", ""),
+                     "truth": ("───", TRUTH_STYLE), "unknown": ("┄┄┄", UNKNOWN_STYLE)}
+VERTICAL_GLYPHS = {"known": ("┃", KNOWN_STYLE), "open": (" ", ""),
+                   "truth": ("│", TRUTH_STYLE), "unknown": ("┆", UNKNOWN_STYLE)}
+WALL_PRECEDENCE = ("known", "open", "truth", "unknown")
+
+
+def _shared_wall(view, cell_a, side_a, cell_b, side_b, show_truth, glyphs) -> tuple[str, str]:
+    """The wall between two cells as either of them knows it (the best-known view wins)."""
+    kinds = {_wall(view, *cell_a, side_a, show_truth), _wall(view, *cell_b, side_b, show_truth)}
+    return glyphs[next(kind for kind in WALL_PRECEDENCE if kind in kinds)]
+
+
 def _horizontal(view, x, y_below, y_above, show_truth) -> tuple[str, str]:
-    """The wall between (x, y_below) and (x, y_above), seen from either cell."""
-    kinds = {_wall(view, x, y_below, 0, show_truth), _wall(view, x, y_above, 2, show_truth)}
-    for kind, glyph, style in (("known", "━━━", KNOWN_STYLE), ("open", "   ", ""),
-                               ("truth", "───", TRUTH_STYLE)):
-        if kind in kinds:
-            return glyph, style
-    return "┄┄┄", UNKNOWN_STYLE
+    """The wall between (x, y_below) and (x, y_above)."""
+    return _shared_wall(view, (x, y_below), 0, (x, y_above), 2, show_truth, HORIZONTAL_GLYPHS)
 
 
 def _vertical(view, x_left, x_right, y, show_truth) -> tuple[str, str]:
-    kinds = {_wall(view, x_left, y, 1, show_truth), _wall(view, x_right, y, 3, show_truth)}
-    for kind, glyph, style in (("known", "┃", KNOWN_STYLE), ("open", " ", ""),
-                               ("truth", "│", TRUTH_STYLE)):
-        if kind in kinds:
-            return glyph, style
-    return "┆", UNKNOWN_STYLE
+    """The wall between (x_left, y) and (x_right, y)."""
+    return _shared_wall(view, (x_left, y), 1, (x_right, y), 3, show_truth, VERTICAL_GLYPHS)
 
 
 def _cell(view: RobotView, x: int, y: int, robot, path: set, show_flood: bool) -> tuple[str, str]:
