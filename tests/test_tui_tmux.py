@@ -32,7 +32,7 @@ def tmux_session(tmp_path):
         pytest.skip("tmux is not installed (apt-get install tmux)")
     session = f"gs-e2e-{uuid.uuid4().hex[:8]}"
     eeprom = tmp_path / "eeprom.json"
-    command = f"gs emulate --maze paper-4x4 --fast --eeprom {eeprom}; sleep 30"
+    command = f"gs emulate --maze paper-4x4 --speed 2 --eeprom {eeprom}; sleep 30"
     tmux("new-session", "-d", "-s", session, "-x", "100", "-y", "40", command)
     try:
         yield session
@@ -48,8 +48,9 @@ def test_emulate_shows_the_maze_and_the_state_machine(tmux_session):
     assert len(maze_rows) >= 5, screen          # 4x4: five rows of posts
     assert "▲" in screen
     tmux("send-keys", "-t", tmux_session, "e")
-    screen = wait_for_screen(tmux_session, lambda s: "▶ IDLE" not in s, 20)
-    assert "▶ " in screen                        # some other state is now highlighted
+    # the run has started: the phase leaves NONE (at twice real time it is still searching)
+    screen = wait_for_screen(tmux_session, lambda s: "phase NONE" not in s, 20)
+    assert "phase SEARCH" in screen, screen
     tmux("send-keys", "-t", tmux_session, "space")
     tmux("send-keys", "-t", tmux_session, "q")
     wait_for_screen(tmux_session, lambda s: "IDLE" not in s or "[exited]" in s, 20)
