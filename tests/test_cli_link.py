@@ -103,6 +103,18 @@ def test_connect_prints_live_telemetry(capsys, emulator_pty):
     assert code == 0 and "connected to" in out and "cell (0,0)" in out
 
 
+def test_connect_records_what_it_shows(capsys, emulator_pty, tmp_path):
+    from groundstation.link.recording import RecordingReader
+    recording = tmp_path / "connect.rec"
+    code, out, _ = gs(capsys, "connect", emulator_pty.port.path, "--rate", "50",
+                      "--duration", "1.0", "--record", str(recording))
+    assert code == 0 and "cell (0,0)" in out
+    reader = RecordingReader(recording)
+    assert reader.check_format()["format"] == "micromouse-gs recording"
+    assert sum(1 for record in reader if record.kind == 1) > 20     # RX frames: telemetry
+    assert reader.damaged_bytes == 0
+
+
 def test_no_such_port(capsys):
     one_line_error(*gs(capsys, "params", "/dev/ttyNOPE3", "list")[::2], "no such port",
                    "gs ports")

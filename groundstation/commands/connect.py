@@ -26,6 +26,8 @@ def register(subparsers) -> None:
                         help="print telemetry lines instead of opening the TUI")
     parser.add_argument("--maze", default=None, metavar="NAME|FILE",
                         help="the true maze, drawn faintly beneath the learned walls")
+    parser.add_argument("--record", default=None, metavar="FILE",
+                        help="record the session (crash-safe) while it is shown")
     parser.set_defaults(func=run)
 
 
@@ -53,25 +55,42 @@ def run(args) -> int:
     true_maze = load_true_maze(args.maze)
     with connected_client(args, reconnect=True) as client:
         hello = client.hello
-        if wants_tui(args):
-            from groundstation.tui import run_tui
-            from groundstation.tui.source import ClientSource
-            if args.rate is not None:
-                client.set_telemetry_rate(args.rate)
-            return run_tui(ClientSource(client, true_maze=true_maze), true_maze,
-                           hello.maze_width or 16, hello.maze_height or 16)
-        print(f"connected to {args.port}: firmware {hello.firmware_major}.{hello.firmware_minor}."
-              f"{hello.firmware_patch}, boot {hello.boot_count}, maze up to "
-              f"{hello.maze_width}x{hello.maze_height}", flush=True)
+        recorder = None
+        if args.record:
+            from groundstation.link import Recorder, RecordingError
+            try:
+                recorder = Recorder(args.record).attach(client.link)
+            except RecordingError as error:
+                from groundstation.cli import UserError
+                raise UserError(str(error)) from None
+        try:
+            return _show(args, client, hello, true_maze)
+        finally:
+            if recorder is not None:
+                recorder.close()
+
+
+def _show(args, client, hello, true_maze) -> int:
+    """The TUI, or with --print (or no terminal) telemetry lines."""
+    if wants_tui(args):
+        from groundstation.tui import run_tui
+        from groundstation.tui.source import ClientSource
         if args.rate is not None:
             client.set_telemetry_rate(args.rate)
-        stop = threading.Event()
-        timer = threading.Timer(args.duration, stop.set) if args.duration else None
+        return run_tui(ClientSource(client, true_maze=true_maze), true_maze,
+                       hello.maze_width or 16, hello.maze_height or 16)
+    print(f"connected to {args.port}: firmware {hello.firmware_major}.{hello.firmware_minor}."
+          f"{hello.firmware_patch}, boot {hello.boot_count}, maze up to "
+          f"{hello.maze_width}x{hello.maze_height}", flush=True)
+    if args.rate is not None:
+        client.set_telemetry_rate(args.rate)
+    stop = threading.Event()
+    timer = threading.Timer(args.duration, stop.set) if args.duration else None
+    if timer:
+        timer.start()
+    try:
+        show(client, stop)
+    finally:
         if timer:
-            timer.start()
-        try:
-            show(client, stop)
-        finally:
-            if timer:
-                timer.cancel()
+            timer.cancel()
     return 0
