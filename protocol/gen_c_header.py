@@ -174,6 +174,36 @@ def _enums() -> list[str]:
     return lines
 
 
+
+def _append_copier(lines, msg, name, signature, empty_body, struct_copy, pack: bool) -> None:
+    """One pack (struct -> wire bytes) or unpack (wire bytes -> struct) function: a memcpy where
+    the struct is the wire layout, else one little-endian put/get per field (element)."""
+    lines.append(signature)
+    if not msg.fields:
+        lines.append(f"  {empty_body}")
+    else:
+        lines.append("#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
+        lines.append(f"  {struct_copy} MSG_{name}_PAYLOAD_BYTES);")
+        lines.append("#else")
+    offset = 0
+    for f in msg.fields:
+        member = f"m->{c_field(f.name)}"
+        if f.base_type in ("char", "bytes"):
+            lines.append(f"  memcpy(out + {offset}, {member}, {f.text_length});" if pack else
+                         f"  memcpy({member}, in + {offset}, {f.text_length});")
+        else:
+            size = schema.FIELD_TYPES[f.type][1]
+            elements = [f"{member}[{i}]" for i in range(f.count)] if f.count > 1 else [member]
+            for i, element in enumerate(elements):
+                at = offset + i * size
+                lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {at}, {element});" if pack else
+                             f"  {element} = pg_get_{PUT_GET[f.type]}(in + {at});")
+        offset += f.size_bytes
+    if msg.fields:
+        lines.append("#endif")
+    lines.append("}")
+
+
 def _message(msg: schema.Message) -> list[str]:
     name = msg.name
     sname = struct_name(name)
@@ -202,52 +232,10 @@ def _message(msg: schema.Message) -> list[str]:
     if not msg.fields:
         lines.append("  uint8_t unused_;  /* no fields */")
     lines.append(f"}} {sname};")
-    # pack
-    lines.append(f"static inline void {fprefix}_pack(const {sname} *m, uint8_t *out) {{")
-    if not msg.fields:
-        lines.append("  (void)m; (void)out;")
-    else:
-        lines.append(f"#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
-        lines.append(f"  memcpy(out, m, MSG_{name}_PAYLOAD_BYTES);")
-        lines.append("#else")
-    offset = 0
-    for f in msg.fields:
-        if f.base_type in ("char", "bytes"):
-            lines.append(f"  memcpy(out + {offset}, m->{c_field(f.name)}, {f.text_length});")
-        elif f.count > 1:
-            size = schema.FIELD_TYPES[f.type][1]
-            for i in range(f.count):
-                lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {offset + i * size}, "
-                             f"m->{c_field(f.name)}[{i}]);")
-        else:
-            lines.append(f"  pg_put_{PUT_GET[f.type]}(out + {offset}, m->{c_field(f.name)});")
-        offset += f.size_bytes
-    if msg.fields:
-        lines.append("#endif")
-    lines.append("}")
-    # unpack
-    lines.append(f"static inline void {fprefix}_unpack(const uint8_t *in, {sname} *m) {{")
-    if not msg.fields:
-        lines.append("  (void)in; m->unused_ = 0;")
-    else:
-        lines.append(f"#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
-        lines.append(f"  memcpy(m, in, MSG_{name}_PAYLOAD_BYTES);")
-        lines.append("#else")
-    offset = 0
-    for f in msg.fields:
-        if f.base_type in ("char", "bytes"):
-            lines.append(f"  memcpy(m->{c_field(f.name)}, in + {offset}, {f.text_length});")
-        elif f.count > 1:
-            size = schema.FIELD_TYPES[f.type][1]
-            for i in range(f.count):
-                lines.append(f"  m->{c_field(f.name)}[{i}] = pg_get_{PUT_GET[f.type]}"
-                             f"(in + {offset + i * size});")
-        else:
-            lines.append(f"  m->{c_field(f.name)} = pg_get_{PUT_GET[f.type]}(in + {offset});")
-        offset += f.size_bytes
-    if msg.fields:
-        lines.append("#endif")
-    lines.append("}")
+    _append_copier(lines, msg, name, f"static inline void {fprefix}_pack(const {sname} *m, "
+                   "uint8_t *out) {", "(void)m; (void)out;", "memcpy(out, m,", pack=True)
+    _append_copier(lines, msg, name, f"static inline void {fprefix}_unpack(const uint8_t *in, "
+                   f"{sname} *m) {{", "(void)in; m->unused_ = 0;", "memcpy(m, in,", pack=False)
     if msg.fields:
         lines.append("#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT")
         lines.append(f"static_assert(sizeof({sname}) == MSG_{name}_PAYLOAD_BYTES, "
@@ -367,3 +355,4 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
