@@ -174,7 +174,6 @@ def _enums() -> list[str]:
     return lines
 
 
-
 def _append_copier(lines, msg, name, signature, empty_body, struct_copy, pack: bool) -> None:
     """One pack (struct -> wire bytes) or unpack (wire bytes -> struct) function: a memcpy where
     the struct is the wire layout, else one little-endian put/get per field (element)."""
