@@ -27,13 +27,13 @@ RAM_BUDGET_BYTES := 1280
 DEFINES := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_NANO -DARDUINO_ARCH_AVR \
 	-DDECIMAL_DIG=__DECIMAL_DIG__ $(if $(SERIAL_BAUD),-DSERIAL_BAUD=$(SERIAL_BAUD)UL) $(EXTRA_FLAGS)
 INCLUDES := -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(SKETCH_DIR)
-COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto
+COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax
 CFLAGS := $(COMMON) -std=gnu11 -fno-fat-lto-objects
 CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
 	-Wno-error=narrowing
 # The core is not ours: compile it quietly.
 CORE_WARNINGS := -w
-LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mmcu=$(MCU)
+LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -mmcu=$(MCU)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
 SKETCH_HEADERS := $(wildcard $(SKETCH_DIR)/*.h)

@@ -303,7 +303,7 @@ def test_hil_lock_step_and_failsafe(lib, host):
     assert enum_value("EventKind", "FAILSAFE") in events
     final = [a.result for a in host.take(protocol.Ack) if a.acked_seq == explore]
     assert final == [result("FAILED")], "the run the failsafe stopped ends with a FAILED ACK"
-    assert lib.controller_state()["phase"] == enum_value("RunPhase", "ESTOPPED")
+    assert lib.controller_state()["phase"] == enum_value("RunPhase", "NONE")  # stopped, as the emulator
     host.send(hil._replace(tick=99, time_ms=5000, encoder_left=left, encoder_right=right))
     host.pump(3)
     answer = host.take(protocol.HilActuator)[-1]

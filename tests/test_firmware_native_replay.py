@@ -21,14 +21,7 @@ from emulator.maze import load_maze
 
 from tests.conftest import require_tools
 
-pytestmark = [
-    pytest.mark.timeout(300),
-    # The sketch's controller predates the Python reference and diverges from it (issue 7/8).
-    # The faithful mirror in arduino/wip/controller-mirror.patch passes this test natively but does
-    # not fit the ATmega328P yet. strict: once the sketch matches, this marker must go.
-    pytest.mark.xfail(strict=True, reason="the sketch's C++ controller is not yet the mirror of "
-                      "emulator/controller (arduino/wip/controller-mirror.md)"),
-]
+pytestmark = pytest.mark.timeout(300)
 
 CLASSIC = Path(__file__).resolve().parent.parent.parent / "shared" / "mazefiles" / "classic"
 PARAM_INDEX = {param.name: index for index, param in enumerate(PARAMS)}

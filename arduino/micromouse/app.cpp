@@ -1,4 +1,10 @@
-/* app.cpp: setup, the main loop and the tick (see app.h). */
+/* app.cpp: setup, the main loop and the tick (see app.h).
+ *
+ * NORMAL mode: when a control period has passed the loop starts the IR acquisition (interrupt-
+ * driven, ir_sensors.h); when it is complete the tick runs on those readings (measured region 1:
+ * encoders, the controller's tick, the motors, telemetry queuing), then the pose update and the
+ * plan (outside the region; the flood is region 2). HIL mode: the same for each HIL_SENSOR frame,
+ * the readings taken from the frame and the outputs answered in HIL_ACTUATOR. */
 #include "app.h"
 #include "board.h"
 #include "config.h"
@@ -13,11 +19,13 @@
 Controller controller;
 AppStats app_stats;
 ActuatorFrame app_actuators;
+SensorFrame app_sensors;
 
 static uint8_t mode = BOARD_MODE_NORMAL;
 static uint32_t last_tick_ms;
 static uint32_t last_hil_ms;
 static bool hil_failsafe_done;
+static bool acquiring; /* NORMAL mode: the IR acquisition of the due tick is running */
 
 uint8_t app_mode() { return mode; }
 
@@ -28,27 +36,26 @@ static void record_tick_cycles(uint32_t start_cycles) {
   app_stats.loop_time_us = (uint16_t)(cycles / 16 > 65535 ? 65535 : cycles / 16);
 }
 
-static void plan_if_needed() {
+static void after_tick() {
+  controller.after_tick();
   if (!controller.needs_plan()) return;
-  uint16_t floods_before = controller.strategy.flood.flood_count;
+  uint16_t floods_before = controller.navigator.flood_count();
   uint32_t start = board_cycles();
   controller.plan();
-  uint16_t floods = (uint16_t)(controller.strategy.flood.flood_count - floods_before);
+  uint16_t floods = (uint16_t)(controller.navigator.flood_count() - floods_before);
   if (floods) app_stats.flood_cycles = (board_cycles() - start) / floods; /* mean of this plan */
 }
 
-/* NORMAL mode: the real sensors and motors. */
-static void normal_tick(uint32_t now_ms) {
+/* NORMAL mode: the real sensors (acquired in the background) and motors. */
+static void normal_tick() {
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  SensorFrame sensors;
-  sensors.time_ms = now_ms;
-  ir_read(sensors.ir_raw);
-  encoders_read(&sensors.encoder_left, &sensors.encoder_right);
-  sensors.battery_mv = battery_read_mv();
-  controller.tick(sensors, app_actuators);
+  app_sensors.time_ms = last_tick_ms;
+  ir_results(app_sensors.ir_raw, &app_sensors.battery_mv);
+  encoders_read(&app_sensors.encoder_left, &app_sensors.encoder_right);
+  controller.tick(app_sensors, app_actuators);
   motors_apply(app_actuators);
-  link_tick(sensors);
+  link_tick(app_sensors);
   MEASURE_END();
   record_tick_cycles(start);
 }
@@ -58,22 +65,17 @@ void app_hil_sensor(const HilSensorMsg &frame) {
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  SensorFrame sensors;
-  sensors.time_ms = frame.time_ms;
-  for (uint8_t i = 0; i < 4; i++) sensors.ir_raw[i] = frame.ir_raw[i];
-  sensors.encoder_left = frame.encoder_left;
-  sensors.encoder_right = frame.encoder_right;
-  sensors.battery_mv = frame.battery_mv;
-  controller.tick(sensors, app_actuators);
-  link_tick(sensors);
+  app_sensors.time_ms = frame.time_ms;
+  for (uint8_t i = 0; i < 4; i++) app_sensors.ir_raw[i] = frame.ir_raw[i];
+  app_sensors.encoder_left = frame.encoder_left;
+  app_sensors.encoder_right = frame.encoder_right;
+  app_sensors.battery_mv = frame.battery_mv;
+  controller.tick(app_sensors, app_actuators);
+  link_tick(app_sensors);
   MEASURE_END();
   record_tick_cycles(start);
-  plan_if_needed();
-  uint8_t buffer[FRAME_BUFFER_BYTES];
-  HilActuatorMsg m = {frame.tick, app_actuators.pwm_left, app_actuators.pwm_right,
-                      app_actuators.mode_left, app_actuators.mode_right, 0, controller.state};
-  hil_actuator_pack(&m, buffer + FRAME_HEADER_BYTES);
-  link_send(MSG_HIL_ACTUATOR, buffer, MSG_HIL_ACTUATOR_PAYLOAD_BYTES); /* the lock-step answer first */
+  after_tick();
+  link_send_hil_actuator(frame.tick); /* the lock-step answer first */
   link_flush_events();
 }
 
@@ -83,11 +85,10 @@ uint8_t app_set_mode(uint8_t new_mode) {
   if (controller.run_active()) return RESULT_BUSY;
   mode = new_mode;
   motors_brake();
-  controller.motion.reset();
-  controller.walls.reset(); /* readings of the other mode must not be averaged in */
-  last_hil_ms = board_millis();
+  controller.init(); /* a fresh controller in either direction, as the emulator */
+  last_hil_ms = last_tick_ms = board_millis();
   hil_failsafe_done = false;
-  last_tick_ms = board_millis();
+  acquiring = false;
   return RESULT_OK;
 }
 
@@ -99,12 +100,7 @@ void app_estop() {
 }
 
 void app_maze_params_changed() {
-  controller.reset_maze();
-  uint8_t width = (uint8_t)param_value(PARAM_MAZE_WIDTH), height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
-  if (controller.cell_x >= width || controller.cell_y >= height) {
-    int16_t detail;
-    controller.set_pose(START_CELL_X, START_CELL_Y, START_HEADING, &detail);
-  }
+  controller.init();
 }
 
 void app_setup() {
@@ -119,7 +115,9 @@ void app_setup() {
   controller.init();
   app_actuators.pwm_left = app_actuators.pwm_right = 0;
   app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
+  app_sensors = SensorFrame();
   mode = BOARD_MODE_NORMAL;
+  acquiring = false;
   link_init();
   link_send_hello();
   if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
@@ -132,26 +130,33 @@ void app_setup() {
 void app_loop() {
   uint32_t now = board_millis();
   if (mode == BOARD_MODE_NORMAL) {
-    uint8_t period_ms = (uint8_t)param_value(PARAM_CONTROL_PERIOD_MS);
-    uint32_t since = now - last_tick_ms;
-    if (since >= period_ms) {
-      if (since >= 2u * period_ms) {
-        app_stats.ticks_overrun++;
-        last_tick_ms = now; /* late: do not try to catch up */
-      } else {
-        last_tick_ms += period_ms;
+    if (!acquiring) {
+      uint8_t period_ms = (uint8_t)param_value(PARAM_CONTROL_PERIOD_MS);
+      uint32_t since = now - last_tick_ms;
+      if (since >= period_ms) {
+        if (since >= 2u * period_ms) {
+          app_stats.ticks_overrun++;
+          last_tick_ms = now; /* late: do not try to catch up */
+        } else {
+          last_tick_ms += period_ms;
+        }
+        ir_start();
+        acquiring = true;
       }
-      normal_tick(now);
-      plan_if_needed();
+    }
+    if (acquiring && ir_done()) {
+      acquiring = false;
+      normal_tick();
+      after_tick();
     }
   } else if (!hil_failsafe_done && now - last_hil_ms > (uint32_t)param_value(PARAM_HIL_TIMEOUT_MS)) {
     hil_failsafe_done = true;
-    if (controller.run_active() || controller.motion_active()) {
-      controller.failsafe();
-      app_estop();
-      controller.motion.reset(); /* no frames come to end the brake: the motion is over */
-    }
+    bool was_moving = controller.run_active();
+    controller.failsafe();
+    app_actuators.pwm_left = app_actuators.pwm_right = 0;
+    app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
     motors_brake();
+    if (was_moving) link_report_failsafe();
   }
   link_poll();
   board_watchdog_kick();

@@ -20,6 +20,7 @@ struct AppStats {
 extern Controller controller;
 extern AppStats app_stats;
 extern ActuatorFrame app_actuators; /* the outputs of the last tick */
+extern SensorFrame app_sensors;     /* the readings of the last tick */
 
 void app_setup();
 void app_loop();
@@ -29,7 +30,7 @@ uint8_t app_set_mode(uint8_t mode); /* a Result */
 void app_hil_sensor(const HilSensorMsg &frame);
 /* Emergency stop now: the motors brake at once, not at the next tick. */
 void app_estop();
-/* Parameters that shape the maze changed: rebuild the map (idle only). */
+/* Parameters that shape the maze changed: a fresh controller (idle only). */
 void app_maze_params_changed();
 
 #endif /* MICROMOUSE_APP_H */

@@ -55,21 +55,16 @@
 
 /* ---- IR sensing: emitter on minus emitter off ---- */
 #define IR_SENSOR_COUNT 4
-#define IR_EMITTER_SETTLE_US 20   /* photodiode rise time after the emitter turns on */
-/* ADC clock = 16 MHz / 16 = 1 MHz: 13 us per conversion (instead of the core's 104 us), so a
- * tick's eight conversions cost about 1,700 cycles. 1 MHz keeps about 8-9 bits of accuracy,
+#define IR_EMITTER_SETTLE_US 20   /* photodiode rise time: two conversions (26 us) in ir_sensors.cpp */
+/* ADC clock = 16 MHz / 16 = 1 MHz: 13 us per conversion (instead of the core's 104 us), so the
+ * twelve conversions of an acquisition take about 170 us. 1 MHz keeps about 8-9 bits of accuracy,
  * ample for wall detection; the datasheet's full 10 bits need <= 200 kHz. */
 #define ADC_PRESCALER_BITS 4      /* ADPS2 = 1: divide by 16 */
 
 /* ---- safety ---- */
-#define WATCHDOG_TIMEOUT WDTO_500MS  /* the loop resets it; a flood takes ~3 ms */
+#define WATCHDOG_TIMEOUT WDTO_500MS  /* the loop resets it; a flood takes under 3 ms */
 
-/* ---- motion ---- */
-#define MOTION_BRAKE_STILL_TICKS 2   /* BRAKE ends after the wheels stood still this long */
-#define MOTION_BRAKE_MAX_TICKS 25    /* ... or after this many ticks */
-#define ALIGN_DONE_MM 2.0f           /* ALIGN_FRONT is done within this many mm ... */
-#define ALIGN_DONE_TICKS 4           /* ... for this many ticks in a row */
-#define ALIGN_TIMEOUT_MS 1500U       /* ... or after this long */
+/* ---- motion: the constants of emulator/controller/motion.py live in motion.h ---- */
 
 /* ---- calibration sampling ---- */
 #define CALIBRATION_PROGRESS_EVERY 16  /* an IN_PROGRESS ACK every this many samples */

@@ -1,73 +1,462 @@
-/* controller.cpp: the six-state machine (see controller.h and docs/CONTROLLER.md). */
+/* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
+ * the same name without the leading underscore). */
 #include "controller.h"
-#include "config.h"
 #include "params.h"
 #include "protocol_generated.h"
 
-uint8_t run_phase_of(uint8_t strategy_phase) {
-  switch (strategy_phase) {
-    case PHASE_SEARCH: return RUN_PHASE_SEARCH;
-    case PHASE_EXPLORE: return RUN_PHASE_EXPLORE;
-    case PHASE_RETURN: return RUN_PHASE_RETURN;
-    case PHASE_SPEED_RUN: return RUN_PHASE_SPEED_RUN;
-    default: return RUN_PHASE_FINISHED;
-  }
-}
+#define ALL_SIDE_WALLS (WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT)
 
-static void brake_frame(ActuatorFrame &out) {
-  out.pwm_left = out.pwm_right = 0;
-  out.mode_left = out.mode_right = MOTOR_MODE_SHORT_BRAKE;
-}
+static const float HEADING_THETA_RAD[4] = {1.5707963f, 0.0f, -1.5707963f, 3.1415927f}; /* N E S W */
 
-void Controller::load_maze_params() {
-  uint8_t width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
-  uint8_t height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
+GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
   GoalArea goal = {(uint8_t)param_value(PARAM_GOAL_X), (uint8_t)param_value(PARAM_GOAL_Y),
                    (uint8_t)param_value(PARAM_GOAL_WIDTH), (uint8_t)param_value(PARAM_GOAL_HEIGHT)};
-  strategy.init(width, height, START_CELL_X, START_CELL_Y, goal, ALGORITHM_FLOODFILL,
-                param_value(PARAM_EXPLORE_UNTIL_PROVEN) != 0.0f, START_HEADING);
+  if (goal.x >= maze_width || goal.y >= maze_height) {
+    goal.width = goal.height = 0;
+    return goal;
+  }
+  if (goal.x + goal.width > maze_width) goal.width = (uint8_t)(maze_width - goal.x);
+  if (goal.y + goal.height > maze_height) goal.height = (uint8_t)(maze_height - goal.y);
+  return goal;
+}
+
+void Controller::mark_visited(uint8_t x, uint8_t y) {
+  uint16_t index = (uint16_t)y * width + x;
+  visited[index >> 3] |= (uint8_t)(1u << (index & 7));
+}
+
+void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
+  odometry.reset(((float)x + 0.5f) * CELL_MM, ((float)y + 0.5f) * CELL_MM, HEADING_THETA_RAD[h & 3]);
 }
 
 void Controller::init() {
-  state = ROBOT_STATE_IDLE;
-  phase = RUN_PHASE_NONE;
-  cell_x = START_CELL_X;
-  cell_y = START_CELL_Y;
-  heading = START_HEADING;
-  estop_latched = false;
-  wall_flags = 0;
-  load_maze_params();
-  motion.reset();
+  width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
+  height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
+  default_goal_cells = goal_cells = goal_cells_from_params(width, height);
+  geometry.load();
   odometry.init();
-  odometry.reset((cell_x + 0.5f) * CELL_MM, (cell_y + 0.5f) * CELL_MM, 1.5707963f);
   walls.reset();
-  last_sensors = SensorFrame();
+  motion.init();
+  navigator.init(width, height, goal_cells);
+  state = STATE_IDLE;
+  phase = RUN_PHASE_NONE;
+  cell_x = NAV_START_X;
+  cell_y = NAV_START_Y;
+  heading = 0;
+  for (uint8_t i = 0; i < sizeof visited; i++) visited[i] = 0;
+  mark_visited(cell_x, cell_y);
+  estop_latched = false;
+  time_ms = 0;
+  ticked = false;
+  references_stale = true;
+  encoder_left = encoder_right = 0;
+  pending_direction = DIRECTION_NONE;
+  pending_turn = 0;
+  pending_cells = cells_entered = 0;
+  finish_at_goal = return_requested = false;
   run_start_ms = 0;
-  moves = turns = floods_at_start = 0;
-  next_action = ACTION_NONE;
-  target_direction = heading;
-  forward_cells = 0;
-  cells_reported = 0;
-  plan_pending = false;
-  stop_at_start = false;
-  wall_update_cell = -1;
+  run_moves = run_turns = run_floods_start = 0;
+  plan_pending = pose_pending = false;
+  pose_dt_ms = 0;
+  theta_reset_heading = -1;
   event_head = event_count = 0;
   events_dropped = 0;
+  wall_update_cell = -1;
+  wall_update_mask = 0;
+  cell_centre_pose(cell_x, cell_y, heading);
 }
 
-void Controller::report(uint8_t kind, uint16_t count) {
+/* ---- the control tick ---- */
+
+void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
+  uint16_t period_ms = (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS);
+  int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : (int32_t)period_ms;
+  uint16_t dt_ms = dt <= 0 ? period_ms : (dt > 65535 ? 65535 : (uint16_t)dt);
+  time_ms = sensors.time_ms;
+  ticked = true;
+  int32_t left = sensors.encoder_left, right = sensors.encoder_right;
+  encoder_left = left;
+  encoder_right = right;
+  if (references_stale) {
+    motion.set_references(left, right);
+    references_stale = false;
+  }
+  odometry.update_counts(left, right); /* the pose: after_tick() */
+  pose_pending = true;
+  pose_dt_ms = dt_ms;
+  pose_mm_per_count = geometry.mm_per_count;
+  pose_wheel_base_mm = geometry.wheel_base_mm;
+  walls.update(sensors.ir_raw);
+  if (estop_latched) motion.output_brake();
+  else run_state_machine(left, right, dt_ms);
+  out.pwm_left = motion.pwm_left;
+  out.pwm_right = motion.pwm_right;
+  out.mode_left = motion.mode_left;
+  out.mode_right = motion.mode_right;
+}
+
+void Controller::after_tick() {
+  if (!pose_pending) return;
+  pose_pending = false;
+  odometry.update_pose(pose_dt_ms, pose_mm_per_count, pose_wheel_base_mm);
+  if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
+    odometry.theta_rad = HEADING_THETA_RAD[theta_reset_heading];
+    theta_reset_heading = -1;
+  }
+}
+
+void Controller::run_state_machine(int32_t left, int32_t right, uint16_t dt_ms) {
+  if (state == STATE_IDLE) {
+    motion.output_brake();
+  } else if (state == STATE_SENSE_UPDATE || state == STATE_REACHED_GOAL) {
+    motion.output_brake();
+    plan_pending = true; /* _sense_update / _reached_goal: plan() */
+  } else {
+    motion.update(left, right, odometry.delta_left_counts, odometry.delta_right_counts, dt_ms, walls);
+    if (state == STATE_EXECUTE_FORWARD) track_cells();
+    if (motion.is_done()) motion_finished();
+  }
+}
+
+void Controller::plan() {
+  plan_pending = false;
+  after_tick(); /* the pose of this tick first, with the geometry it was measured with */
+  if (state == STATE_SENSE_UPDATE) sense_update();
+  else if (state == STATE_REACHED_GOAL) reached_goal();
+}
+
+/* ---- SENSE_UPDATE: at a cell centre, robot stopped ---- */
+
+void Controller::sense_update() {
+  Navigator &nav = navigator;
+  if (nav.mode == RUN_NONE) {
+    state = STATE_IDLE;
+    return;
+  }
+  if (nav.mode == RUN_SPEED) {
+    uint8_t cells;
+    uint8_t direction = nav.next_speed_move(cell_x, cell_y, heading, &cells);
+    if (direction == DIRECTION_NONE) {
+      finish_at_goal = true;
+      emit(EVENT_KIND_GOAL_REACHED, run_moves, run_duration_ms());
+      state = STATE_REACHED_GOAL;
+      return;
+    }
+    dispatch(direction, cells, walls.front_wall_seen());
+    return;
+  }
+  if (return_requested && nav.mode == RUN_STRATEGY) {
+    return_requested = false;
+    nav.begin_return();
+    set_phase(RUN_PHASE_RETURN);
+  }
+  uint8_t sensed = walls.sensed_walls();
+  uint8_t seen_mask = sensed_sides_mask(heading);
+  uint8_t walls_mask = 0;
+  if (sensed & WALL_FLAG_LEFT) walls_mask |= wall_bit(turn_left(heading));
+  if (sensed & WALL_FLAG_FRONT) walls_mask |= wall_bit(heading);
+  if (sensed & WALL_FLAG_RIGHT) walls_mask |= wall_bit(turn_right(heading));
+  uint8_t x = cell_x, y = cell_y;
+  const KnownMap &map = nav.known_map();
+  uint8_t before[5];
+  for (uint8_t k = 0; k < 5; k++) {
+    uint8_t cx = x, cy = y;
+    if (k > 0) {
+      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
+      if (!map.in_bounds(nx, ny)) continue;
+      cx = (uint8_t)nx;
+      cy = (uint8_t)ny;
+    }
+    before[k] = map.cells[(uint16_t)cy * width + cx];
+  }
+  uint8_t phase_before = phase;
+  uint8_t direction = nav.step(x, y, heading, seen_mask, walls_mask);
+  uint8_t changed = 0; /* _report_wall_updates */
+  for (uint8_t k = 0; k < 5; k++) {
+    uint8_t cx = x, cy = y;
+    if (k > 0) {
+      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
+      if (!map.in_bounds(nx, ny)) continue;
+      cx = (uint8_t)nx;
+      cy = (uint8_t)ny;
+    }
+    if (map.cells[(uint16_t)cy * width + cx] != before[k]) changed |= (uint8_t)(1u << k);
+  }
+  if (changed) {
+    wall_update_cell = (int16_t)((uint16_t)y * width + x);
+    wall_update_mask = changed;
+  }
+  if ((sensed & ALL_SIDE_WALLS) == ALL_SIDE_WALLS &&
+      (phase_before == RUN_PHASE_SEARCH || phase_before == RUN_PHASE_EXPLORE))
+    emit(EVENT_KIND_DEAD_END, run_moves, 0);
+  if (nav.backtracked_now) emit(EVENT_KIND_BACKTRACK, run_moves, 0);
+  if (nav.goal_reached_now) emit(EVENT_KIND_GOAL_REACHED, run_moves, run_duration_ms());
+  uint8_t new_phase = nav.phase();
+  if (nav.outcome == OUTCOME_CONTINUE && new_phase != phase) set_phase(new_phase);
+  if (nav.proven_length >= 0) emit(EVENT_KIND_PATH_PROVEN, nav.proven_length, 0);
+  if (nav.outcome == OUTCOME_FINISHED) {
+    emit(EVENT_KIND_START_REACHED, run_moves, run_duration_ms());
+    finish_run();
+    return;
+  }
+  if (nav.outcome != OUTCOME_CONTINUE) {
+    fail_run(nav.fail_reason);
+    return;
+  }
+  if (walls_mask & wall_bit(direction)) {
+    fail_run(FAIL_LOST); /* the planner's map disagrees with what is sensed now */
+    return;
+  }
+  if (nav.goal_reached_now) {
+    pending_direction = direction;
+    state = STATE_REACHED_GOAL;
+    return;
+  }
+  dispatch(direction, 1, sensed & WALL_FLAG_FRONT);
+}
+
+void Controller::reached_goal() {
+  if (finish_at_goal) {
+    finish_at_goal = false;
+    finish_run();
+    return;
+  }
+  dispatch(pending_direction, 1, walls.front_wall_seen());
+}
+
+void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
+  pending_cells = cells;
+  uint8_t delta = (uint8_t)((direction - heading) & 3);
+  if (delta == 0) {
+    start_forward();
+    return;
+  }
+  pending_turn = delta == 1 ? 1 : (delta == 3 ? -1 : 2);
+  if (front_wall) {
+    motion.align_init(encoder_left, encoder_right);
+    state = STATE_ALIGN_FRONT;
+  } else {
+    start_turn();
+  }
+}
+
+void Controller::start_turn() {
+  geometry.load();
+  motion.turn_init(pending_turn, encoder_left, encoder_right, geometry);
+  state = STATE_EXECUTE_TURN;
+}
+
+void Controller::start_forward() {
+  geometry.load();
+  float max_pwm = param_value(navigator.mode == RUN_SPEED ? PARAM_SPEEDRUN_MAX_PWM : PARAM_PROFILE_MAX_PWM);
+  motion.forward_init(pending_cells, max_pwm, encoder_left, encoder_right, geometry);
+  cells_entered = 0;
+  state = STATE_EXECUTE_FORWARD;
+}
+
+void Controller::track_cells() {
+  float cell_counts = geometry.cell_counts;
+  while (cells_entered < pending_cells) {
+    uint8_t remaining_cells = (uint8_t)(pending_cells - cells_entered);
+    float boundary = motion.target_counts - ((float)remaining_cells - 0.5f) * cell_counts;
+    if (motion.progress_counts < boundary && !motion.is_done()) return;
+    enter_next_cell();
+  }
+}
+
+void Controller::enter_next_cell() {
+  cells_entered++;
+  int16_t x = (int16_t)cell_x + dir_dx(heading), y = (int16_t)cell_y + dir_dy(heading);
+  if (x < 0) x = 0;
+  if (x >= width) x = (int16_t)(width - 1);
+  if (y < 0) y = 0;
+  if (y >= height) y = (int16_t)(height - 1);
+  cell_x = (uint8_t)x;
+  cell_y = (uint8_t)y;
+  mark_visited(cell_x, cell_y);
+  run_moves++;
+  emit(EVENT_KIND_CELL_ENTERED, run_moves, 0);
+}
+
+void Controller::motion_finished() {
+  if (motion.stalled) {
+    fail_run(FAIL_STUCK);
+    return;
+  }
+  if (state == STATE_ALIGN_FRONT) {
+    theta_reset_heading = (int8_t)heading; /* applied after this tick's pose update */
+    start_turn();
+  } else if (state == STATE_EXECUTE_TURN) {
+    heading = (uint8_t)((heading + pending_turn) & 3);
+    run_turns++;
+    if (pending_cells > 0) start_forward();
+    else state = STATE_SENSE_UPDATE;
+  } else {
+    state = STATE_SENSE_UPDATE;
+  }
+}
+
+/* ---- runs ---- */
+
+void Controller::begin_run(uint8_t new_phase) {
+  estop_latched = false;
+  return_requested = finish_at_goal = false;
+  run_start_ms = time_ms;
+  run_moves = run_turns = 0;
+  run_floods_start = navigator.flood_count();
+  references_stale = true; /* the robot stands square in a cell centre */
+  motion.kind = MOTION_NONE;
+  state = STATE_SENSE_UPDATE;
+  set_phase(new_phase);
+}
+
+void Controller::finish_run() {
+  emit(EVENT_KIND_RUN_FINISHED, run_moves, run_duration_ms());
+  end_run(RUN_PHASE_FINISHED);
+}
+
+void Controller::fail_run(uint8_t reason) {
+  emit(EVENT_KIND_RUN_FAILED, reason, run_duration_ms());
+  end_run(RUN_PHASE_FINISHED);
+}
+
+void Controller::end_run(uint8_t new_phase) {
+  navigator.end_run();
+  motion.kind = MOTION_NONE;
+  motion.output_brake();
+  state = STATE_IDLE;
+  return_requested = false;
+  set_phase(new_phase);
+}
+
+/* ---- commands ---- */
+
+uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t target_x, uint8_t target_y,
+                                  int16_t *detail) {
+  *detail = DETAIL_NONE;
+  if (algorithm > ALGORITHM_DFS) { *detail = 1; return RESULT_OUT_OF_RANGE; }
+  if (has_target) {
+    if (target_x >= width) { *detail = 2; return RESULT_OUT_OF_RANGE; }
+    if (target_y >= height) { *detail = 3; return RESULT_OUT_OF_RANGE; }
+  }
+  if (run_active()) return RESULT_BUSY;
+  default_goal_cells = goal_cells_from_params(width, height); /* the goal parameters now */
+  if (has_target) {
+    GoalArea target = {target_x, target_y, 1, 1};
+    goal_cells = target;
+  } else {
+    if (default_goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
+    goal_cells = default_goal_cells;
+  }
+  bool explore = param_value(PARAM_EXPLORE_UNTIL_PROVEN) >= 0.5f;
+  navigator.begin_strategy(algorithm, goal_cells, explore);
+  begin_run(RUN_PHASE_SEARCH);
+  return RESULT_OK;
+}
+
+uint8_t Controller::stop() {
+  estop_latched = false;
+  end_run(RUN_PHASE_NONE);
+  return RESULT_OK;
+}
+
+uint8_t Controller::estop() {
+  estop_latched = true;
+  navigator.end_run();
+  motion.kind = MOTION_NONE;
+  motion.output_brake();
+  state = STATE_IDLE;
+  return_requested = false;
+  emit(EVENT_KIND_ESTOP, 0, 0);
+  set_phase(RUN_PHASE_ESTOPPED);
+  return RESULT_OK;
+}
+
+void Controller::failsafe() {
+  bool was_moving = run_active();
+  stop();
+  if (was_moving) emit(EVENT_KIND_FAILSAFE, 0, 0);
+}
+
+uint8_t Controller::return_to_start() {
+  if (estop_latched) return RESULT_BAD_STATE;
+  if (run_active()) {
+    if (navigator.mode == RUN_STRATEGY) {
+      return_requested = true; /* taken at the next cell centre */
+      return RESULT_OK;
+    }
+    if (navigator.mode == RUN_RETURN) return RESULT_OK;
+    return RESULT_BUSY;
+  }
+  if (cell_x == NAV_START_X && cell_y == NAV_START_Y) {
+    emit(EVENT_KIND_START_REACHED, 0, 0);
+    return RESULT_OK;
+  }
+  navigator.begin_return();
+  begin_run(RUN_PHASE_RETURN);
+  return RESULT_OK;
+}
+
+uint8_t Controller::speed_run() {
+  if (estop_latched) return RESULT_BAD_STATE;
+  if (run_active()) return RESULT_BUSY;
+  if (!navigator.begin_speed_run(cell_x, cell_y, heading)) return RESULT_BAD_STATE;
+  begin_run(RUN_PHASE_SPEED_RUN);
+  return RESULT_OK;
+}
+
+uint8_t Controller::reset_maze() {
+  if (run_active()) return RESULT_BUSY;
+  navigator.reset_map();
+  for (uint8_t i = 0; i < sizeof visited; i++) visited[i] = 0;
+  mark_visited(cell_x, cell_y);
+  return RESULT_OK;
+}
+
+uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t *detail) {
+  *detail = DETAIL_NONE;
+  if (x >= width) { *detail = 1; return RESULT_OUT_OF_RANGE; }
+  if (y >= height) { *detail = 2; return RESULT_OUT_OF_RANGE; }
+  if (new_heading > 3) { *detail = 3; return RESULT_OUT_OF_RANGE; }
+  if (run_active()) return RESULT_BUSY;
+  cell_x = x;
+  cell_y = y;
+  heading = new_heading;
+  mark_visited(x, y);
+  cell_centre_pose(x, y, heading);
+  references_stale = true;
+  return RESULT_OK;
+}
+
+/* ---- observable state and events ---- */
+
+int16_t Controller::pd_error() const { return motion.is_active() ? round_to_i16(motion.pd.error) : 0; }
+int16_t Controller::profile_pwm() const { return motion.is_active() ? round_to_i16(motion.profile.pwm) : 0; }
+
+void Controller::set_phase(uint8_t new_phase) {
+  if (new_phase != phase) {
+    phase = new_phase;
+    emit(EVENT_KIND_PHASE_CHANGED, 0, 0);
+  }
+}
+
+void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
   if (event_count >= EVENT_QUEUE_LENGTH) {
     events_dropped++;
     return;
   }
   QueuedEvent &e = events[(uint8_t)((event_head + event_count) % EVENT_QUEUE_LENGTH)];
+  int32_t floods = (int32_t)navigator.flood_count() - run_floods_start;
   e.kind = kind;
   e.phase = phase;
   e.cell_x = cell_x;
   e.cell_y = cell_y;
   e.heading = heading;
-  e.count = count;
-  e.time_ms = last_sensors.time_ms;
+  e.time_ms = time_ms;
+  e.count = (uint16_t)(count < 0 ? 0 : (count > 65535 ? 65535 : count));
+  e.turns = run_turns;
+  e.floods = (uint16_t)(floods < 0 ? 0 : floods);
+  e.duration_ms = duration_ms;
   event_count++;
 }
 
@@ -77,315 +466,4 @@ bool Controller::pop_event(QueuedEvent *out) {
   event_head = (uint8_t)((event_head + 1) % EVENT_QUEUE_LENGTH);
   event_count--;
   return true;
-}
-
-bool Controller::run_active() const {
-  return phase == RUN_PHASE_SEARCH || phase == RUN_PHASE_EXPLORE || phase == RUN_PHASE_RETURN ||
-         phase == RUN_PHASE_SPEED_RUN;
-}
-
-void Controller::brake_now() {
-  motion.brake_init();
-  next_action = ACTION_NONE;
-  plan_pending = false;
-}
-
-void Controller::begin_run(uint8_t new_phase) {
-  estop_latched = false;
-  run_start_ms = last_sensors.time_ms;
-  moves = turns = 0;
-  floods_at_start = strategy.flood.flood_count;
-  next_action = ACTION_NONE;
-  stop_at_start = false;
-  motion.reset();
-  walls.reset(); /* the first SENSE_UPDATE averages readings of this run only */
-  state = ROBOT_STATE_SENSE_UPDATE;
-  plan_pending = true;
-  if (phase != new_phase) {
-    phase = new_phase;
-    report(EVENT_KIND_PHASE_CHANGED, 0);
-  }
-}
-
-void Controller::finish_run(bool failed, uint16_t reason) {
-  brake_now();
-  bool at_goal = strategy.goal_cells.contains(cell_x, cell_y);
-  state = at_goal && !failed ? ROBOT_STATE_REACHED_GOAL : ROBOT_STATE_IDLE;
-  if (phase != RUN_PHASE_FINISHED) {
-    phase = RUN_PHASE_FINISHED;
-    report(EVENT_KIND_PHASE_CHANGED, 0);
-  }
-  if (failed) report(EVENT_KIND_RUN_FAILED, reason);
-  report(EVENT_KIND_RUN_FINISHED, moves);
-}
-
-uint8_t Controller::start_explore(uint8_t algorithm, uint8_t target_x, uint8_t target_y,
-                                  int16_t *detail) {
-  *detail = -1;
-  if (run_active()) return RESULT_BUSY;
-  if (algorithm > ALGORITHM_DFS) { *detail = 1; return RESULT_OUT_OF_RANGE; }
-  uint8_t width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
-  uint8_t height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
-  GoalArea goal;
-  if (target_x == 255 && target_y == 255) {
-    goal.x = (uint8_t)param_value(PARAM_GOAL_X);
-    goal.y = (uint8_t)param_value(PARAM_GOAL_Y);
-    goal.width = (uint8_t)param_value(PARAM_GOAL_WIDTH);
-    goal.height = (uint8_t)param_value(PARAM_GOAL_HEIGHT);
-    if (goal.x + goal.width > width) { *detail = 2; return RESULT_OUT_OF_RANGE; }
-    if (goal.y + goal.height > height) { *detail = 3; return RESULT_OUT_OF_RANGE; }
-  } else {
-    if (target_x >= width) { *detail = 2; return RESULT_OUT_OF_RANGE; }
-    if (target_y >= height) { *detail = 3; return RESULT_OUT_OF_RANGE; }
-    goal.x = target_x;
-    goal.y = target_y;
-    goal.width = goal.height = 1;
-  }
-  if (cell_x >= width || cell_y >= height) { *detail = 2; return RESULT_BAD_STATE; }
-  /* A new run keeps nothing of the last one (RESET_MAZE is implied): the Python controller
-   * builds a new ContestStrategy per run. */
-  strategy.init(width, height, START_CELL_X, START_CELL_Y, goal, algorithm,
-                param_value(PARAM_EXPLORE_UNTIL_PROVEN) != 0.0f, START_HEADING);
-  strategy.start_x = cell_x;
-  strategy.start_y = cell_y;
-  strategy.start_heading = heading;
-  begin_run(RUN_PHASE_SEARCH);
-  return RESULT_OK;
-}
-
-uint8_t Controller::stop() {
-  brake_now();
-  estop_latched = false;
-  state = ROBOT_STATE_IDLE;
-  if (phase != RUN_PHASE_NONE && phase != RUN_PHASE_FINISHED) {
-    phase = RUN_PHASE_NONE;
-    report(EVENT_KIND_PHASE_CHANGED, 0);
-  }
-  return RESULT_OK;
-}
-
-uint8_t Controller::estop() {
-  brake_now();
-  estop_latched = true;
-  state = ROBOT_STATE_IDLE;
-  if (phase != RUN_PHASE_ESTOPPED) {
-    phase = RUN_PHASE_ESTOPPED;
-    report(EVENT_KIND_ESTOP, 0);
-  }
-  return RESULT_OK;
-}
-
-void Controller::failsafe() {
-  bool was_latched = phase == RUN_PHASE_ESTOPPED;
-  estop();
-  if (!was_latched) report(EVENT_KIND_FAILSAFE, 0);
-}
-
-uint8_t Controller::return_to_start() {
-  if (estop_latched) return RESULT_BAD_STATE;
-  if (run_active()) return RESULT_BUSY;
-  if (cell_x == strategy.start_x && cell_y == strategy.start_y) return RESULT_OK;
-  strategy.enter(PHASE_RETURN);
-  begin_run(RUN_PHASE_RETURN);
-  stop_at_start = true;
-  return RESULT_OK;
-}
-
-uint8_t Controller::speed_run() {
-  if (estop_latched) return RESULT_BAD_STATE;
-  if (run_active()) return RESULT_BUSY;
-  if (!strategy.reached_goal) return RESULT_BAD_STATE;
-  if (cell_x != strategy.start_x || cell_y != strategy.start_y) return RESULT_BAD_STATE;
-  strategy.begin_speed_run();
-  if (strategy.phase != PHASE_SPEED_RUN || strategy.speed_run_length == 0) return RESULT_FAILED;
-  begin_run(RUN_PHASE_SPEED_RUN);
-  return RESULT_OK;
-}
-
-uint8_t Controller::reset_maze() {
-  if (run_active()) return RESULT_BUSY;
-  load_maze_params();
-  return RESULT_OK;
-}
-
-uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t *detail) {
-  *detail = -1;
-  if (run_active()) return RESULT_BUSY;
-  if (x >= (uint8_t)param_value(PARAM_MAZE_WIDTH)) { *detail = 1; return RESULT_OUT_OF_RANGE; }
-  if (y >= (uint8_t)param_value(PARAM_MAZE_HEIGHT)) { *detail = 2; return RESULT_OUT_OF_RANGE; }
-  if (new_heading > 3) { *detail = 3; return RESULT_OUT_OF_RANGE; }
-  cell_x = x;
-  cell_y = y;
-  heading = new_heading;
-  /* N = pi/2, E = 0, S = -pi/2, W = pi (theta 0 = East, counter-clockwise) */
-  float theta_rad = new_heading == 3 ? 3.1415927f : 1.5707963f * (float)(1 - (int8_t)new_heading);
-  odometry.reset((x + 0.5f) * CELL_MM, (y + 0.5f) * CELL_MM, theta_rad);
-  return RESULT_OK;
-}
-
-/* Speed run: how many cells the straight ahead lasts (the first one included). */
-uint8_t Controller::merged_straight_cells() const {
-  const KnownMap &map = strategy.known_map;
-  uint8_t x = cell_x, y = cell_y, n = 0;
-  for (;;) {
-    uint8_t d = choose_next_direction(map, strategy.flood.dist, x, y, target_direction, true);
-    if (d != target_direction || n == 255) break;
-    n++;
-    x = (uint8_t)(x + dir_dx(d));
-    y = (uint8_t)(y + dir_dy(d));
-    if (strategy.flood.dist[(uint16_t)y * map.width + x] == 0) break;
-  }
-  return n ? n : 1;
-}
-
-void Controller::start_action(const SensorFrame &now) {
-  if (next_action == ACTION_ALIGN) {
-    motion.align_init(now);
-    state = ROBOT_STATE_ALIGN_FRONT;
-    next_action = ACTION_TURN;
-  } else if (next_action == ACTION_TURN) {
-    uint8_t relative = (uint8_t)((target_direction - heading) & 3);
-    motion.turn_init(relative == 3 ? -1 : (int8_t)relative, now);
-    state = ROBOT_STATE_EXECUTE_TURN;
-    next_action = ACTION_FORWARD;
-  } else if (next_action == ACTION_FORWARD) {
-    uint8_t max_pwm = (uint8_t)param_value(phase == RUN_PHASE_SPEED_RUN ? PARAM_SPEEDRUN_MAX_PWM
-                                                                        : PARAM_PROFILE_MAX_PWM);
-    motion.forward_init(forward_cells, max_pwm, now);
-    cells_reported = 0;
-    state = ROBOT_STATE_EXECUTE_FORWARD;
-    next_action = ACTION_NONE;
-  }
-}
-
-void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
-  last_sensors = sensors;
-  odometry.update(sensors.encoder_left, sensors.encoder_right,
-                  (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS), motion.geometry.mm_per_count,
-                  motion.geometry.wheel_base_mm);
-  wall_flags = walls.update(sensors.ir_raw);
-  uint16_t period_ms = (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS);
-  switch (state) {
-    case ROBOT_STATE_ALIGN_FRONT:
-    case ROBOT_STATE_EXECUTE_TURN:
-    case ROBOT_STATE_EXECUTE_FORWARD:
-      motion.update(sensors, odometry, walls, period_ms, out);
-      if (state == ROBOT_STATE_EXECUTE_FORWARD && forward_cells > 1) {
-        /* each cell centre passed on a multi-cell straight: CELL_ENTERED */
-        while (cells_reported + 1 < forward_cells &&
-               motion.travelled_counts >= motion.geometry.cell_counts * (cells_reported + 1)) {
-          cells_reported++;
-          cell_x = (uint8_t)(cell_x + dir_dx(heading));
-          cell_y = (uint8_t)(cell_y + dir_dy(heading));
-          moves++;
-          report(EVENT_KIND_CELL_ENTERED, moves);
-        }
-      }
-      if (motion.is_done()) {
-        if (state == ROBOT_STATE_EXECUTE_TURN) {
-          heading = target_direction;
-          start_action(sensors);
-        } else if (state == ROBOT_STATE_ALIGN_FRONT) {
-          start_action(sensors);
-        } else {
-          while (cells_reported < forward_cells) {
-            cells_reported++;
-            cell_x = (uint8_t)(cell_x + dir_dx(heading));
-            cell_y = (uint8_t)(cell_y + dir_dy(heading));
-            moves++;
-            report(EVENT_KIND_CELL_ENTERED, moves);
-          }
-          state = ROBOT_STATE_SENSE_UPDATE;
-          plan_pending = true;
-        }
-      }
-      break;
-    case ROBOT_STATE_REACHED_GOAL:
-      brake_frame(out);
-      if (next_action != ACTION_NONE) start_action(sensors); /* one tick at the goal, then on */
-      break;
-    case ROBOT_STATE_SENSE_UPDATE:
-      brake_frame(out);
-      plan_pending = true;
-      break;
-    default: /* IDLE */
-      if (motion.kind == MOTION_BRAKE && !motion.is_done()) motion.update(sensors, odometry, walls, period_ms, out);
-      else brake_frame(out);
-      break;
-  }
-  if (estop_latched) brake_frame(out);
-}
-
-void Controller::sync_phase() {
-  uint8_t reported = run_phase_of(strategy.phase);
-  if (reported != phase && reported != RUN_PHASE_FINISHED) {
-    if (phase == RUN_PHASE_RETURN && cell_x == strategy.start_x && cell_y == strategy.start_y)
-      report(EVENT_KIND_START_REACHED, moves);
-    phase = reported;
-    report(EVENT_KIND_PHASE_CHANGED, 0);
-  }
-}
-
-void Controller::plan() {
-  plan_pending = false;
-  if (state != ROBOT_STATE_SENSE_UPDATE || !run_active()) return;
-  bool was_reached = strategy.reached_goal;
-  bool was_proven = strategy.proven;
-  uint8_t phase_before = strategy.phase;
-  uint8_t direction;
-  if (strategy.phase == PHASE_SPEED_RUN) {
-    direction = strategy.next_direction(cell_x, cell_y, heading); /* senses nothing new */
-  } else {
-    uint8_t sensed = walls.sensed_walls();
-    uint8_t walls_mask = 0;
-    if (sensed & WALL_LEFT) walls_mask |= wall_bit(turn_left(heading));
-    if (sensed & WALL_FRONT) walls_mask |= wall_bit(heading);
-    if (sensed & WALL_RIGHT) walls_mask |= wall_bit(turn_right(heading));
-    uint16_t index = (uint16_t)cell_y * strategy.width + cell_x;
-    uint8_t before = strategy.known_map.cells[index];
-    direction = strategy.step(cell_x, cell_y, heading, sensed_sides_mask(heading), walls_mask);
-    if (strategy.known_map.cells[index] != before) wall_update_cell = (int16_t)index;
-    if (sensed == (WALL_LEFT | WALL_FRONT | WALL_RIGHT) &&
-        !(cell_x == strategy.start_x && cell_y == strategy.start_y))
-      report(EVENT_KIND_DEAD_END, moves);
-    if (strategy.algorithm == ALGORITHM_DFS && strategy.dfs.state == DFS_BACKTRACK_TURN &&
-        phase_before == PHASE_SEARCH)
-      report(EVENT_KIND_BACKTRACK, moves);
-  }
-  if (strategy.reached_goal && !was_reached) report(EVENT_KIND_GOAL_REACHED, moves);
-  if (strategy.proven && !was_proven) {
-    uint16_t start = (uint16_t)strategy.start_y * strategy.width + strategy.start_x;
-    report(EVENT_KIND_PATH_PROVEN, strategy.flood.dist[start]);
-  }
-  bool left_return_at_start = phase_before == PHASE_RETURN && strategy.phase != PHASE_RETURN &&
-                              cell_x == strategy.start_x && cell_y == strategy.start_y;
-  sync_phase();
-  if (left_return_at_start && stop_at_start) {
-    report(EVENT_KIND_START_REACHED, moves);
-    stop_at_start = false;
-    finish_run(false, 0);
-    state = ROBOT_STATE_IDLE;
-    return;
-  }
-  if (direction == DIRECTION_NONE) {
-    bool failed = !strategy.reached_goal;
-    uint16_t reason = (strategy.algorithm == ALGORITHM_DFS && strategy.dfs.state == DFS_FAILED)
-                          ? RUN_FAILED_EXHAUSTED : RUN_FAILED_UNREACHABLE;
-    finish_run(failed, reason);
-    return;
-  }
-  target_direction = direction;
-  uint8_t relative = (uint8_t)((direction - heading) & 3);
-  forward_cells = strategy.phase == PHASE_SPEED_RUN ? merged_straight_cells() : 1;
-  if (relative == 0) next_action = ACTION_FORWARD;
-  else {
-    turns++;
-    next_action = (walls.sensed_walls() & WALL_FRONT) ? ACTION_ALIGN : ACTION_TURN;
-    if (strategy.phase == PHASE_SPEED_RUN) next_action = ACTION_TURN;
-  }
-  if (strategy.reached_goal && !was_reached) {
-    state = ROBOT_STATE_REACHED_GOAL; /* one tick at the goal; the next tick starts the action */
-    return;
-  }
-  start_action(last_sensors);
 }

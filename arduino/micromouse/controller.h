@@ -1,102 +1,131 @@
-/* controller.h: the paper's six-state machine (docs/CONTROLLER.md; the C++ side of
- * emulator/controller/controller.py): it orchestrates the contest strategy (planning) and the
- * non-blocking motion (execution), one control tick at a time, and reports events.
+/* controller.h: the paper's six-state machine, one control tick per tick() call (mirror of
+ * emulator/controller/controller.py, same names; docs/CONTROLLER.md). It owns the wall sensor,
+ * the odometry, the motion and the navigator; commands return a Result (protocol_generated.h)
+ * and a detail (the COMMAND field index, or -1); events are queued for the protocol handler.
  *
- * The firmware splits the Python tick in two so the measured tick stays short: tick() does the
- * per-tick work (odometry, walls, motion, state transitions) and plan() runs the planner when a
- * SENSE_UPDATE asks for it (the robot stands still then; the flood is not part of a tick).
- * The caller runs plan() right after tick() whenever needs_plan() is true, in the same control
- * period (in HIL mode before the HIL_ACTUATOR answer), so the sequence of decisions is exactly
- * the one of a single tick function. */
+ * The firmware splits Python's tick in three so the measured tick stays short, without changing
+ * a single output or decision: tick() is the per-tick work (encoder deltas, walls, the state
+ * machine, the motion; SENSE_UPDATE only marks the plan as due); plan() runs the SENSE_UPDATE's
+ * planning (the flood is not part of a tick), and after_tick() integrates the pose and the wheel
+ * speeds (telemetry only). The caller runs plan() (when needs_plan()) and after_tick() right after
+ * tick(), in the same control period and before the next reading (in HIL mode before the
+ * HIL_ACTUATOR answer for plan()), so the sequence of decisions is that of Python's single tick. */
 #ifndef MICROMOUSE_CONTROLLER_H
 #define MICROMOUSE_CONTROLLER_H
 
 #include <stdint.h>
+#include "geometry.h"
 #include "motion.h"
+#include "navigator.h"
 #include "odometry.h"
-#include "strategy.h"
 #include "tick_io.h"
 #include "walls.h"
 
-#define EVENT_QUEUE_LENGTH 3
+#define STATE_IDLE 0
+#define STATE_SENSE_UPDATE 1
+#define STATE_EXECUTE_TURN 2
+#define STATE_EXECUTE_FORWARD 3
+#define STATE_ALIGN_FRONT 4
+#define STATE_REACHED_GOAL 5
 
-/* One queued EVENT (turns, floods and duration are filled in when it is sent). */
+#define EVENT_QUEUE_LENGTH 5
+#define DETAIL_NONE (-1)
+
+/* One EVENT, as Python's protocol.Event. */
 struct QueuedEvent {
   uint8_t kind, phase, cell_x, cell_y, heading;
-  uint16_t count;
-  uint32_t time_ms;
+  uint16_t count, turns, floods;
+  uint32_t time_ms, duration_ms;
 };
-
-#define ACTION_NONE 0
-#define ACTION_ALIGN 1
-#define ACTION_TURN 2
-#define ACTION_FORWARD 3
-
-#define RUN_FAILED_UNREACHABLE 1 /* RUN_FAILED count: the goal cannot be reached */
-#define RUN_FAILED_EXHAUSTED 2   /* DFS explored every reachable cell without the goal */
 
 class Controller {
  public:
+  uint8_t width, height;
+  GoalArea default_goal_cells, goal_cells;
+  RobotGeometry geometry;
+  Odometry odometry;
+  WallSensor walls;
+  Motion motion;
+  Navigator navigator;
   uint8_t state; /* RobotState */
   uint8_t phase; /* RunPhase */
   uint8_t cell_x, cell_y, heading;
+  uint8_t visited[MAZE_MAX_CELLS / 8]; /* cells the robot has stood in, one bit each */
   bool estop_latched;
-  uint8_t wall_flags; /* as sensed this tick (TELEMETRY flags bits 0-2) */
-  ContestStrategy strategy;
-  Motion motion;
-  Odometry odometry;
-  WallSensor walls;
-  SensorFrame last_sensors;
-  /* run statistics (EVENT RUN_FINISHED) */
+  uint32_t time_ms;
+  bool ticked;
+  bool references_stale;
+  int32_t encoder_left, encoder_right;
+  uint8_t pending_direction;
+  int8_t pending_turn;
+  uint8_t pending_cells;
+  uint8_t cells_entered;
+  bool finish_at_goal, return_requested;
   uint32_t run_start_ms;
-  uint16_t moves, turns, floods_at_start;
-  /* the action chain a SENSE_UPDATE decided: [align] -> [turn] -> forward */
-  uint8_t next_action;
-  uint8_t target_direction;
-  uint8_t forward_cells;
-  uint8_t cells_reported; /* CELL_ENTERED events sent for the current forward motion */
+  uint16_t run_moves, run_turns, run_floods_start;
+  /* the firmware's split of the tick (see the file comment) */
   bool plan_pending;
-  bool stop_at_start; /* RETURN_TO_START: end the run when the start is reached */
-  int16_t wall_update_cell; /* cell whose map byte changed in the last SENSE_UPDATE, -1 none */
+  uint16_t pose_dt_ms;   /* after_tick(): the tick's dt */
+  int8_t theta_reset_heading; /* after_tick(): ALIGN_FRONT squared the robot to this heading, -1 none */
+  bool pose_pending;
+  /* events for the protocol handler */
   QueuedEvent events[EVENT_QUEUE_LENGTH];
   uint8_t event_head, event_count;
   uint16_t events_dropped;
+  int16_t wall_update_cell; /* cell sensed at the last SENSE_UPDATE whose neighbourhood changed */
+  uint8_t wall_update_mask; /* bit 0 the cell, bit 1 + d its neighbour d: their map byte changed */
 
+  /* Python's constructor: maze size and goal area from the parameters. */
   void init();
-  /* One control tick. */
   void tick(const SensorFrame &sensors, ActuatorFrame &out);
   bool needs_plan() const { return plan_pending; }
-  /* The planning half of a SENSE_UPDATE tick (see the file comment). */
   void plan();
+  void after_tick();
 
-  /* Commands: a Result (protocol_generated.h); *detail = the COMMAND field index or -1. */
-  uint8_t start_explore(uint8_t algorithm, uint8_t target_x, uint8_t target_y, int16_t *detail);
+  /* commands */
+  uint8_t start_explore(uint8_t algorithm, bool has_target, uint8_t target_x, uint8_t target_y,
+                        int16_t *detail);
   uint8_t stop();
   uint8_t estop();
   uint8_t return_to_start();
   uint8_t speed_run();
   uint8_t reset_maze();
   uint8_t set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t *detail);
-  /* HIL link loss: like an emergency stop, reported as FAILSAFE. */
+  /* HIL link lost (the emulator: stop, and FAILSAFE when a run was active). */
   void failsafe();
 
-  bool run_active() const;
+  /* observable state */
+  bool run_active() const { return state != STATE_IDLE; } /* Python _run_active */
   bool motion_active() const { return motion.is_active(); }
+  uint8_t wall_flags() const { return walls.flags(); }
+  int16_t pd_error() const;
+  int16_t profile_pwm() const;
   bool pop_event(QueuedEvent *out);
-  /* The maze size and goal the next run uses (parameters maze_width ... goal_height). */
-  void load_maze_params();
+  bool is_visited(uint16_t index) const { return visited[index >> 3] & (1u << (index & 7)); }
 
  private:
-  void report(uint8_t kind, uint16_t count);
+  void run_state_machine(int32_t left, int32_t right, uint16_t dt_ms);
+  void sense_update();
+  void reached_goal();
+  void dispatch(uint8_t direction, uint8_t cells, bool front_wall);
+  void start_turn();
+  void start_forward();
+  void track_cells();
+  void enter_next_cell();
+  void motion_finished();
   void begin_run(uint8_t new_phase);
-  void finish_run(bool failed, uint16_t reason);
-  void start_action(const SensorFrame &now);
-  void sync_phase();
-  uint8_t merged_straight_cells() const;
-  void brake_now();
+  void finish_run();
+  void fail_run(uint8_t reason);
+  void end_run(uint8_t new_phase);
+  uint32_t run_duration_ms() const { return time_ms - run_start_ms; }
+  void set_phase(uint8_t new_phase);
+  void emit(uint8_t kind, int32_t count, uint32_t duration_ms);
+  void mark_visited(uint8_t x, uint8_t y);
+  void cell_centre_pose(uint8_t x, uint8_t y, uint8_t h);
+  float pose_mm_per_count, pose_wheel_base_mm; /* the geometry of the pending pose update */
 };
 
-/* The run phase the firmware reports for a strategy Phase. */
-uint8_t run_phase_of(uint8_t strategy_phase);
+/* The goal area of the parameters goal_x/y/width/height, clipped to the maze (width 0: empty). */
+GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height);
 
 #endif /* MICROMOUSE_CONTROLLER_H */

@@ -5,13 +5,14 @@
 #include <string.h>
 #include "measure.h"
 
-void FloodFill::init(uint8_t width_cells, uint8_t height_cells) {
+void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage) {
+  dist = storage;
   width = width_cells;
   height = height_cells;
   cell_count = (uint16_t)width_cells * height_cells;
   flood_count = 0;
   queue_overflows = 0;
-  memset(dist, UNREACHABLE_U8, sizeof dist);
+  memset(dist, UNREACHABLE_U8, MAZE_MAX_CELLS);
 }
 
 #define QUEUE_MASK (FLOOD_QUEUE_CAPACITY - 1)
@@ -36,6 +37,7 @@ void FloodFill::init(uint8_t width_cells, uint8_t height_cells) {
 void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall) {
   MEASURE_BEGIN(MEASURE_REGION_FLOOD);
   flood_count++;
+  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular */
   const uint8_t *cells = known_map.cells;
   uint8_t *d = dist;
   const uint8_t w = width;

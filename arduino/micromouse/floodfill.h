@@ -3,7 +3,7 @@
  * 255 = unreachable (mazes up to 16x16).
  *
  * Memory (docs/FIRMWARE.md): the Python queue has one slot per cell; the firmware's has
- * FLOOD_QUEUE_CAPACITY (64) one-byte slots, which holds the BFS frontier (two adjacent distance
+ * FLOOD_QUEUE_CAPACITY (64) one-byte slots, on the stack during the flood, which holds the BFS frontier (two adjacent distance
  * levels) of every real maze: 192 bytes of SRAM saved. Should a frontier ever be larger, the
  * cell that does not fit keeps its (correct, upper-bound) distance and a repair pass re-relaxes
  * every cell until nothing changes (Bellman-Ford on the same graph), so the distances are
@@ -26,10 +26,12 @@ class FloodFill {
   uint16_t cell_count;
   uint16_t flood_count;     /* how many times flood() ran */
   uint16_t queue_overflows; /* floods that needed the repair pass */
-  uint8_t dist[MAZE_MAX_CELLS];
-  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular */
+  /* The distances live in the owner's storage (MAZE_MAX_CELLS bytes): the navigator's three
+   * floods (strategy, home, speed run) share one array, as only one is in use at a time
+   * (docs/FIRMWARE.md). The BFS queue is a local array of flood() (on the stack). */
+  uint8_t *dist;
 
-  void init(uint8_t width_cells, uint8_t height_cells);
+  void init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage);
   /* BFS from every cell of `goals` through sides that are not blocked: known walls, and with
    * unknown_is_wall also unknown sides. Marked as measured region 2 (measure.h). */
   void flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall);

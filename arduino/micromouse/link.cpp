@@ -2,7 +2,6 @@
  * with room for the frame header and CRC (frame_codec.h) and goes out only when the whole frame
  * fits the serial TX buffer. */
 #include "link.h"
-#include <math.h>
 #include <string.h>
 #include "app.h"
 #include "board.h"
@@ -16,9 +15,10 @@ LinkStats link_stats;
 static FrameDecoder decoder;
 static uint8_t tx_seq;
 static uint32_t last_heartbeat_ms, last_hello_ms, next_telemetry_ms;
-static bool telemetry_pending;   /* due, waiting for TX space */
-static SensorFrame telemetry_sensors;
+static bool telemetry_pending;   /* due, sent by link_poll when it fits (app_sensors) */
 static bool defaults_log_pending; /* the boot warning, waiting for TX space */
+static bool failsafe_log_pending; /* the HIL link-loss warning, waiting for TX space */
+static bool calibration_due;      /* a tick's readings wait to be sent as the next sample */
 
 /* Retried requests: the last few answered (type, seq, crc) and their final result. */
 #define DEDUPE_ENTRIES 3
@@ -78,7 +78,7 @@ void link_init() {
   last_heartbeat_ms = last_hello_ms = next_telemetry_ms = 0;
   walls_cell = -1;
   walls_pending = 0;
-  telemetry_pending = defaults_log_pending = false;
+  telemetry_pending = defaults_log_pending = failsafe_log_pending = calibration_due = false;
 }
 
 uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
@@ -151,10 +151,10 @@ static void answer(uint8_t type, uint8_t seq, uint16_t crc, uint8_t result, int1
 }
 
 /* 1 when the robot has stood in the cell (MAP_KIND_VISITED, the progress of a run). */
-static uint8_t cell_visited(uint16_t cell) { return (controller.strategy.dfs.visited[cell >> 3] >> (cell & 7)) & 1; }
+static uint8_t cell_visited(uint16_t cell) { return controller.is_visited(cell) ? 1 : 0; }
 
 static uint16_t maze_cells() {
-  return (uint16_t)controller.strategy.known_map.width * controller.strategy.known_map.height;
+  return (uint16_t)controller.width * controller.height;
 }
 
 /* ---- long commands ---- */
@@ -240,13 +240,8 @@ static void send_heartbeat(uint32_t now) {
   link_send(MSG_HEARTBEAT, buffer, MSG_HEARTBEAT_PAYLOAD_BYTES);
 }
 
-static int16_t saturate_i16(float value) {
-  if (!(value > -32767.0f)) return -32767; /* NaN too */
-  if (value > 32767.0f) return 32767;
-  return (int16_t)value;
-}
-
-static void send_telemetry(const SensorFrame &s) {
+static void send_telemetry() {
+  const SensorFrame &s = app_sensors;
   FrameBuffer buffer;
   TelemetryMsg m;
   const Controller &c = controller;
@@ -256,19 +251,19 @@ static void send_telemetry(const SensorFrame &s) {
   m.cell_x = c.cell_x;
   m.cell_y = c.cell_y;
   m.heading = c.heading;
-  m.flags = (uint8_t)(c.wall_flags | (c.estop_latched ? 8 : 0) | (app_mode() == BOARD_MODE_HIL ? 16 : 0) |
+  m.flags = (uint8_t)(c.wall_flags() | (c.estop_latched ? 8 : 0) | (app_mode() == BOARD_MODE_HIL ? 16 : 0) |
                       (c.motion_active() ? 32 : 0));
   m.pose_x_mm = c.odometry.x_mm;
   m.pose_y_mm = c.odometry.y_mm;
   m.pose_theta_rad = c.odometry.theta_rad;
   m.encoder_left = s.encoder_left;
   m.encoder_right = s.encoder_right;
-  m.speed_left_mm_s = saturate_i16(c.odometry.speed_left_mm_s);
-  m.speed_right_mm_s = saturate_i16(c.odometry.speed_right_mm_s);
+  m.speed_left_mm_s = round_to_i16(c.odometry.speed_left_mm_s);
+  m.speed_right_mm_s = round_to_i16(c.odometry.speed_right_mm_s);
   m.pwm_left = app_actuators.pwm_left;
   m.pwm_right = app_actuators.pwm_right;
-  m.profile_pwm = saturate_i16(c.motion.profile.pwm);
-  m.pd_error = saturate_i16(c.motion.pd.error);
+  m.profile_pwm = c.profile_pwm();
+  m.pd_error = c.pd_error();
   for (uint8_t i = 0; i < 4; i++) m.ir_raw[i] = s.ir_raw[i] > 1023 ? 1023 : s.ir_raw[i];
   m.battery_mv = s.battery_mv;
   m.loop_time_us = app_stats.loop_time_us;
@@ -295,9 +290,16 @@ static void send_calibration_sample(const SensorFrame &s) {
   }
 }
 
-void link_tick(const SensorFrame &s) {
-  telemetry_sensors = s; /* what the next TELEMETRY reports */
-  if (calibration.remaining) send_calibration_sample(s);
+void link_tick(const SensorFrame &) {
+  if (calibration.remaining) calibration_due = true;
+}
+
+void link_send_hil_actuator(uint32_t tick) {
+  FrameBuffer buffer;
+  HilActuatorMsg m = {tick, app_actuators.pwm_left, app_actuators.pwm_right, app_actuators.mode_left,
+                      app_actuators.mode_right, 0, controller.state};
+  hil_actuator_pack(&m, PAYLOAD(buffer));
+  link_send(MSG_HIL_ACTUATOR, buffer, MSG_HIL_ACTUATOR_PAYLOAD_BYTES);
 }
 
 /* TELEMETRY at telemetry_rate_hz on the board's clock, in both modes: in HIL mode it goes on
@@ -336,16 +338,17 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
   FrameBuffer buffer;
   MapChunkMsg m;
   memset(&m, 0, sizeof m);
-  const ContestStrategy &s = controller.strategy;
+  const KnownMap &map = controller.navigator.known_map();
+  const uint8_t *dist = controller.navigator.flood_distances();
   m.kind = kind;
-  m.width = s.known_map.width;
-  m.height = s.known_map.height;
+  m.width = map.width;
+  m.height = map.height;
   m.offset = offset;
   m.count = count;
   for (uint8_t i = 0; i < count; i++) {
     uint16_t cell = (uint16_t)(offset + i);
-    if (kind == MAP_KIND_WALLS) m.data[i] = s.known_map.cells[cell];
-    else if (kind == MAP_KIND_FLOOD) m.data[i] = s.flood.dist[cell];
+    if (kind == MAP_KIND_WALLS) m.data[i] = map.cells[cell];
+    else if (kind == MAP_KIND_FLOOD) m.data[i] = dist[cell];
     else m.data[i] = cell_visited(cell);
   }
   map_chunk_pack(&m, PAYLOAD(buffer));
@@ -427,7 +430,8 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
         else result = RESULT_BUSY;
         break;
       }
-      if (m.command == COMMAND_START_EXPLORE) result = controller.start_explore(m.arg_a, m.arg_b, m.arg_c, &detail);
+      if (m.command == COMMAND_START_EXPLORE) result = controller.start_explore(m.arg_a, !(m.arg_b == 255 && m.arg_c == 255), m.arg_b, m.arg_c,
+                                                                &detail);
       else if (m.command == COMMAND_RETURN_TO_START) result = controller.return_to_start();
       else result = controller.speed_run();
       if (result != RESULT_OK) break;
@@ -489,7 +493,7 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
 static void handle_map_request(uint8_t seq, const uint8_t *payload) {
   MapRequestMsg m;
   map_request_unpack(payload, &m);
-  uint16_t cells = (uint16_t)controller.strategy.known_map.width * controller.strategy.known_map.height;
+  uint16_t cells = (uint16_t)controller.width * controller.height;
   if (m.kind > MAP_KIND_VISITED) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 0); return; }
   if (m.offset >= cells) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 1); return; }
   uint16_t count = m.count ? m.count : (uint16_t)(cells - m.offset);
@@ -589,28 +593,20 @@ static void handle_frame() {
 
 static bool send_event(const QueuedEvent &e) {
   FrameBuffer buffer;
-  EventMsg m;
-  m.kind = e.kind;
-  m.phase = e.phase;
-  m.cell_x = e.cell_x;
-  m.cell_y = e.cell_y;
-  m.heading = e.heading;
+  EventMsg m = {e.kind, e.phase, e.cell_x, e.cell_y, e.heading, e.time_ms, e.count, e.turns, e.floods,
+                e.duration_ms};
   /* FAILSAFE is the board's own event, noticed when no sensor frame came: stamped with the
    * board's clock (as the emulator does); the controller's events carry their tick's time */
-  m.time_ms = e.kind == EVENT_KIND_FAILSAFE ? board_millis() : e.time_ms;
-  m.count = e.count;
-  m.turns = controller.turns;
-  m.floods = (uint16_t)(controller.strategy.flood.flood_count - controller.floods_at_start);
-  m.duration_ms = e.time_ms - controller.run_start_ms;
+  if (e.kind == EVENT_KIND_FAILSAFE) m.time_ms = board_millis();
   event_pack(&m, PAYLOAD(buffer));
   return link_send(MSG_EVENT, buffer, MSG_EVENT_PAYLOAD_BYTES);
 }
 
 static bool send_walls(uint16_t cell) {
   FrameBuffer buffer;
-  const ContestStrategy &s = controller.strategy;
-  WallsMsg m = {(uint8_t)(cell % s.known_map.width), (uint8_t)(cell / s.known_map.width),
-                s.known_map.cells[cell], s.flood.dist[cell]};
+  const KnownMap &map = controller.navigator.known_map();
+  WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cells[cell],
+                controller.navigator.flood_distances()[cell]};
   walls_pack(&m, PAYLOAD(buffer));
   return link_send(MSG_WALLS, buffer, MSG_WALLS_PAYLOAD_BYTES);
 }
@@ -618,19 +614,19 @@ static bool send_walls(uint16_t cell) {
 void link_flush_events() {
   if (controller.wall_update_cell >= 0) { /* the sensed cell and its neighbours */
     walls_cell = controller.wall_update_cell;
-    walls_pending = 0x1F;
+    walls_pending = controller.wall_update_mask; /* bit 0 the cell, bit 1 + d its neighbour d */
     controller.wall_update_cell = -1;
   }
   while (walls_pending && room_for(MSG_WALLS_PAYLOAD_BYTES)) {
     uint8_t bit = 0;
     while (!(walls_pending & (1 << bit))) bit++;
     walls_pending &= (uint8_t)~(1 << bit);
-    uint8_t width = controller.strategy.known_map.width;
+    uint8_t width = controller.width;
     uint8_t x = (uint8_t)(walls_cell % width), y = (uint8_t)(walls_cell / width);
     if (bit > 0) {
       uint8_t d = (uint8_t)(bit - 1);
       int16_t nx = (int16_t)x + dir_dx(d), ny = (int16_t)y + dir_dy(d);
-      if (!controller.strategy.known_map.in_bounds(nx, ny)) continue;
+      if (!controller.navigator.known_map().in_bounds(nx, ny)) continue;
       send_walls((uint16_t)(ny * width + nx));
     } else {
       send_walls((uint16_t)walls_cell);
@@ -646,8 +642,10 @@ void link_flush_events() {
 }
 
 void link_report_defaults_restored() { defaults_log_pending = true; }
+void link_report_failsafe() { failsafe_log_pending = true; }
 
 static const char LOG_DEFAULTS[] PROGMEM = "EEPROM settings invalid: defaults restored";
+static const char LOG_FAILSAFE[] PROGMEM = "HIL link lost: motors stopped";
 
 void link_poll() {
   /* Backpressure: a request is read only when its whole answer fits the TX buffer; until then
@@ -659,10 +657,18 @@ void link_poll() {
     if (decoder.feed((uint8_t)byte) == FRAME_OK) handle_frame();
   }
   continue_transfer();
+  if (calibration_due) {
+    calibration_due = false;
+    send_calibration_sample(app_sensors);
+  }
   schedule_telemetry(board_millis());
   if (telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
-    send_telemetry(telemetry_sensors);
+    send_telemetry();
     telemetry_pending = false;
+  }
+  if (failsafe_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
+    link_log(SEVERITY_WARNING, LOG_FAILSAFE);
+    failsafe_log_pending = false;
   }
   if (defaults_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
     link_log(SEVERITY_WARNING, LOG_DEFAULTS);

@@ -24,7 +24,12 @@ void link_poll();
 void link_send_hello();
 /* The EEPROM settings were invalid at boot: a LOG warning goes out when there is room. */
 void link_report_defaults_restored();
-/* Called from the control tick: telemetry when due, the next calibration sample. */
+/* HIL link lost while a run was active: a LOG warning goes out when there is room. */
+void link_report_failsafe();
+/* The HIL_ACTUATOR answer to the HIL_SENSOR frame `tick` (app_actuators). */
+void link_send_hil_actuator(uint32_t tick);
+/* Called from the control tick: queues telemetry when due and the next calibration sample
+ * (link_poll sends them). */
 void link_tick(const SensorFrame &sensors);
 /* Send queued controller events and wall updates (as many as fit). */
 void link_flush_events();

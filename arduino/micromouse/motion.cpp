@@ -1,141 +1,250 @@
-/* motion.cpp: see motion.h. */
+/* motion.cpp: see motion.h (each method is the Python method of the same name, without the
+ * leading underscore). */
 #include "motion.h"
-#include "odometry.h"
 #include "params.h"
-#include "protocol_generated.h"
 
-static int16_t clamp_pwm(float value, float limit) {
-  if (value > limit) value = limit;
-  if (value < -limit) value = -limit;
-  return (int16_t)(value >= 0.0f ? value + 0.5f : value - 0.5f);
+int16_t round_to_i16(float value) {
+  if (!(value < 32767.0f)) return value != value ? 0 : 32767; /* NaN: 0 */
+  if (value < -32767.0f) return -32767;
+  int16_t n = (int16_t)value; /* towards zero */
+  float fraction = value - (float)n;
+  if (fraction > 0.5f || (fraction == 0.5f && (n & 1))) n++;
+  else if (fraction < -0.5f || (fraction == -0.5f && (n & 1))) n--;
+  return n;
 }
 
-static void set_drive(ActuatorFrame &out, int16_t left, int16_t right) {
-  out.pwm_left = left;
-  out.pwm_right = right;
-  out.mode_left = MOTOR_MODE_DRIVE;
-  out.mode_right = MOTOR_MODE_DRIVE;
+int16_t clamp_pwm(float value) {
+  if (value > PWM_LIMIT) return PWM_LIMIT;
+  if (value < -PWM_LIMIT) return -PWM_LIMIT;
+  return round_to_i16(value);
 }
 
-static void set_brake(ActuatorFrame &out) {
-  out.pwm_left = out.pwm_right = 0;
-  out.mode_left = out.mode_right = MOTOR_MODE_SHORT_BRAKE;
+static float magnitude_floor(float value, float floor, float limit) {
+  if (value > limit) return limit;
+  if (value < -limit) return -limit;
+  if (0.0f < value && value < floor) return floor;
+  if (-floor < value && value < 0.0f) return -floor;
+  return value;
 }
 
-void Motion::reset() {
+void Motion::init() {
   kind = MOTION_NONE;
   stage = STAGE_DONE;
-  turn_sign = 1;
-  still_ticks = brake_ticks = align_good_ticks = 0;
-  align_ticks = 0;
-  start_left = start_right = 0;
-  travelled_counts = 0.0f;
   profile.init(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
   pd.reset();
-  last_pwm_left = last_pwm_right = 0;
+  heading_reference_counts = distance_reference_counts = 0.0f;
+  start_left = start_right = 0;
+  target_counts = progress_counts = 0.0f;
+  turn_sign = 1;
+  brake_ticks = still_ticks = settled_ticks = align_measure_ticks = 0;
+  stall_ms = 0;
+  elapsed_ms = 0;
+  stalled = align_squaring = false;
+  align_distance_error_mm = align_rotation_error_mm = align_target_mm = 0.0f;
+  output_brake();
 }
 
-static void start_common(Motion &m, uint8_t kind, const SensorFrame &now) {
-  m.kind = kind;
-  m.stage = STAGE_RUN;
-  m.still_ticks = m.brake_ticks = m.align_good_ticks = 0;
-  m.align_ticks = 0;
-  m.start_left = now.encoder_left;
-  m.start_right = now.encoder_right;
-  m.travelled_counts = 0.0f;
-  m.geometry.load();
-  m.pd.reset();
+void Motion::set_references(int32_t encoder_left, int32_t encoder_right) {
+  heading_reference_counts = (float)(encoder_left - encoder_right);
+  distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
 }
 
-void Motion::forward_init(uint8_t cells, uint8_t max_pwm, const SensorFrame &now) {
-  start_common(*this, MOTION_FORWARD, now);
-  profile.init(geometry.cell_counts * cells, param_value(PARAM_PROFILE_START_PWM), max_pwm,
+void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
+  kind = new_kind;
+  stage = STAGE_RUN;
+  start_left = encoder_left;
+  start_right = encoder_right;
+  progress_counts = 0.0f;
+  brake_ticks = still_ticks = 0;
+  stall_ms = 0;
+  elapsed_ms = 0;
+  settled_ticks = 0;
+  stalled = false;
+  pd.reset();
+}
+
+void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, int32_t encoder_right,
+                          const RobotGeometry &geometry) {
+  begin(MOTION_FORWARD, encoder_left, encoder_right);
+  distance_reference_counts += (float)cells * geometry.cell_counts;
+  target_counts = distance_reference_counts - 0.5f * (float)(encoder_left + encoder_right);
+  profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), max_pwm,
                param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
                param_value(PARAM_PROFILE_DECEL_COUNTS));
 }
 
-void Motion::turn_init(int8_t quarter_turns, const SensorFrame &now) {
-  start_common(*this, MOTION_TURN, now);
-  turn_sign = quarter_turns < 0 ? -1 : 1;
-  uint8_t quarters = (uint8_t)(quarter_turns < 0 ? -quarter_turns : quarter_turns);
-  profile.init(geometry.quarter_turn_counts * quarters, param_value(PARAM_PROFILE_START_PWM),
-               param_value(PARAM_TURN_MAX_PWM), param_value(PARAM_PROFILE_ACCEL_PWM),
-               param_value(PARAM_PROFILE_DECEL_PWM), param_value(PARAM_PROFILE_DECEL_COUNTS));
+void Motion::turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
+                       const RobotGeometry &geometry) {
+  begin(MOTION_TURN, encoder_left, encoder_right);
+  heading_reference_counts += 2.0f * (float)quarter_turns * geometry.quarter_turn_counts;
+  turn_sign = quarter_turns > 0 ? 1 : -1;
+  float difference_now = (float)(encoder_left - encoder_right);
+  target_counts = 0.5f * (float)turn_sign * (heading_reference_counts - difference_now);
+  profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), param_value(PARAM_TURN_MAX_PWM),
+               param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
+               param_value(PARAM_PROFILE_DECEL_COUNTS));
 }
 
-void Motion::align_init(const SensorFrame &now) { start_common(*this, MOTION_ALIGN, now); }
+void Motion::align_init(int32_t encoder_left, int32_t encoder_right) {
+  begin(MOTION_ALIGN, encoder_left, encoder_right);
+  align_measure_ticks = 0;
+  align_distance_error_mm = align_rotation_error_mm = 0.0f;
+  align_squaring = false;
+  align_target_mm = param_value(PARAM_ALIGN_FRONT_TARGET_MM);
+  profile.pwm = 0.0f;
+  profile.phase = PROFILE_DONE;
+}
 
-void Motion::brake_init() {
-  kind = MOTION_BRAKE;
+void Motion::brake_init(int32_t encoder_left, int32_t encoder_right) {
+  begin(MOTION_BRAKE, encoder_left, encoder_right);
+  enter_brake();
+}
+
+void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
+                    uint16_t dt_ms, const WallSensor &walls) {
+  elapsed_ms += dt_ms;
+  if (stage == STAGE_RUN) {
+    if (kind == MOTION_FORWARD) forward(encoder_left, encoder_right, delta_left, delta_right, walls);
+    else if (kind == MOTION_TURN) turn(encoder_left, encoder_right, delta_left, delta_right);
+    else if (kind == MOTION_ALIGN) align(walls);
+    else enter_brake();
+    if (stage == STAGE_RUN) watch_stall(delta_left, delta_right, dt_ms);
+  }
+  if (stage == STAGE_BRAKE) brake(encoder_left, encoder_right, delta_left, delta_right);
+  if (stage == STAGE_DONE) output_brake();
+}
+
+void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
+                     const WallSensor &walls) {
+  progress_counts = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
+  float speed = 0.5f * (float)(delta_left + delta_right);
+  if (speed < 0.0f) speed = 0.0f;
+  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  if (profile.phase == PROFILE_DONE) {
+    enter_brake();
+    return;
+  }
+  float error = (float)(encoder_left - encoder_right) - heading_reference_counts;
+  float correction = pd.update(error, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
+  float side_kp = param_value(PARAM_SIDE_KP);
+  if (side_kp > 0.0f) { /* _side_error_mm: both side walls seen */
+    float left = walls.distance_mm(IR_LEFT), right = walls.distance_mm(IR_RIGHT);
+    float threshold = walls.side_threshold_mm();
+    if (left < threshold && right < threshold) correction += side_kp * (0.5f * (left - right));
+  }
+  output_drive(pwm - correction, pwm + correction);
+}
+
+void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
+  int32_t turned = (encoder_left - start_left) - (encoder_right - start_right);
+  progress_counts = 0.5f * (float)(turn_sign * turned);
+  float speed = 0.5f * (float)(turn_sign * (delta_left - delta_right));
+  if (speed < 0.0f) speed = 0.0f;
+  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  if (profile.phase == PROFILE_DONE) {
+    enter_brake();
+    return;
+  }
+  float drift = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
+  float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
+  float signed_pwm = turn_sign > 0 ? pwm : -pwm;
+  output_drive(signed_pwm - correction, -signed_pwm - correction);
+}
+
+void Motion::align(const WallSensor &walls) {
+  float front_left = walls.distance_mm(IR_FRONT_LEFT);
+  float front_right = walls.distance_mm(IR_FRONT_RIGHT);
+  float distance_error = 0.5f * (front_left + front_right) - align_target_mm;
+  float rotation_error = front_right - front_left; /* > 0: turned clockwise, rotate left */
+  if (align_measure_ticks < ALIGN_MEASURE_TICKS) {
+    align_distance_error_mm += distance_error / ALIGN_MEASURE_TICKS;
+    align_rotation_error_mm += rotation_error / ALIGN_MEASURE_TICKS;
+    align_measure_ticks++;
+    output_brake();
+    if (align_measure_ticks == ALIGN_MEASURE_TICKS) {
+      float mean_distance_mm = align_distance_error_mm + align_target_mm;
+      if (mean_distance_mm >= walls.front_threshold_mm()) {
+        enter_brake(); /* no wall in front: nothing to align on */
+        return;
+      }
+      float rotation_mm = align_rotation_error_mm;
+      align_squaring = rotation_mm > ALIGN_SQUARE_MIN_MM || rotation_mm < -ALIGN_SQUARE_MIN_MM;
+    }
+    return;
+  }
+  align_distance_error_mm += ALIGN_FILTER * (distance_error - align_distance_error_mm);
+  align_rotation_error_mm += ALIGN_FILTER * (rotation_error - align_rotation_error_mm);
+  float distance_f = align_distance_error_mm;
+  float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
+  pd.error = rotation_f;
+  bool distance_ok = -ALIGN_TOLERANCE_MM <= distance_f && distance_f <= ALIGN_TOLERANCE_MM;
+  bool rotation_ok = -ALIGN_TOLERANCE_MM <= rotation_f && rotation_f <= ALIGN_TOLERANCE_MM;
+  if (distance_ok && rotation_ok) {
+    settled_ticks++;
+    if (settled_ticks >= ALIGN_SETTLE_TICKS) {
+      enter_brake();
+      return;
+    }
+    output_brake();
+    return;
+  }
+  settled_ticks = 0;
+  if (elapsed_ms >= ALIGN_TIMEOUT_MS) {
+    enter_brake();
+    return;
+  }
+  float gain = param_value(PARAM_ALIGN_KP);
+  float forward_pwm = distance_ok ? 0.0f : magnitude_floor(gain * distance_f, ALIGN_MIN_PWM, ALIGN_MAX_PWM);
+  float rotate = rotation_ok ? 0.0f : magnitude_floor(gain * rotation_f, ALIGN_MIN_PWM, ALIGN_MAX_PWM);
+  profile.pwm = forward_pwm;
+  output_drive(forward_pwm - rotate, forward_pwm + rotate);
+}
+
+void Motion::watch_stall(int32_t delta_left, int32_t delta_right, uint16_t dt_ms) {
+  bool driving = pwm_left != 0 || pwm_right != 0;
+  if (driving && delta_left == 0 && delta_right == 0) {
+    stall_ms = (uint16_t)(stall_ms + dt_ms);
+    if (stall_ms >= STALL_MS) {
+      stalled = true;
+      enter_brake();
+    }
+  } else {
+    stall_ms = 0;
+  }
+}
+
+void Motion::enter_brake() {
   stage = STAGE_BRAKE;
-  still_ticks = brake_ticks = 0;
+  brake_ticks = still_ticks = 0;
+  profile.pwm = 0.0f;
+  output_brake();
 }
 
-void Motion::update(const SensorFrame &sensors, const Odometry &odometry, const WallSensor &walls,
-                    uint16_t period_ms, ActuatorFrame &out) {
-  if (kind == MOTION_NONE || stage == STAGE_DONE) {
-    set_brake(out);
-    return;
+void Motion::brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
+  output_brake();
+  brake_ticks++;
+  if (delta_left == 0 && delta_right == 0) still_ticks++;
+  else still_ticks = 0;
+  if (still_ticks >= BRAKE_STILL_TICKS || brake_ticks >= BRAKE_MAX_TICKS) finish(encoder_left, encoder_right);
+}
+
+void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
+  stage = STAGE_DONE;
+  if (kind == MOTION_TURN) {
+    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
+  } else if (kind == MOTION_ALIGN) {
+    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
+    if (align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
   }
-  int32_t left = sensors.encoder_left - start_left;
-  int32_t right = sensors.encoder_right - start_right;
-  int32_t dl = odometry.delta_left_counts, dr = odometry.delta_right_counts;
-  if (stage == STAGE_BRAKE) {
-    set_brake(out);
-    brake_ticks++;
-    still_ticks = (dl == 0 && dr == 0) ? (uint8_t)(still_ticks + 1) : 0;
-    if (still_ticks >= MOTION_BRAKE_STILL_TICKS || brake_ticks >= MOTION_BRAKE_MAX_TICKS)
-      stage = STAGE_DONE;
-    return;
-  }
-  float limit = 255.0f;
-  if (kind == MOTION_FORWARD) {
-    travelled_counts = 0.5f * (float)(left + right);
-    float speed = 0.5f * (float)((dl < 0 ? -dl : dl) + (dr < 0 ? -dr : dr));
-    float v = profile.update(travelled_counts, speed, 0.0f);
-    if (profile.phase == PROFILE_DONE) {
-      stage = STAGE_BRAKE;
-      set_brake(out);
-      return;
-    }
-    float correction = pd.update((float)(left - right), param_value(PARAM_KP_STRAIGHT),
-                                 param_value(PARAM_KD_STRAIGHT));
-    float side_kp = param_value(PARAM_SIDE_KP);
-    if (side_kp > 0.0f && (walls.wall_flags & (WALL_LEFT | WALL_RIGHT)) == (WALL_LEFT | WALL_RIGHT))
-      correction += side_kp * (walls.distance_mm[IR_RIGHT] - walls.distance_mm[IR_LEFT]) * 0.5f;
-    set_drive(out, clamp_pwm(v - correction, limit), clamp_pwm(v + correction, limit));
-  } else if (kind == MOTION_TURN) {
-    travelled_counts = 0.5f * (float)(turn_sign * left - turn_sign * right);
-    float speed = 0.5f * (float)((dl < 0 ? -dl : dl) + (dr < 0 ? -dr : dr));
-    float v = profile.update(travelled_counts, speed, 0.0f);
-    if (profile.phase == PROFILE_DONE) {
-      stage = STAGE_BRAKE;
-      set_brake(out);
-      return;
-    }
-    float correction = pd.update((float)(left + right), param_value(PARAM_KP_ROTATION),
-                                 param_value(PARAM_KD_ROTATION));
-    set_drive(out, clamp_pwm(turn_sign * v - correction, limit),
-              clamp_pwm(-turn_sign * v - correction, limit));
-  } else { /* MOTION_ALIGN */
-    float kp = param_value(PARAM_ALIGN_KP);
-    float fl = walls.mean_distance_mm[IR_FRONT_LEFT], fr = walls.mean_distance_mm[IR_FRONT_RIGHT];
-    float distance_error = 0.5f * (fl + fr) - param_value(PARAM_ALIGN_FRONT_TARGET_MM);
-    float angle_error = fr - fl;
-    pd.error = distance_error;
-    float turn_limit = param_value(PARAM_TURN_MAX_PWM);
-    float forward = kp * distance_error, rotate = kp * angle_error;
-    set_drive(out, clamp_pwm(forward - rotate, turn_limit), clamp_pwm(forward + rotate, turn_limit));
-    align_ticks++;
-    bool good = distance_error < ALIGN_DONE_MM && distance_error > -ALIGN_DONE_MM &&
-                angle_error < ALIGN_DONE_MM && angle_error > -ALIGN_DONE_MM;
-    align_good_ticks = good ? (uint8_t)(align_good_ticks + 1) : 0;
-    if (align_good_ticks >= ALIGN_DONE_TICKS ||
-        (uint32_t)align_ticks * period_ms >= ALIGN_TIMEOUT_MS) {
-      stage = STAGE_BRAKE;
-      set_brake(out);
-    }
-  }
-  last_pwm_left = out.pwm_left;
-  last_pwm_right = out.pwm_right;
+}
+
+void Motion::output_drive(float left, float right) {
+  pwm_left = clamp_pwm(left);
+  pwm_right = clamp_pwm(right);
+  mode_left = mode_right = MOTOR_DRIVE;
+}
+
+void Motion::output_brake() {
+  pwm_left = pwm_right = 0;
+  mode_left = mode_right = MOTOR_SHORT_BRAKE;
 }

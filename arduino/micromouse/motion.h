@@ -1,18 +1,23 @@
-/* motion.h: non-blocking motion (the paper's section M; docs/CONTROLLER.md): a motion is
- * *_init once, then update() every control tick until is_done(). Stages RUN (the profile and the
- * PD drive), BRAKE (SHORT_BRAKE until the wheels stood still for 2 ticks or 25 ticks passed),
- * DONE. Forward, turn in place and ALIGN_FRONT. */
+/* motion.h: non-blocking motion (the paper's section M; mirror of emulator/controller/motion.py,
+ * same names): a motion is *_init once, then update() every control tick until is_done().
+ * Stages RUN (the profile and the PD drive), BRAKE (SHORT_BRAKE until the wheels stood still for
+ * BRAKE_STILL_TICKS or BRAKE_MAX_TICKS passed), DONE. Forward, turn in place, ALIGN_FRONT, brake.
+ * The references carry each motion's residual error into the next (docs/CONTROLLER.md):
+ * heading_reference_counts (the encoder difference the robot should have) and
+ * distance_reference_counts (the mean count where the current straight should end). */
 #ifndef MICROMOUSE_MOTION_H
 #define MICROMOUSE_MOTION_H
 
 #include <stdint.h>
-#include "config.h"
 #include "geometry.h"
-#include "odometry.h"
 #include "pd.h"
 #include "profile.h"
-#include "tick_io.h"
 #include "walls.h"
+
+#define MOTOR_DRIVE 0
+#define MOTOR_SHORT_BRAKE 1
+#define MOTOR_STOP 2
+#define PWM_LIMIT 255
 
 #define MOTION_NONE 0
 #define MOTION_FORWARD 1
@@ -24,30 +29,71 @@
 #define STAGE_BRAKE 1
 #define STAGE_DONE 2
 
+#define BRAKE_LEAD_TICKS 0.5f
+#define BRAKE_STILL_TICKS 2
+#define BRAKE_MAX_TICKS 25
+#define STALL_MS 1000
+
+#define ALIGN_MEASURE_TICKS 8
+#define ALIGN_SQUARE_MIN_MM 5.0f
+#define ALIGN_TOLERANCE_MM 1.5f
+#define ALIGN_SETTLE_TICKS 3
+#define ALIGN_TIMEOUT_MS 1500
+#define ALIGN_MAX_PWM 50.0f
+#define ALIGN_MIN_PWM 22.0f
+#define ALIGN_FILTER 0.35f
+
+/* int(round(value)) (round half to even, as Python), saturated to +-32767. */
+int16_t round_to_i16(float value);
+/* int(round(value)) clamped to +-PWM_LIMIT (round half to even, as Python). */
+int16_t clamp_pwm(float value);
+
 struct Motion {
   uint8_t kind;  /* MOTION_* */
   uint8_t stage; /* STAGE_* */
-  int8_t turn_sign;       /* +1 clockwise (right), -1 counter-clockwise (left) */
-  uint8_t still_ticks, brake_ticks, align_good_ticks;
-  uint16_t align_ticks;
-  int32_t start_left, start_right; /* encoder counts when the motion started */
-  float travelled_counts;
-  RobotGeometry geometry;
   TrapezoidProfile profile;
   PdController pd;
-  int16_t last_pwm_left, last_pwm_right;
+  float heading_reference_counts;
+  float distance_reference_counts;
+  int32_t start_left, start_right;
+  float target_counts;   /* forward: mean counts to travel; turn: arc counts per wheel */
+  float progress_counts;
+  int8_t turn_sign;      /* +1 clockwise (right), -1 counter-clockwise (left) */
+  uint8_t brake_ticks, still_ticks, settled_ticks, align_measure_ticks;
+  uint16_t stall_ms;
+  uint32_t elapsed_ms;
+  bool stalled;
+  bool align_squaring;
+  float align_distance_error_mm, align_rotation_error_mm, align_target_mm;
+  int16_t pwm_left, pwm_right;
+  uint8_t mode_left, mode_right;
 
-  void reset();
-  void forward_init(uint8_t cells, uint8_t max_pwm, const SensorFrame &now);
+  void init(); /* Python's constructor */
+  void set_references(int32_t encoder_left, int32_t encoder_right);
+  void forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, int32_t encoder_right,
+                    const RobotGeometry &geometry);
   /* quarter_turns: +1 right, -1 left, +2 about (clockwise). */
-  void turn_init(int8_t quarter_turns, const SensorFrame &now);
-  void align_init(const SensorFrame &now);
-  void brake_init();
-  /* One tick: the actuator outputs for these sensor readings. */
-  void update(const SensorFrame &sensors, const Odometry &odometry, const WallSensor &walls,
-              uint16_t period_ms, ActuatorFrame &out);
+  void turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
+                 const RobotGeometry &geometry);
+  void align_init(int32_t encoder_left, int32_t encoder_right);
+  void brake_init(int32_t encoder_left, int32_t encoder_right);
   bool is_done() const { return stage == STAGE_DONE; }
   bool is_active() const { return kind != MOTION_NONE && stage != STAGE_DONE; }
+  void update(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
+              uint16_t dt_ms, const WallSensor &walls);
+  void output_brake();
+
+ private:
+  void begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right);
+  void forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
+               const WallSensor &walls);
+  void turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right);
+  void align(const WallSensor &walls);
+  void watch_stall(int32_t delta_left, int32_t delta_right, uint16_t dt_ms);
+  void enter_brake();
+  void brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right);
+  void finish(int32_t encoder_left, int32_t encoder_right);
+  void output_drive(float left, float right);
 };
 
 #endif /* MICROMOUSE_MOTION_H */

@@ -6,7 +6,7 @@
 #include "motors.h"
 #include <avr/io.h>
 #include "config.h"
-#include "protocol_generated.h"
+#include "motion.h"
 
 /* AIN1 PD6, AIN2 PD7, BIN1 PB0, BIN2 PB3, STBY PB4 (config.h pins 6, 7, 8, 11, 12). */
 void motors_init() {
@@ -20,13 +20,13 @@ void motors_init() {
 
 /* The IN1/IN2 pair of a mode and PWM sign: bit0 IN1, bit1 IN2. */
 static uint8_t inputs_of(uint8_t mode, int16_t pwm) {
-  if (mode == MOTOR_MODE_DRIVE) return pwm >= 0 ? 1 : 2;
-  if (mode == MOTOR_MODE_SHORT_BRAKE) return 3;
+  if (mode == MOTOR_DRIVE) return pwm >= 0 ? 1 : 2;
+  if (mode == MOTOR_SHORT_BRAKE) return 3;
   return 0; /* STOP: both low, coast */
 }
 
 static uint8_t duty_of(uint8_t mode, int16_t pwm) {
-  if (mode != MOTOR_MODE_DRIVE) return 0;
+  if (mode != MOTOR_DRIVE) return 0;
   if (pwm < 0) pwm = (int16_t)-pwm;
   return pwm > 255 ? 255 : (uint8_t)pwm;
 }
@@ -46,7 +46,7 @@ void motors_apply(const ActuatorFrame &out) {
 }
 
 void motors_brake() {
-  ActuatorFrame brake = {0, 0, MOTOR_MODE_SHORT_BRAKE, MOTOR_MODE_SHORT_BRAKE};
+  ActuatorFrame brake = {0, 0, MOTOR_SHORT_BRAKE, MOTOR_SHORT_BRAKE};
   motors_apply(brake);
 }
 #endif

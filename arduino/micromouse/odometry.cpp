@@ -25,31 +25,36 @@ void Odometry::reset(float x, float y, float theta) {
   theta_rad = theta;
 }
 
-void Odometry::update(int32_t left, int32_t right, uint16_t dt_ms, float mm_per_count,
-                      float wheel_base_mm) {
+void Odometry::update_counts(int32_t left, int32_t right) {
   if (!primed) {
     encoder_left = left;
     encoder_right = right;
     primed = true;
   }
   // modular differences: a counter that wraps (or a wild HIL value) must not overflow int32_t
-  int32_t delta_left = (int32_t)((uint32_t)left - (uint32_t)encoder_left);
-  int32_t delta_right = (int32_t)((uint32_t)right - (uint32_t)encoder_right);
+  delta_left_counts = (int32_t)((uint32_t)left - (uint32_t)encoder_left);
+  delta_right_counts = (int32_t)((uint32_t)right - (uint32_t)encoder_right);
   encoder_left = left;
   encoder_right = right;
-  delta_left_counts = delta_left;
-  delta_right_counts = delta_right;
-  float left_mm = (float)delta_left * mm_per_count;
-  float right_mm = (float)delta_right * mm_per_count;
+}
+
+void Odometry::update_pose(uint16_t dt_ms, float mm_per_count, float wheel_base_mm) {
+  float left_mm = (float)delta_left_counts * mm_per_count;
+  float right_mm = (float)delta_right_counts * mm_per_count;
   if (dt_ms > 0) {
     speed_left_mm_s = left_mm * 1000.0f / dt_ms;
     speed_right_mm_s = right_mm * 1000.0f / dt_ms;
   }
-  if (delta_left == 0 && delta_right == 0) return;
+  if (delta_left_counts == 0 && delta_right_counts == 0) return;
   float dtheta = (right_mm - left_mm) / wheel_base_mm;
   float mid_theta = theta_rad + 0.5f * dtheta;
   float distance_mm = 0.5f * (left_mm + right_mm);
   x_mm += distance_mm * cosf(mid_theta);
   y_mm += distance_mm * sinf(mid_theta);
   theta_rad = wrap_angle_rad(theta_rad + dtheta);
+}
+
+void Odometry::update(int32_t left, int32_t right, uint16_t dt_ms, float mm_per_count, float wheel_base_mm) {
+  update_counts(left, right);
+  update_pose(dt_ms, mm_per_count, wheel_base_mm);
 }

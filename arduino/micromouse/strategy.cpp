@@ -6,9 +6,9 @@
 
 void ContestStrategy::init(uint8_t width_cells, uint8_t height_cells, uint8_t start_x_cell,
                            uint8_t start_y_cell, const GoalArea &goals, uint8_t algorithm_id,
-                           bool explore_until_proven, uint8_t start_heading_dir) {
-  known_map.init(width_cells, height_cells);
-  flood.init(width_cells, height_cells);
+                           bool explore_until_proven, uint8_t start_heading_dir, bool keep_map) {
+  if (!keep_map) known_map.init(width_cells, height_cells);
+  flood.init(width_cells, height_cells, flood_dist);
   width = width_cells;
   start_x = start_x_cell;
   start_y = start_y_cell;
@@ -20,6 +20,7 @@ void ContestStrategy::init(uint8_t width_cells, uint8_t height_cells, uint8_t st
   phase = PHASE_SEARCH;
   reached_goal = false;
   proven = false;
+  closed_cost = UNREACHABLE_U8;
   for (uint8_t i = 0; i < 4; i++) flood_counts[i] = 0;
   flood_stale = true;
   explore_target = -1;
@@ -108,7 +109,8 @@ bool ContestStrategy::is_proven() {
   flood_to(goal_cells, false);
   uint8_t open_cost = flood.dist[start];
   flood_to(goal_cells, true);
-  return flood.dist[start] == open_cost;
+  closed_cost = flood.dist[start];
+  return closed_cost == open_cost;
 }
 
 uint8_t ContestStrategy::explore_step(uint8_t x, uint8_t y, uint8_t heading) {

@@ -19,6 +19,7 @@ class ContestStrategy {
  public:
   KnownMap known_map;
   FloodFill flood;
+  uint8_t flood_dist[MAZE_MAX_CELLS]; /* flood.dist (and the navigator's other floods) */
   DfsExplorer dfs; /* used when algorithm == ALGORITHM_DFS (Python: dfs is None otherwise) */
   uint8_t width;
   uint8_t start_x, start_y, start_heading;
@@ -28,6 +29,7 @@ class ContestStrategy {
   uint8_t phase; /* Phase */
   bool reached_goal;
   bool proven;
+  uint8_t closed_cost; /* is_proven(): the start's distance with unknown sides closed */
   uint16_t flood_counts[4]; /* per phase SEARCH..SPEED_RUN */
   bool flood_stale;         /* the flood must be redone before it is used */
   int16_t explore_target;   /* cell index, -1 = none chosen */
@@ -37,7 +39,9 @@ class ContestStrategy {
 
   void init(uint8_t width_cells, uint8_t height_cells, uint8_t start_x_cell, uint8_t start_y_cell,
             const GoalArea &goals, uint8_t algorithm_id, bool explore_until_proven,
-            uint8_t start_heading_dir);
+            uint8_t start_heading_dir, bool keep_map = false);
+  /* keep_map: the known map stays as it is (the navigator's begin_strategy keeps the walls
+   * learned so far; Python copies them into the new strategy's map). */
   /* The one entry point: record the sensed walls, then the next direction (or DIRECTION_NONE). */
   uint8_t step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);

@@ -1,7 +1,6 @@
 /* walls.cpp: see walls.h. ir_power: raw = 2^e * m (m in [1, 2)); log2(m) from IR_LOG2_Q16 with
  * linear interpolation; y = b * log2(raw) rounded to 1/65536; 2^-y = 2^-(n + 1) * 2^(1 - f) with
- * 2^(1 - f) from IR_EXP2_Q16, interpolated: integer work and two float multiplications (about
- * 700 cycles against powf's 4,900). */
+ * 2^(1 - f) from IR_EXP2_Q16, interpolated; all integer but two float multiplications. */
 #include "walls.h"
 #include <math.h>
 #include "ir_tables.h"
@@ -34,45 +33,64 @@ float ir_power(uint16_t raw, float b) {
   return ldexpf((float)mantissa, -(n + 17));
 }
 
-
 float ir_distance_mm(uint16_t raw, float a, float b, float c) {
-  if (raw == 0) return IR_FAR_MM;
+  if (raw == 0) return IR_NO_REFLECTION_MM;
   float distance = a * ir_power(raw, b) + c;
   if (distance < 0.0f) return 0.0f;
-  if (distance > IR_FAR_MM) return IR_FAR_MM;
+  if (distance > IR_NO_REFLECTION_MM) return IR_NO_REFLECTION_MM;
   return distance;
 }
 
-uint8_t wall_flags_of(const float *distance_mm) {
-  float side = param_value(PARAM_WALL_SIDE_THRESHOLD_MM);
-  float front = param_value(PARAM_WALL_FRONT_THRESHOLD_MM);
+uint8_t wall_flags_from_distances(float left_mm, float front_left_mm, float front_right_mm,
+                                  float right_mm, float side_threshold_mm, float front_threshold_mm) {
   uint8_t flags = 0;
-  if (distance_mm[0] < side) flags |= WALL_LEFT;
-  if (0.5f * (distance_mm[1] + distance_mm[2]) < front) flags |= WALL_FRONT;
-  if (distance_mm[3] < side) flags |= WALL_RIGHT;
+  if (left_mm < side_threshold_mm) flags |= WALL_FLAG_LEFT;
+  if (0.5f * (front_left_mm + front_right_mm) < front_threshold_mm) flags |= WALL_FLAG_FRONT;
+  if (right_mm < side_threshold_mm) flags |= WALL_FLAG_RIGHT;
   return flags;
 }
 
 void WallSensor::reset() {
-  for (uint8_t i = 0; i < 4; i++) distance_mm[i] = mean_distance_mm[i] = IR_FAR_MM;
-  history_count = history_next = 0;
-  wall_flags = 0;
+  for (uint8_t k = 0; k < WALL_AVERAGE_TICKS; k++)
+    for (uint8_t i = 0; i < 4; i++) history_raw[k][i] = 0;
+  history_next = history_count = last_slot = 0;
 }
 
-uint8_t WallSensor::update(const uint16_t *ir_raw) {
-  for (uint8_t i = 0; i < 4; i++) history_raw[history_next][i] = ir_raw[i];
-  history_next = (uint8_t)((history_next + 1) % WALL_AVERAGE_TICKS);
+void WallSensor::update(const uint16_t *ir_raw) {
+  last_slot = history_next;
   if (history_count < WALL_AVERAGE_TICKS) history_count++;
-  for (uint8_t i = 0; i < 4; i++) {
-    uint8_t base = (uint8_t)(PARAM_IR0_CAL_A + 3 * i);
-    float a = param_value(base), b = param_value(base + 1), c = param_value(base + 2);
-    distance_mm[i] = ir_distance_mm(ir_raw[i], a, b, c);
-    uint16_t sum = 0;
-    for (uint8_t k = 0; k < history_count; k++) sum = (uint16_t)(sum + history_raw[k][i]);
-    mean_distance_mm[i] = ir_distance_mm((uint16_t)((sum + history_count / 2) / history_count), a, b, c);
-  }
-  wall_flags = wall_flags_of(distance_mm);
-  return wall_flags;
+  for (uint8_t i = 0; i < 4; i++) history_raw[last_slot][i] = ir_raw[i];
+  history_next = (uint8_t)(last_slot + 1 == WALL_AVERAGE_TICKS ? 0 : last_slot + 1);
 }
 
-uint8_t WallSensor::sensed_walls() const { return wall_flags_of(mean_distance_mm); }
+static float convert(uint16_t raw, uint8_t sensor) {
+  uint8_t base = (uint8_t)(PARAM_IR0_CAL_A + 3 * sensor);
+  return ir_distance_mm(raw, param_value(base), param_value(base + 1), param_value(base + 2));
+}
+
+float WallSensor::distance_mm(uint8_t sensor) const {
+  if (history_count == 0) return 0.0f; /* Python: zeros before the first update */
+  return convert(history_raw[last_slot][sensor], sensor);
+}
+
+float WallSensor::mean_distance_mm(uint8_t sensor) const {
+  if (history_count == 0) return 0.0f;
+  float total = 0.0f;
+  for (uint8_t k = 0; k < history_count; k++) total += convert(history_raw[k][sensor], sensor);
+  return total / (float)history_count;
+}
+
+float WallSensor::side_threshold_mm() const { return param_value(PARAM_WALL_SIDE_THRESHOLD_MM); }
+float WallSensor::front_threshold_mm() const { return param_value(PARAM_WALL_FRONT_THRESHOLD_MM); }
+
+uint8_t WallSensor::flags() const {
+  if (history_count == 0) return 0; /* Python: thresholds 0 before the first update */
+  return wall_flags_from_distances(distance_mm(0), distance_mm(1), distance_mm(2), distance_mm(3),
+                                   side_threshold_mm(), front_threshold_mm());
+}
+
+uint8_t WallSensor::sensed_walls() const {
+  if (history_count == 0) return 0;
+  return wall_flags_from_distances(mean_distance_mm(0), mean_distance_mm(1), mean_distance_mm(2),
+                                   mean_distance_mm(3), side_threshold_mm(), front_threshold_mm());
+}

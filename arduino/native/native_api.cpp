@@ -73,6 +73,7 @@ API float mm_param(int index) { return index >= 0 && index < PARAM_COUNT ? param
 
 static KnownMap pure_map;
 static FloodFill pure_flood;
+static uint8_t pure_flood_dist[MAZE_MAX_CELLS];
 static ContestStrategy pure_strategy;
 static DfsExplorer pure_dfs;
 static KnownMap pure_dfs_map;
@@ -90,7 +91,7 @@ API int mm_queue_capacity() { return FLOOD_QUEUE_CAPACITY; }
 API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int goal_y, int goal_width,
                  int goal_height, int unknown_is_wall, uint8_t *dist_out) {
   load_map(cells, width, height);
-  pure_flood.init((uint8_t)width, (uint8_t)height);
+  pure_flood.init((uint8_t)width, (uint8_t)height, pure_flood_dist);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
   pure_flood.flood(pure_map, goals, unknown_is_wall != 0);
   memcpy(dist_out, pure_flood.dist, (size_t)(width * height));

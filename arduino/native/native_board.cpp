@@ -85,6 +85,10 @@ void encoders_read(int32_t *left, int32_t *right) {
 }
 
 void ir_init() {}
-void ir_read(uint16_t *ir_raw) { memcpy(ir_raw, native.ir_raw, sizeof native.ir_raw); }
-uint16_t battery_read_mv() { return native.battery_mv; }
+void ir_start() {}
+bool ir_done() { return true; }
+void ir_results(uint16_t *ir_raw, uint16_t *battery_mv) {
+  memcpy(ir_raw, native.ir_raw, sizeof native.ir_raw);
+  *battery_mv = native.battery_mv;
+}
 uint8_t ir_emitters_state() { return 0; }
