@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+import struct
 import sys
 from pathlib import Path
 
@@ -23,6 +24,10 @@ HEADER_PATH = Path(__file__).resolve().parent.parent / "arduino" / "micromouse" 
 
 C_TYPES = {"u8": "uint8_t", "u16": "uint16_t", "u32": "uint32_t", "i8": "int8_t",
            "i16": "int16_t", "i32": "int32_t", "f32": "float"}
+# The parameter storage: the groups in order, the bytes of a value, the range of integer types.
+STORAGE_ORDER = ("F32", "I16", "U16", "U8")
+STORAGE_BYTES = {"F32": 4, "I16": 2, "U16": 2, "U8": 1}
+INTEGER_RANGES = {"U8": (0, 255), "U16": (0, 65535), "I16": (-32768, 32767)}
 PUT_GET = {"u8": "u8", "u16": "u16", "u32": "u32", "i8": "i8", "i16": "i16", "i32": "i32",
            "f32": "f32"}
 
@@ -113,6 +118,9 @@ def _preamble() -> list[str]:
         "#endif",
         "#ifndef strncpy_P",
         "#define strncpy_P strncpy",
+        "#endif",
+        "#ifndef strlen_P",
+        "#define strlen_P strlen",
         "#endif",
         "#endif",
         "",
@@ -268,14 +276,55 @@ def _messages() -> list[str]:
     return lines
 
 
+def _storage_layout() -> tuple[dict[int, int], dict[str, int], int]:
+    """Where each parameter's value lives in the typed storage (RAM and the EEPROM record):
+    grouped by type, f32 first, then i16, u16 and u8, each group in schema order, so the type
+    of a value follows from its offset. Returns ({index: offset}, {group start}, total bytes)."""
+    offsets: dict[int, int] = {}
+    starts: dict[str, int] = {}
+    at = 0
+    for type_name in STORAGE_ORDER:
+        starts[type_name] = at
+        for i, p in enumerate(schema.PARAMS):
+            if p.type == type_name:
+                offsets[i] = at
+                at += STORAGE_BYTES[type_name]
+    if at > 255:
+        raise ValueError(f"parameter storage {at} B: offsets no longer fit a byte")
+    return offsets, starts, at
+
+
+def _check_param(p: schema.Param) -> None:
+    if p.type not in STORAGE_BYTES:
+        raise ValueError(f"parameter {p.name!r}: type {p.type!r} has no storage")
+    if len(p.name.encode()) > 24 or len(p.unit.encode()) > 8:
+        raise ValueError(f"parameter {p.name!r}: name > 24 or unit > 8 bytes (PARAM_VALUE)")
+    if not p.min <= p.default <= p.max:
+        raise ValueError(f"parameter {p.name!r}: default outside min..max")
+    if p.type in INTEGER_RANGES:
+        low, high = INTEGER_RANGES[p.type]
+        if any(v != int(v) for v in (p.min, p.max, p.default)) or p.min < low or p.max > high:
+            raise ValueError(f"parameter {p.name!r}: min/max/default must be {p.type} integers")
+    for text in (p.name, p.unit):
+        if "\0" in text:
+            raise ValueError(f"parameter {p.name!r}: NUL in its name or unit")
+
+
+def _f32_bits(value: float) -> int:
+    return struct.unpack("<I", struct.pack("<f", value))[0]
+
+
 def _params() -> list[str]:
     lines = ["/* ---- board parameters (index = position; every one travels as f32) ---- */",
              f"#define PARAM_COUNT {len(schema.PARAMS)}"]
     for i, p in enumerate(schema.PARAMS):
+        _check_param(p)
         lines.append(f"#define PARAM_{p.name.upper()} {i}  /* [{p.unit}] {_comment(p.doc)} */")
+    offsets, starts, total = _storage_layout()
     lines += [
         "",
-        "/* One row of the parameter table, in flash. name and unit point to flash strings. */",
+        "/* One parameter's metadata, as param_info() fills it in. name and unit point to flash",
+        " * strings. */",
         "typedef struct ParamInfo {",
         "  const char *name;     /* <= 24 chars, NUL-terminated, PROGMEM (PARAM_VALUE.name) */",
         "  const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */",
@@ -285,31 +334,100 @@ def _params() -> list[str]:
         "  float default_value;",
         "} ParamInfo;",
         "",
-    ]
-    lines += [
-        "/* The table is defined in the one file that defines PROTOCOL_GENERATED_TABLES before",
-        " * including this header (params.cpp), so it is in flash once. */",
-        "extern const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM;",
-        "#if defined(PROTOCOL_GENERATED_TABLES)",
-    ]
-    for i, p in enumerate(schema.PARAMS):
-        if len(p.name.encode()) > 24 or len(p.unit.encode()) > 8:
-            raise ValueError(f"parameter {p.name!r}: name > 24 or unit > 8 bytes (PARAM_VALUE)")
-        lines.append(f"static const char PARAM_NAME_{i}[] PROGMEM = {c_string(p.name)};")
-        lines.append(f"static const char PARAM_UNIT_{i}[] PROGMEM = {c_string(p.unit)};")
-    lines.append("const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {")
-    for i, p in enumerate(schema.PARAMS):
-        type_value = schema.ENUM_BY_NAME["ParamType"].value(p.type)
-        lines.append(f"  {{PARAM_NAME_{i}, PARAM_UNIT_{i}, {type_value}, {c_float(p.min)}, "
-                     f"{c_float(p.max)}, {c_float(p.default)}}},  /* {i} {p.name} */")
-    lines.append("};")
-    lines.append("#endif  /* PROTOCOL_GENERATED_TABLES */")
-    lines += [
-        "",
-        "/* Copy row `index` of PARAM_TABLE out of flash. */",
-        "static inline void param_info(uint8_t index, ParamInfo *out) {",
-        "  memcpy_P(out, &PARAM_TABLE[index], sizeof(ParamInfo));",
+        "/* The values are kept by their schema type (in RAM and in the EEPROM record), grouped so",
+        " * that the type follows from the byte offset: f32 from 0, i16 from PARAM_STORAGE_I16_START,",
+        " * u16 from PARAM_STORAGE_U16_START, u8 from PARAM_STORAGE_U8_START to PARAM_STORAGE_BYTES;",
+        " * little-endian. PARAM_STORAGE_OFFSETS gives each parameter's offset. */",
+        f"#define PARAM_STORAGE_I16_START {starts['I16']}",
+        f"#define PARAM_STORAGE_U16_START {starts['U16']}",
+        f"#define PARAM_STORAGE_U8_START {starts['U8']}",
+        f"#define PARAM_STORAGE_BYTES {total}",
+        "static inline uint8_t param_storage_type(uint8_t offset) {",
+        "  if (offset < PARAM_STORAGE_I16_START) return PARAM_TYPE_F32;",
+        "  if (offset < PARAM_STORAGE_U16_START) return PARAM_TYPE_I16;",
+        "  return offset < PARAM_STORAGE_U8_START ? PARAM_TYPE_U16 : PARAM_TYPE_U8;",
         "}",
+        "",
+        "/* Parameter `index`'s metadata (index < PARAM_COUNT), decoded from the flash tables. */",
+        "void param_info(uint8_t index, ParamInfo *out);",
+        "",
+    ]
+    # The tables: names and units as NUL-separated strings (a unit by its byte offset, a name
+    # found by counting), min/max/default as indices into one pool of the distinct f32 values.
+    units: dict[str, int] = {}
+    unit_text = []
+    for p in schema.PARAMS:
+        if p.unit not in units:
+            units[p.unit] = sum(len(u.encode()) + 1 for u in units)
+            unit_text.append(p.unit)
+    if sum(len(u.encode()) + 1 for u in units) > 256:
+        raise ValueError("parameter units: more than 256 bytes, offsets no longer fit a byte")
+    numbers: dict[int, int] = {}
+    number_values: list[float] = []
+    for p in schema.PARAMS:
+        for v in (p.min, p.max, p.default):
+            if _f32_bits(v) not in numbers:
+                numbers[_f32_bits(v)] = len(number_values)
+                number_values.append(v)
+    if len(number_values) > 256:
+        raise ValueError("parameter tables: more than 256 distinct min/max/default values")
+    lines += [
+        "/* The tables are defined in the one file that defines PROTOCOL_GENERATED_TABLES before",
+        " * including this header (params.cpp), so they are in flash once. */",
+        "#if defined(PROTOCOL_GENERATED_TABLES)",
+        "/* Byte offset of each parameter's value in the storage. */",
+        "static const uint8_t PARAM_STORAGE_OFFSETS[PARAM_COUNT] PROGMEM = {",
+    ]
+    lines += [f"  {offsets[i]},  /* {i} {p.name} ({p.type}) */" for i, p in enumerate(schema.PARAMS)]
+    lines += [
+        "};",
+        "/* Every name, in index order, each NUL-terminated. */",
+        "static const char PARAM_NAMES[] PROGMEM =",
+    ]
+    lines += [f"  {c_string(p.name)} \"\\0\"" for p in schema.PARAMS[:-1]]
+    lines.append(f"  {c_string(schema.PARAMS[-1].name)};")
+    lines += ["/* The distinct units, each NUL-terminated (PARAM_ROWS gives the offset). */",
+              "static const char PARAM_UNITS[] PROGMEM ="]
+    lines += [f"  {c_string(u)} \"\\0\"" for u in unit_text[:-1]]
+    lines.append(f"  {c_string(unit_text[-1])};")
+    lines += ["/* The distinct min/max/default values. */",
+              f"static const float PARAM_NUMBERS[{len(number_values)}] PROGMEM = {{"]
+    for k in range(0, len(number_values), 8):
+        lines.append("  " + ", ".join(c_float(v) for v in number_values[k:k + 8]) + ",")
+    lines += [
+        "};",
+        "/* Per parameter: the PARAM_UNITS offset of its unit, then the PARAM_NUMBERS index of its",
+        " * min, max and default. */",
+        "#define PARAM_ROW_MIN 1",
+        "#define PARAM_ROW_MAX 2",
+        "#define PARAM_ROW_DEFAULT 3",
+        "static const uint8_t PARAM_ROWS[PARAM_COUNT][4] PROGMEM = {",
+    ]
+    for i, p in enumerate(schema.PARAMS):
+        row = [units[p.unit]] + [numbers[_f32_bits(v)] for v in (p.min, p.max, p.default)]
+        limits = f"{p.min:g}..{p.max:g}, {p.default:g} {p.unit}".rstrip()
+        lines.append(f"  {{{', '.join(map(str, row))}}},  /* {i} {p.name}: {limits} */")
+    lines += [
+        "};",
+        "",
+        "/* Parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */",
+        "static float param_number(uint8_t index, uint8_t which) {",
+        "  float value;",
+        "  memcpy_P(&value, &PARAM_NUMBERS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof value);",
+        "  return value;",
+        "}",
+        "",
+        "void param_info(uint8_t index, ParamInfo *out) {",
+        "  const char *name = PARAM_NAMES;",
+        "  for (uint8_t i = 0; i < index; i++) name += strlen_P(name) + 1;",
+        "  out->name = name;",
+        "  out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);",
+        "  out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));",
+        "  out->min_value = param_number(index, PARAM_ROW_MIN);",
+        "  out->max_value = param_number(index, PARAM_ROW_MAX);",
+        "  out->default_value = param_number(index, PARAM_ROW_DEFAULT);",
+        "}",
+        "#endif  /* PROTOCOL_GENERATED_TABLES */",
         "",
     ]
     return lines

@@ -1,4 +1,4 @@
-/* params.cpp: see params.h. This file holds the parameter table (PROTOCOL_GENERATED_TABLES). */
+/* params.cpp: see params.h. This file holds the parameter tables (PROTOCOL_GENERATED_TABLES). */
 #define PROTOCOL_GENERATED_TABLES 1
 #include "params.h"
 #include <math.h>
@@ -6,23 +6,63 @@
 #include "board.h"
 #include "frame_codec.h"
 
-float param_values[PARAM_COUNT];
+/* The storage is written and read with memcpy, so it is in the CPU's byte order; the EEPROM
+ * record and the native tests need it little-endian (the AVR is; so is every host we build). */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the parameter storage is little-endian"
+#endif
 
-static float default_of(uint8_t index) {
-  ParamInfo info;
-  param_info(index, &info);
-  return info.default_value;
+static uint8_t param_storage[PARAM_STORAGE_BYTES];
+
+static uint8_t storage_offset(uint8_t index) { return pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]); }
+
+/* The value whose bytes start at `bytes`, stored at `offset` (which gives its type). */
+static float value_from_bytes(const uint8_t *bytes, uint8_t offset) {
+  if (offset < PARAM_STORAGE_I16_START) {
+    float value;
+    memcpy(&value, bytes, sizeof value);
+    return value;
+  }
+  if (offset >= PARAM_STORAGE_U8_START) return bytes[0];
+  uint16_t word = (uint16_t)(bytes[0] | (bytes[1] << 8));
+  if (offset < PARAM_STORAGE_U16_START) return (int16_t)word;
+  return word;
+}
+
+/* Bytes of the value stored at `offset`. */
+static uint8_t value_bytes(uint8_t offset) {
+  if (offset < PARAM_STORAGE_I16_START) return 4;
+  return offset < PARAM_STORAGE_U8_START ? 2 : 1;
+}
+
+float param_value(uint8_t index) {
+  uint8_t offset = storage_offset(index);
+  return value_from_bytes(param_storage + offset, offset);
+}
+
+/* Store a checked value; an integer type's value is already a whole number in its range. */
+static void store(uint8_t index, float value) {
+  uint8_t offset = storage_offset(index);
+  uint8_t *bytes = param_storage + offset;
+  if (offset < PARAM_STORAGE_I16_START) {
+    memcpy(bytes, &value, sizeof value);
+    return;
+  }
+  int32_t whole = (int32_t)value; /* exact: |value| <= 65535; i16 takes its two's complement */
+  bytes[0] = (uint8_t)whole;
+  if (offset < PARAM_STORAGE_U8_START) bytes[1] = (uint8_t)(whole >> 8);
 }
 
 void params_reset_defaults() {
-  for (uint8_t i = 0; i < PARAM_COUNT; i++) param_values[i] = default_of(i);
+  for (uint8_t i = 0; i < PARAM_COUNT; i++) store(i, param_number(i, PARAM_ROW_DEFAULT));
 }
 
 static bool value_is_valid(uint8_t index, float value, uint8_t *result) {
-  ParamInfo info;
-  param_info(index, &info);
   if (isnan(value) || isinf(value)) { *result = RESULT_NOT_A_NUMBER; return false; }
-  if (value < info.min_value || value > info.max_value) { *result = RESULT_OUT_OF_RANGE; return false; }
+  if (value < param_number(index, PARAM_ROW_MIN) || value > param_number(index, PARAM_ROW_MAX)) {
+    *result = RESULT_OUT_OF_RANGE;
+    return false;
+  }
   *result = RESULT_OK;
   return true;
 }
@@ -31,27 +71,16 @@ uint8_t param_set(uint8_t index, float value) {
   if (index >= PARAM_COUNT) return RESULT_UNKNOWN_PARAM;
   uint8_t result;
   if (!value_is_valid(index, value, &result)) return result;
-  ParamInfo info;
-  param_info(index, &info);
-  if (info.type != PARAM_TYPE_F32) { /* like Python's round(): halves go to the even integer */
+  if (storage_offset(index) >= PARAM_STORAGE_I16_START) { /* like Python's round(): halves go to the even integer */
     float rounded = roundf(value);
     if (fabsf(value - truncf(value)) == 0.5f) rounded = 2.0f * roundf(value * 0.5f);
     value = rounded;
   }
-  param_values[index] = value;
+  store(index, value);
   return RESULT_OK;
 }
 
-/* ---- EEPROM record ---- */
-
-static bool record_is_valid();
-
-static void put_bytes(uint16_t address, const uint8_t *data, uint8_t length, uint16_t *crc) {
-  for (uint8_t i = 0; i < length; i++) {
-    board_eeprom_write((uint16_t)(address + i), data[i]);
-    *crc = crc16_update(*crc, data[i]);
-  }
-}
+/* ---- EEPROM record: the header, the storage bytes, their CRC ---- */
 
 static void record_header(uint8_t *header) {
   pg_put_u16(header, EEPROM_SETTINGS_MAGIC);
@@ -60,62 +89,64 @@ static void record_header(uint8_t *header) {
   pg_put_u32(header + 4, SCHEMA_HASH);
 }
 
-uint8_t params_save() {
-  uint8_t header[8];
+/* Byte `i` of the record as the values in RAM make it (i < header + storage bytes). */
+static uint8_t record_byte(const uint8_t *header, uint8_t i) {
+  return i < EEPROM_SETTINGS_HEADER_BYTES ? header[i] : param_storage[i - EEPROM_SETTINGS_HEADER_BYTES];
+}
+
+#define RECORD_DATA_BYTES (EEPROM_SETTINGS_HEADER_BYTES + PARAM_STORAGE_BYTES)
+#define RECORD_CRC_ADDRESS (EEPROM_SETTINGS_ADDRESS + RECORD_DATA_BYTES)
+
+static uint16_t stored_crc() {
+  return (uint16_t)(board_eeprom_read(RECORD_CRC_ADDRESS) | (board_eeprom_read(RECORD_CRC_ADDRESS + 1) << 8));
+}
+
+/* Read the record: true when its header is ours and its CRC holds; with `ram`, also when its
+ * values are byte for byte those in RAM (the read-back of params_save). */
+static bool record_checks_out(bool ram) {
+  uint8_t header[EEPROM_SETTINGS_HEADER_BYTES];
   record_header(header);
-  uint16_t crc = 0xFFFF, address = EEPROM_SETTINGS_ADDRESS;
-  put_bytes(address, header, 8, &crc);
-  address += 8;
-  for (uint8_t i = 0; i < PARAM_COUNT; i++, address += 4) {
-    uint8_t bytes[4];
-    pg_put_f32(bytes, param_values[i]);
-    put_bytes(address, bytes, 4, &crc);
-  }
-  uint8_t crc_bytes[2] = {(uint8_t)crc, (uint8_t)(crc >> 8)};
-  uint16_t unused = 0;
-  put_bytes(address, crc_bytes, 2, &unused);
-  /* verify: the record checks out and holds exactly the values in RAM */
-  if (!record_is_valid()) return RESULT_EEPROM_ERROR;
-  address = EEPROM_SETTINGS_ADDRESS + 8;
-  for (uint8_t i = 0; i < PARAM_COUNT; i++, address += 4) {
-    uint8_t bytes[4];
-    pg_put_f32(bytes, param_values[i]);
-    for (uint8_t k = 0; k < 4; k++)
-      if (board_eeprom_read((uint16_t)(address + k)) != bytes[k]) return RESULT_EEPROM_ERROR;
-  }
-  return RESULT_OK;
-}
-
-static float stored_value(uint8_t index) {
-  uint8_t bytes[4];
-  uint16_t address = (uint16_t)(EEPROM_SETTINGS_ADDRESS + 8 + 4 * index);
-  for (uint8_t k = 0; k < 4; k++) bytes[k] = board_eeprom_read((uint16_t)(address + k));
-  return pg_get_f32(bytes);
-}
-
-/* Header, CRC and every value's range: the record can be used as it is. */
-static bool record_is_valid() {
-  uint8_t expected[8];
-  record_header(expected);
-  uint16_t crc = 0xFFFF, address = EEPROM_SETTINGS_ADDRESS;
-  for (uint8_t i = 0; i < 8; i++) {
-    uint8_t byte = board_eeprom_read(address++);
-    if (byte != expected[i]) return false;
+  uint16_t crc = 0xFFFF;
+  for (uint8_t i = 0; i < RECORD_DATA_BYTES; i++) {
+    uint8_t byte = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + i));
+    if ((i < EEPROM_SETTINGS_HEADER_BYTES || ram) && byte != record_byte(header, i)) return false;
     crc = crc16_update(crc, byte);
   }
-  for (uint16_t i = 0; i < 4u * PARAM_COUNT; i++) crc = crc16_update(crc, board_eeprom_read(address++));
-  uint16_t stored = (uint16_t)(board_eeprom_read(address) | (board_eeprom_read((uint16_t)(address + 1)) << 8));
-  if (stored != crc) return false;
-  for (uint8_t i = 0; i < PARAM_COUNT; i++) {
-    uint8_t result;
-    if (!value_is_valid(i, stored_value(i), &result)) return false;
+  return stored_crc() == crc;
+}
+
+uint8_t params_save() {
+  uint8_t header[EEPROM_SETTINGS_HEADER_BYTES];
+  record_header(header);
+  uint16_t crc = 0xFFFF;
+  for (uint8_t i = 0; i < RECORD_DATA_BYTES; i++) {
+    uint8_t byte = record_byte(header, i);
+    board_eeprom_write((uint16_t)(EEPROM_SETTINGS_ADDRESS + i), byte);
+    crc = crc16_update(crc, byte);
   }
-  return true;
+  board_eeprom_write(RECORD_CRC_ADDRESS, (uint8_t)crc);
+  board_eeprom_write(RECORD_CRC_ADDRESS + 1, (uint8_t)(crc >> 8));
+  /* verify: the record checks out and holds exactly the values in RAM */
+  return record_checks_out(true) ? RESULT_OK : RESULT_EEPROM_ERROR;
+}
+
+/* The value of parameter `index` in the EEPROM record. */
+static float stored_value(uint8_t index) {
+  uint8_t offset = storage_offset(index);
+  uint8_t bytes[4];
+  for (uint8_t k = 0; k < value_bytes(offset); k++)
+    bytes[k] = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + EEPROM_SETTINGS_HEADER_BYTES + offset + k));
+  return value_from_bytes(bytes, offset);
 }
 
 bool params_load() {
-  if (!record_is_valid()) return false;
-  for (uint8_t i = 0; i < PARAM_COUNT; i++) param_values[i] = stored_value(i);
+  if (!record_checks_out(false)) return false;
+  for (uint8_t i = 0; i < PARAM_COUNT; i++) { /* every value in range: the record can be used as it is */
+    uint8_t result;
+    if (!value_is_valid(i, stored_value(i), &result)) return false;
+  }
+  for (uint8_t i = 0; i < PARAM_STORAGE_BYTES; i++)
+    param_storage[i] = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + EEPROM_SETTINGS_HEADER_BYTES + i));
   return true;
 }
 

@@ -40,6 +40,9 @@
 #ifndef strncpy_P
 #define strncpy_P strncpy
 #endif
+#ifndef strlen_P
+#define strlen_P strlen
+#endif
 #endif
 
 #define PROTOCOL_VERSION 1
@@ -1298,7 +1301,8 @@ static inline int16_t message_payload_bytes(uint8_t type_id) {
 #define PARAM_IR3_CAL_B 40  /* [] IR 3 model: exponent b */
 #define PARAM_IR3_CAL_C 41  /* [mm] IR 3 model: offset c */
 
-/* One row of the parameter table, in flash. name and unit point to flash strings. */
+/* One parameter's metadata, as param_info() fills it in. name and unit point to flash
+ * strings. */
 typedef struct ParamInfo {
   const char *name;     /* <= 24 chars, NUL-terminated, PROGMEM (PARAM_VALUE.name) */
   const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */
@@ -1308,143 +1312,203 @@ typedef struct ParamInfo {
   float default_value;
 } ParamInfo;
 
-/* The table is defined in the one file that defines PROTOCOL_GENERATED_TABLES before
- * including this header (params.cpp), so it is in flash once. */
-extern const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM;
-#if defined(PROTOCOL_GENERATED_TABLES)
-static const char PARAM_NAME_0[] PROGMEM = "control_period_ms";
-static const char PARAM_UNIT_0[] PROGMEM = "ms";
-static const char PARAM_NAME_1[] PROGMEM = "telemetry_rate_hz";
-static const char PARAM_UNIT_1[] PROGMEM = "Hz";
-static const char PARAM_NAME_2[] PROGMEM = "kp_straight";
-static const char PARAM_UNIT_2[] PROGMEM = "";
-static const char PARAM_NAME_3[] PROGMEM = "kd_straight";
-static const char PARAM_UNIT_3[] PROGMEM = "";
-static const char PARAM_NAME_4[] PROGMEM = "kp_rotation";
-static const char PARAM_UNIT_4[] PROGMEM = "";
-static const char PARAM_NAME_5[] PROGMEM = "kd_rotation";
-static const char PARAM_UNIT_5[] PROGMEM = "";
-static const char PARAM_NAME_6[] PROGMEM = "profile_start_pwm";
-static const char PARAM_UNIT_6[] PROGMEM = "pwm";
-static const char PARAM_NAME_7[] PROGMEM = "profile_max_pwm";
-static const char PARAM_UNIT_7[] PROGMEM = "pwm";
-static const char PARAM_NAME_8[] PROGMEM = "profile_accel_pwm";
-static const char PARAM_UNIT_8[] PROGMEM = "pwm/tick";
-static const char PARAM_NAME_9[] PROGMEM = "profile_decel_pwm";
-static const char PARAM_UNIT_9[] PROGMEM = "pwm/tick";
-static const char PARAM_NAME_10[] PROGMEM = "profile_decel_counts";
-static const char PARAM_UNIT_10[] PROGMEM = "counts";
-static const char PARAM_NAME_11[] PROGMEM = "turn_max_pwm";
-static const char PARAM_UNIT_11[] PROGMEM = "pwm";
-static const char PARAM_NAME_12[] PROGMEM = "speedrun_max_pwm";
-static const char PARAM_UNIT_12[] PROGMEM = "pwm";
-static const char PARAM_NAME_13[] PROGMEM = "wheel_diameter_mm";
-static const char PARAM_UNIT_13[] PROGMEM = "mm";
-static const char PARAM_NAME_14[] PROGMEM = "wheel_base_mm";
-static const char PARAM_UNIT_14[] PROGMEM = "mm";
-static const char PARAM_NAME_15[] PROGMEM = "encoder_counts_per_rev";
-static const char PARAM_UNIT_15[] PROGMEM = "counts";
-static const char PARAM_NAME_16[] PROGMEM = "wall_side_threshold_mm";
-static const char PARAM_UNIT_16[] PROGMEM = "mm";
-static const char PARAM_NAME_17[] PROGMEM = "wall_front_threshold_mm";
-static const char PARAM_UNIT_17[] PROGMEM = "mm";
-static const char PARAM_NAME_18[] PROGMEM = "align_front_target_mm";
-static const char PARAM_UNIT_18[] PROGMEM = "mm";
-static const char PARAM_NAME_19[] PROGMEM = "align_kp";
-static const char PARAM_UNIT_19[] PROGMEM = "pwm/mm";
-static const char PARAM_NAME_20[] PROGMEM = "side_kp";
-static const char PARAM_UNIT_20[] PROGMEM = "pwm/mm";
-static const char PARAM_NAME_21[] PROGMEM = "maze_width";
-static const char PARAM_UNIT_21[] PROGMEM = "cells";
-static const char PARAM_NAME_22[] PROGMEM = "maze_height";
-static const char PARAM_UNIT_22[] PROGMEM = "cells";
-static const char PARAM_NAME_23[] PROGMEM = "goal_x";
-static const char PARAM_UNIT_23[] PROGMEM = "cell";
-static const char PARAM_NAME_24[] PROGMEM = "goal_y";
-static const char PARAM_UNIT_24[] PROGMEM = "cell";
-static const char PARAM_NAME_25[] PROGMEM = "goal_width";
-static const char PARAM_UNIT_25[] PROGMEM = "cells";
-static const char PARAM_NAME_26[] PROGMEM = "goal_height";
-static const char PARAM_UNIT_26[] PROGMEM = "cells";
-static const char PARAM_NAME_27[] PROGMEM = "explore_until_proven";
-static const char PARAM_UNIT_27[] PROGMEM = "";
-static const char PARAM_NAME_28[] PROGMEM = "hil_timeout_ms";
-static const char PARAM_UNIT_28[] PROGMEM = "ms";
-static const char PARAM_NAME_29[] PROGMEM = "battery_low_mv";
-static const char PARAM_UNIT_29[] PROGMEM = "mV";
-static const char PARAM_NAME_30[] PROGMEM = "ir0_cal_a";
-static const char PARAM_UNIT_30[] PROGMEM = "mm";
-static const char PARAM_NAME_31[] PROGMEM = "ir0_cal_b";
-static const char PARAM_UNIT_31[] PROGMEM = "";
-static const char PARAM_NAME_32[] PROGMEM = "ir0_cal_c";
-static const char PARAM_UNIT_32[] PROGMEM = "mm";
-static const char PARAM_NAME_33[] PROGMEM = "ir1_cal_a";
-static const char PARAM_UNIT_33[] PROGMEM = "mm";
-static const char PARAM_NAME_34[] PROGMEM = "ir1_cal_b";
-static const char PARAM_UNIT_34[] PROGMEM = "";
-static const char PARAM_NAME_35[] PROGMEM = "ir1_cal_c";
-static const char PARAM_UNIT_35[] PROGMEM = "mm";
-static const char PARAM_NAME_36[] PROGMEM = "ir2_cal_a";
-static const char PARAM_UNIT_36[] PROGMEM = "mm";
-static const char PARAM_NAME_37[] PROGMEM = "ir2_cal_b";
-static const char PARAM_UNIT_37[] PROGMEM = "";
-static const char PARAM_NAME_38[] PROGMEM = "ir2_cal_c";
-static const char PARAM_UNIT_38[] PROGMEM = "mm";
-static const char PARAM_NAME_39[] PROGMEM = "ir3_cal_a";
-static const char PARAM_UNIT_39[] PROGMEM = "mm";
-static const char PARAM_NAME_40[] PROGMEM = "ir3_cal_b";
-static const char PARAM_UNIT_40[] PROGMEM = "";
-static const char PARAM_NAME_41[] PROGMEM = "ir3_cal_c";
-static const char PARAM_UNIT_41[] PROGMEM = "mm";
-const ParamInfo PARAM_TABLE[PARAM_COUNT] PROGMEM = {
-  {PARAM_NAME_0, PARAM_UNIT_0, 0, 2.0f, 50.0f, 16.0f},  /* 0 control_period_ms */
-  {PARAM_NAME_1, PARAM_UNIT_1, 1, 0.0f, 1000.0f, 20.0f},  /* 1 telemetry_rate_hz */
-  {PARAM_NAME_2, PARAM_UNIT_2, 3, 0.0f, 50.0f, 0.5f},  /* 2 kp_straight */
-  {PARAM_NAME_3, PARAM_UNIT_3, 3, 0.0f, 10.0f, 0.05f},  /* 3 kd_straight */
-  {PARAM_NAME_4, PARAM_UNIT_4, 3, 0.0f, 50.0f, 5.0f},  /* 4 kp_rotation */
-  {PARAM_NAME_5, PARAM_UNIT_5, 3, 0.0f, 10.0f, 0.05f},  /* 5 kd_rotation */
-  {PARAM_NAME_6, PARAM_UNIT_6, 0, 0.0f, 255.0f, 30.0f},  /* 6 profile_start_pwm */
-  {PARAM_NAME_7, PARAM_UNIT_7, 0, 1.0f, 255.0f, 120.0f},  /* 7 profile_max_pwm */
-  {PARAM_NAME_8, PARAM_UNIT_8, 3, 0.01f, 50.0f, 0.5f},  /* 8 profile_accel_pwm */
-  {PARAM_NAME_9, PARAM_UNIT_9, 3, 0.01f, 50.0f, 0.7f},  /* 9 profile_decel_pwm */
-  {PARAM_NAME_10, PARAM_UNIT_10, 1, 0.0f, 5000.0f, 100.0f},  /* 10 profile_decel_counts */
-  {PARAM_NAME_11, PARAM_UNIT_11, 0, 1.0f, 255.0f, 80.0f},  /* 11 turn_max_pwm */
-  {PARAM_NAME_12, PARAM_UNIT_12, 0, 1.0f, 255.0f, 180.0f},  /* 12 speedrun_max_pwm */
-  {PARAM_NAME_13, PARAM_UNIT_13, 3, 10.0f, 100.0f, 32.0f},  /* 13 wheel_diameter_mm */
-  {PARAM_NAME_14, PARAM_UNIT_14, 3, 30.0f, 160.0f, 78.0f},  /* 14 wheel_base_mm */
-  {PARAM_NAME_15, PARAM_UNIT_15, 1, 1.0f, 10000.0f, 420.0f},  /* 15 encoder_counts_per_rev */
-  {PARAM_NAME_16, PARAM_UNIT_16, 3, 10.0f, 300.0f, 110.0f},  /* 16 wall_side_threshold_mm */
-  {PARAM_NAME_17, PARAM_UNIT_17, 3, 10.0f, 300.0f, 150.0f},  /* 17 wall_front_threshold_mm */
-  {PARAM_NAME_18, PARAM_UNIT_18, 3, 5.0f, 150.0f, 30.0f},  /* 18 align_front_target_mm */
-  {PARAM_NAME_19, PARAM_UNIT_19, 3, 0.0f, 50.0f, 2.0f},  /* 19 align_kp */
-  {PARAM_NAME_20, PARAM_UNIT_20, 3, 0.0f, 10.0f, 0.0f},  /* 20 side_kp */
-  {PARAM_NAME_21, PARAM_UNIT_21, 0, 1.0f, 16.0f, 16.0f},  /* 21 maze_width */
-  {PARAM_NAME_22, PARAM_UNIT_22, 0, 1.0f, 16.0f, 16.0f},  /* 22 maze_height */
-  {PARAM_NAME_23, PARAM_UNIT_23, 0, 0.0f, 15.0f, 7.0f},  /* 23 goal_x */
-  {PARAM_NAME_24, PARAM_UNIT_24, 0, 0.0f, 15.0f, 7.0f},  /* 24 goal_y */
-  {PARAM_NAME_25, PARAM_UNIT_25, 0, 1.0f, 16.0f, 2.0f},  /* 25 goal_width */
-  {PARAM_NAME_26, PARAM_UNIT_26, 0, 1.0f, 16.0f, 2.0f},  /* 26 goal_height */
-  {PARAM_NAME_27, PARAM_UNIT_27, 0, 0.0f, 1.0f, 1.0f},  /* 27 explore_until_proven */
-  {PARAM_NAME_28, PARAM_UNIT_28, 1, 20.0f, 5000.0f, 250.0f},  /* 28 hil_timeout_ms */
-  {PARAM_NAME_29, PARAM_UNIT_29, 1, 0.0f, 20000.0f, 6400.0f},  /* 29 battery_low_mv */
-  {PARAM_NAME_30, PARAM_UNIT_30, 3, 0.0f, 10000000.0f, 660.0f},  /* 30 ir0_cal_a */
-  {PARAM_NAME_31, PARAM_UNIT_31, 3, 0.01f, 5.0f, 0.5f},  /* 31 ir0_cal_b */
-  {PARAM_NAME_32, PARAM_UNIT_32, 3, -500.0f, 500.0f, -14.0f},  /* 32 ir0_cal_c */
-  {PARAM_NAME_33, PARAM_UNIT_33, 3, 0.0f, 10000000.0f, 660.0f},  /* 33 ir1_cal_a */
-  {PARAM_NAME_34, PARAM_UNIT_34, 3, 0.01f, 5.0f, 0.5f},  /* 34 ir1_cal_b */
-  {PARAM_NAME_35, PARAM_UNIT_35, 3, -500.0f, 500.0f, -14.0f},  /* 35 ir1_cal_c */
-  {PARAM_NAME_36, PARAM_UNIT_36, 3, 0.0f, 10000000.0f, 660.0f},  /* 36 ir2_cal_a */
-  {PARAM_NAME_37, PARAM_UNIT_37, 3, 0.01f, 5.0f, 0.5f},  /* 37 ir2_cal_b */
-  {PARAM_NAME_38, PARAM_UNIT_38, 3, -500.0f, 500.0f, -14.0f},  /* 38 ir2_cal_c */
-  {PARAM_NAME_39, PARAM_UNIT_39, 3, 0.0f, 10000000.0f, 660.0f},  /* 39 ir3_cal_a */
-  {PARAM_NAME_40, PARAM_UNIT_40, 3, 0.01f, 5.0f, 0.5f},  /* 40 ir3_cal_b */
-  {PARAM_NAME_41, PARAM_UNIT_41, 3, -500.0f, 500.0f, -14.0f},  /* 41 ir3_cal_c */
-};
-#endif  /* PROTOCOL_GENERATED_TABLES */
-
-/* Copy row `index` of PARAM_TABLE out of flash. */
-static inline void param_info(uint8_t index, ParamInfo *out) {
-  memcpy_P(out, &PARAM_TABLE[index], sizeof(ParamInfo));
+/* The values are kept by their schema type (in RAM and in the EEPROM record), grouped so
+ * that the type follows from the byte offset: f32 from 0, i16 from PARAM_STORAGE_I16_START,
+ * u16 from PARAM_STORAGE_U16_START, u8 from PARAM_STORAGE_U8_START to PARAM_STORAGE_BYTES;
+ * little-endian. PARAM_STORAGE_OFFSETS gives each parameter's offset. */
+#define PARAM_STORAGE_I16_START 100
+#define PARAM_STORAGE_U16_START 100
+#define PARAM_STORAGE_U8_START 110
+#define PARAM_STORAGE_BYTES 122
+static inline uint8_t param_storage_type(uint8_t offset) {
+  if (offset < PARAM_STORAGE_I16_START) return PARAM_TYPE_F32;
+  if (offset < PARAM_STORAGE_U16_START) return PARAM_TYPE_I16;
+  return offset < PARAM_STORAGE_U8_START ? PARAM_TYPE_U16 : PARAM_TYPE_U8;
 }
+
+/* Parameter `index`'s metadata (index < PARAM_COUNT), decoded from the flash tables. */
+void param_info(uint8_t index, ParamInfo *out);
+
+/* The tables are defined in the one file that defines PROTOCOL_GENERATED_TABLES before
+ * including this header (params.cpp), so they are in flash once. */
+#if defined(PROTOCOL_GENERATED_TABLES)
+/* Byte offset of each parameter's value in the storage. */
+static const uint8_t PARAM_STORAGE_OFFSETS[PARAM_COUNT] PROGMEM = {
+  110,  /* 0 control_period_ms (U8) */
+  100,  /* 1 telemetry_rate_hz (U16) */
+  0,  /* 2 kp_straight (F32) */
+  4,  /* 3 kd_straight (F32) */
+  8,  /* 4 kp_rotation (F32) */
+  12,  /* 5 kd_rotation (F32) */
+  111,  /* 6 profile_start_pwm (U8) */
+  112,  /* 7 profile_max_pwm (U8) */
+  16,  /* 8 profile_accel_pwm (F32) */
+  20,  /* 9 profile_decel_pwm (F32) */
+  102,  /* 10 profile_decel_counts (U16) */
+  113,  /* 11 turn_max_pwm (U8) */
+  114,  /* 12 speedrun_max_pwm (U8) */
+  24,  /* 13 wheel_diameter_mm (F32) */
+  28,  /* 14 wheel_base_mm (F32) */
+  104,  /* 15 encoder_counts_per_rev (U16) */
+  32,  /* 16 wall_side_threshold_mm (F32) */
+  36,  /* 17 wall_front_threshold_mm (F32) */
+  40,  /* 18 align_front_target_mm (F32) */
+  44,  /* 19 align_kp (F32) */
+  48,  /* 20 side_kp (F32) */
+  115,  /* 21 maze_width (U8) */
+  116,  /* 22 maze_height (U8) */
+  117,  /* 23 goal_x (U8) */
+  118,  /* 24 goal_y (U8) */
+  119,  /* 25 goal_width (U8) */
+  120,  /* 26 goal_height (U8) */
+  121,  /* 27 explore_until_proven (U8) */
+  106,  /* 28 hil_timeout_ms (U16) */
+  108,  /* 29 battery_low_mv (U16) */
+  52,  /* 30 ir0_cal_a (F32) */
+  56,  /* 31 ir0_cal_b (F32) */
+  60,  /* 32 ir0_cal_c (F32) */
+  64,  /* 33 ir1_cal_a (F32) */
+  68,  /* 34 ir1_cal_b (F32) */
+  72,  /* 35 ir1_cal_c (F32) */
+  76,  /* 36 ir2_cal_a (F32) */
+  80,  /* 37 ir2_cal_b (F32) */
+  84,  /* 38 ir2_cal_c (F32) */
+  88,  /* 39 ir3_cal_a (F32) */
+  92,  /* 40 ir3_cal_b (F32) */
+  96,  /* 41 ir3_cal_c (F32) */
+};
+/* Every name, in index order, each NUL-terminated. */
+static const char PARAM_NAMES[] PROGMEM =
+  "control_period_ms" "\0"
+  "telemetry_rate_hz" "\0"
+  "kp_straight" "\0"
+  "kd_straight" "\0"
+  "kp_rotation" "\0"
+  "kd_rotation" "\0"
+  "profile_start_pwm" "\0"
+  "profile_max_pwm" "\0"
+  "profile_accel_pwm" "\0"
+  "profile_decel_pwm" "\0"
+  "profile_decel_counts" "\0"
+  "turn_max_pwm" "\0"
+  "speedrun_max_pwm" "\0"
+  "wheel_diameter_mm" "\0"
+  "wheel_base_mm" "\0"
+  "encoder_counts_per_rev" "\0"
+  "wall_side_threshold_mm" "\0"
+  "wall_front_threshold_mm" "\0"
+  "align_front_target_mm" "\0"
+  "align_kp" "\0"
+  "side_kp" "\0"
+  "maze_width" "\0"
+  "maze_height" "\0"
+  "goal_x" "\0"
+  "goal_y" "\0"
+  "goal_width" "\0"
+  "goal_height" "\0"
+  "explore_until_proven" "\0"
+  "hil_timeout_ms" "\0"
+  "battery_low_mv" "\0"
+  "ir0_cal_a" "\0"
+  "ir0_cal_b" "\0"
+  "ir0_cal_c" "\0"
+  "ir1_cal_a" "\0"
+  "ir1_cal_b" "\0"
+  "ir1_cal_c" "\0"
+  "ir2_cal_a" "\0"
+  "ir2_cal_b" "\0"
+  "ir2_cal_c" "\0"
+  "ir3_cal_a" "\0"
+  "ir3_cal_b" "\0"
+  "ir3_cal_c";
+/* The distinct units, each NUL-terminated (PARAM_ROWS gives the offset). */
+static const char PARAM_UNITS[] PROGMEM =
+  "ms" "\0"
+  "Hz" "\0"
+  "" "\0"
+  "pwm" "\0"
+  "pwm/tick" "\0"
+  "counts" "\0"
+  "mm" "\0"
+  "pwm/mm" "\0"
+  "cells" "\0"
+  "cell" "\0"
+  "mV";
+/* The distinct min/max/default values. */
+static const float PARAM_NUMBERS[38] PROGMEM = {
+  2.0f, 50.0f, 16.0f, 0.0f, 1000.0f, 20.0f, 0.5f, 10.0f,
+  0.05f, 5.0f, 255.0f, 30.0f, 1.0f, 120.0f, 0.01f, 0.7f,
+  5000.0f, 100.0f, 80.0f, 180.0f, 32.0f, 160.0f, 78.0f, 10000.0f,
+  420.0f, 300.0f, 110.0f, 150.0f, 15.0f, 7.0f, 250.0f, 20000.0f,
+  6400.0f, 10000000.0f, 660.0f, -500.0f, 500.0f, -14.0f,
+};
+/* Per parameter: the PARAM_UNITS offset of its unit, then the PARAM_NUMBERS index of its
+ * min, max and default. */
+#define PARAM_ROW_MIN 1
+#define PARAM_ROW_MAX 2
+#define PARAM_ROW_DEFAULT 3
+static const uint8_t PARAM_ROWS[PARAM_COUNT][4] PROGMEM = {
+  {0, 0, 1, 2},  /* 0 control_period_ms: 2..50, 16 ms */
+  {3, 3, 4, 5},  /* 1 telemetry_rate_hz: 0..1000, 20 Hz */
+  {6, 3, 1, 6},  /* 2 kp_straight: 0..50, 0.5 */
+  {6, 3, 7, 8},  /* 3 kd_straight: 0..10, 0.05 */
+  {6, 3, 1, 9},  /* 4 kp_rotation: 0..50, 5 */
+  {6, 3, 7, 8},  /* 5 kd_rotation: 0..10, 0.05 */
+  {7, 3, 10, 11},  /* 6 profile_start_pwm: 0..255, 30 pwm */
+  {7, 12, 10, 13},  /* 7 profile_max_pwm: 1..255, 120 pwm */
+  {11, 14, 1, 6},  /* 8 profile_accel_pwm: 0.01..50, 0.5 pwm/tick */
+  {11, 14, 1, 15},  /* 9 profile_decel_pwm: 0.01..50, 0.7 pwm/tick */
+  {20, 3, 16, 17},  /* 10 profile_decel_counts: 0..5000, 100 counts */
+  {7, 12, 10, 18},  /* 11 turn_max_pwm: 1..255, 80 pwm */
+  {7, 12, 10, 19},  /* 12 speedrun_max_pwm: 1..255, 180 pwm */
+  {27, 7, 17, 20},  /* 13 wheel_diameter_mm: 10..100, 32 mm */
+  {27, 11, 21, 22},  /* 14 wheel_base_mm: 30..160, 78 mm */
+  {20, 12, 23, 24},  /* 15 encoder_counts_per_rev: 1..10000, 420 counts */
+  {27, 7, 25, 26},  /* 16 wall_side_threshold_mm: 10..300, 110 mm */
+  {27, 7, 25, 27},  /* 17 wall_front_threshold_mm: 10..300, 150 mm */
+  {27, 9, 27, 11},  /* 18 align_front_target_mm: 5..150, 30 mm */
+  {30, 3, 1, 0},  /* 19 align_kp: 0..50, 2 pwm/mm */
+  {30, 3, 7, 3},  /* 20 side_kp: 0..10, 0 pwm/mm */
+  {37, 12, 2, 2},  /* 21 maze_width: 1..16, 16 cells */
+  {37, 12, 2, 2},  /* 22 maze_height: 1..16, 16 cells */
+  {43, 3, 28, 29},  /* 23 goal_x: 0..15, 7 cell */
+  {43, 3, 28, 29},  /* 24 goal_y: 0..15, 7 cell */
+  {37, 12, 2, 0},  /* 25 goal_width: 1..16, 2 cells */
+  {37, 12, 2, 0},  /* 26 goal_height: 1..16, 2 cells */
+  {6, 3, 12, 12},  /* 27 explore_until_proven: 0..1, 1 */
+  {0, 5, 16, 30},  /* 28 hil_timeout_ms: 20..5000, 250 ms */
+  {48, 3, 31, 32},  /* 29 battery_low_mv: 0..20000, 6400 mV */
+  {27, 3, 33, 34},  /* 30 ir0_cal_a: 0..1e+07, 660 mm */
+  {6, 14, 9, 6},  /* 31 ir0_cal_b: 0.01..5, 0.5 */
+  {27, 35, 36, 37},  /* 32 ir0_cal_c: -500..500, -14 mm */
+  {27, 3, 33, 34},  /* 33 ir1_cal_a: 0..1e+07, 660 mm */
+  {6, 14, 9, 6},  /* 34 ir1_cal_b: 0.01..5, 0.5 */
+  {27, 35, 36, 37},  /* 35 ir1_cal_c: -500..500, -14 mm */
+  {27, 3, 33, 34},  /* 36 ir2_cal_a: 0..1e+07, 660 mm */
+  {6, 14, 9, 6},  /* 37 ir2_cal_b: 0.01..5, 0.5 */
+  {27, 35, 36, 37},  /* 38 ir2_cal_c: -500..500, -14 mm */
+  {27, 3, 33, 34},  /* 39 ir3_cal_a: 0..1e+07, 660 mm */
+  {6, 14, 9, 6},  /* 40 ir3_cal_b: 0.01..5, 0.5 */
+  {27, 35, 36, 37},  /* 41 ir3_cal_c: -500..500, -14 mm */
+};
+
+/* Parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */
+static float param_number(uint8_t index, uint8_t which) {
+  float value;
+  memcpy_P(&value, &PARAM_NUMBERS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof value);
+  return value;
+}
+
+void param_info(uint8_t index, ParamInfo *out) {
+  const char *name = PARAM_NAMES;
+  for (uint8_t i = 0; i < index; i++) name += strlen_P(name) + 1;
+  out->name = name;
+  out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);
+  out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));
+  out->min_value = param_number(index, PARAM_ROW_MIN);
+  out->max_value = param_number(index, PARAM_ROW_MAX);
+  out->default_value = param_number(index, PARAM_ROW_DEFAULT);
+}
+#endif  /* PROTOCOL_GENERATED_TABLES */
 
 #endif  /* MICROMOUSE_PROTOCOL_GENERATED_H */

@@ -67,7 +67,7 @@ API void mm_controller_state(int32_t *out) {
   out[6] = app_mode();
   out[7] = controller.motion_active();
 }
-API float mm_param(int index) { return index >= 0 && index < PARAM_COUNT ? param_values[index] : 0.0f; }
+API float mm_param(int index) { return index >= 0 && index < PARAM_COUNT ? param_value((uint8_t)index) : 0.0f; }
 
 /* ---- pure modules ---- */
 
