@@ -40,25 +40,32 @@ float param_value(uint8_t index) {
   return value_from_bytes(param_storage + offset, offset);
 }
 
+/* Store a whole number in an integer parameter's bytes (it is in the type's range). */
+static void store_whole(uint8_t offset, int32_t whole) {
+  param_storage[offset] = (uint8_t)whole; /* i16 keeps its two's complement */
+  if (offset < PARAM_STORAGE_U8_START) param_storage[offset + 1] = (uint8_t)(whole >> 8);
+}
+
 /* Store a checked value; an integer type's value is already a whole number in its range. */
 static void store(uint8_t index, float value) {
   uint8_t offset = storage_offset(index);
-  uint8_t *bytes = param_storage + offset;
-  if (offset < PARAM_STORAGE_I16_START) {
-    memcpy(bytes, &value, sizeof value);
-    return;
-  }
-  int32_t whole = (int32_t)value; /* exact: |value| <= 65535; i16 takes its two's complement */
-  bytes[0] = (uint8_t)whole;
-  if (offset < PARAM_STORAGE_U8_START) bytes[1] = (uint8_t)(whole >> 8);
+  if (offset < PARAM_STORAGE_I16_START) memcpy(param_storage + offset, &value, sizeof value);
+  else store_whole(offset, (int32_t)value); /* exact: |value| <= 65535 */
 }
 
 void params_reset_defaults() {
   for (uint8_t i = 0; i < PARAM_COUNT; i++) store(i, param_number(i, PARAM_ROW_DEFAULT));
 }
 
+/* NaN or an infinity: the exponent bits all set (as isnan || isinf, without two float calls). */
+static bool is_not_finite(float value) {
+  uint32_t bits;
+  memcpy(&bits, &value, sizeof bits);
+  return (bits & 0x7F800000UL) == 0x7F800000UL;
+}
+
 static bool value_is_valid(uint8_t index, float value, uint8_t *result) {
-  if (isnan(value) || isinf(value)) { *result = RESULT_NOT_A_NUMBER; return false; }
+  if (is_not_finite(value)) { *result = RESULT_NOT_A_NUMBER; return false; }
   if (value < param_number(index, PARAM_ROW_MIN) || value > param_number(index, PARAM_ROW_MAX)) {
     *result = RESULT_OUT_OF_RANGE;
     return false;
@@ -67,16 +74,23 @@ static bool value_is_valid(uint8_t index, float value, uint8_t *result) {
   return true;
 }
 
+/* Python's round() of a finite value with |value| <= 65535: the nearest integer, halves to the
+ * even one. value - whole is exact there (it is value's fractional bits). */
+static int32_t round_half_even(float value) {
+  int32_t whole = (int32_t)value; /* toward zero */
+  float rest = value - (float)whole;
+  float magnitude = fabsf(rest);
+  if (magnitude > 0.5f || (magnitude == 0.5f && (whole & 1))) whole += rest < 0.0f ? -1 : 1;
+  return whole;
+}
+
 uint8_t param_set(uint8_t index, float value) {
   if (index >= PARAM_COUNT) return RESULT_UNKNOWN_PARAM;
   uint8_t result;
   if (!value_is_valid(index, value, &result)) return result;
-  if (storage_offset(index) >= PARAM_STORAGE_I16_START) { /* like Python's round(): halves go to the even integer */
-    float rounded = roundf(value);
-    if (fabsf(value - truncf(value)) == 0.5f) rounded = 2.0f * roundf(value * 0.5f);
-    value = rounded;
-  }
-  store(index, value);
+  uint8_t offset = storage_offset(index);
+  if (offset < PARAM_STORAGE_I16_START) memcpy(param_storage + offset, &value, sizeof value);
+  else store_whole(offset, round_half_even(value)); /* integer types are rounded */
   return RESULT_OK;
 }
 
