@@ -64,30 +64,33 @@ static bool is_not_finite(float value) {
   return (bits & 0x7F800000UL) == 0x7F800000UL;
 }
 
-static bool value_is_valid(uint8_t index, float value, uint8_t *result) {
-  if (is_not_finite(value)) { *result = RESULT_NOT_A_NUMBER; return false; }
-  if (value < param_number(index, PARAM_ROW_MIN) || value > param_number(index, PARAM_ROW_MAX)) {
-    *result = RESULT_OUT_OF_RANGE;
-    return false;
-  }
-  *result = RESULT_OK;
-  return true;
+/* RESULT_OK, RESULT_NOT_A_NUMBER (NaN or infinite) or RESULT_OUT_OF_RANGE. */
+static uint8_t value_check(uint8_t index, float value) {
+  if (is_not_finite(value)) return RESULT_NOT_A_NUMBER;
+  if (value < param_number(index, PARAM_ROW_MIN) || value > param_number(index, PARAM_ROW_MAX))
+    return RESULT_OUT_OF_RANGE;
+  return RESULT_OK;
 }
 
 /* Python's round() of a finite value with |value| <= 65535: the nearest integer, halves to the
- * even one. value - whole is exact there (it is value's fractional bits). */
+ * even one. value - whole is exact there (it is value's fractional bits), and non-negative
+ * floats order like their bit patterns, so the comparisons with 0.5 are integer ones. */
 static int32_t round_half_even(float value) {
   int32_t whole = (int32_t)value; /* toward zero */
   float rest = value - (float)whole;
-  float magnitude = fabsf(rest);
-  if (magnitude > 0.5f || (magnitude == 0.5f && (whole & 1))) whole += rest < 0.0f ? -1 : 1;
+  uint32_t rest_bits;
+  memcpy(&rest_bits, &rest, sizeof rest_bits);
+  uint32_t magnitude_bits = rest_bits & 0x7FFFFFFFUL;
+  const uint32_t half_bits = 0x3F000000UL; /* 0.5f */
+  if (magnitude_bits > half_bits || (magnitude_bits == half_bits && (whole & 1)))
+    whole += (rest_bits & 0x80000000UL) ? -1 : 1;
   return whole;
 }
 
 uint8_t param_set(uint8_t index, float value) {
   if (index >= PARAM_COUNT) return RESULT_UNKNOWN_PARAM;
-  uint8_t result;
-  if (!value_is_valid(index, value, &result)) return result;
+  uint8_t result = value_check(index, value);
+  if (result != RESULT_OK) return result;
   uint8_t offset = storage_offset(index);
   if (offset < PARAM_STORAGE_I16_START) memcpy(param_storage + offset, &value, sizeof value);
   else store_whole(offset, round_half_even(value)); /* integer types are rounded */
@@ -155,10 +158,8 @@ static float stored_value(uint8_t index) {
 
 bool params_load() {
   if (!record_checks_out(false)) return false;
-  for (uint8_t i = 0; i < PARAM_COUNT; i++) { /* every value in range: the record can be used as it is */
-    uint8_t result;
-    if (!value_is_valid(i, stored_value(i), &result)) return false;
-  }
+  for (uint8_t i = 0; i < PARAM_COUNT; i++) /* every value in range: the record can be used as it is */
+    if (value_check(i, stored_value(i)) != RESULT_OK) return false;
   for (uint8_t i = 0; i < PARAM_STORAGE_BYTES; i++)
     param_storage[i] = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + EEPROM_SETTINGS_HEADER_BYTES + i));
   return true;
