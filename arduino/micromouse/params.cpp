@@ -40,6 +40,12 @@ float param_value(uint8_t index) {
   return value_from_bytes(param_storage + offset, offset);
 }
 
+uint16_t param_whole(uint8_t index) {
+  uint8_t offset = storage_offset(index);
+  const uint8_t *bytes = param_storage + offset;
+  return offset < PARAM_STORAGE_U8_START ? (uint16_t)(bytes[0] | (bytes[1] << 8)) : bytes[0];
+}
+
 /* Store a whole number in an integer parameter's bytes (it is in the type's range). */
 static void store_whole(uint8_t offset, int32_t whole) {
   param_storage[offset] = (uint8_t)whole; /* i16 keeps its two's complement */

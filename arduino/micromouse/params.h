@@ -24,6 +24,10 @@
 /* The value in force, as the f32 the controller uses (integer types converted exactly).
  * Out of line: a call is 4-6 B of flash where the inline f32 load was 16 B, at ~100 sites. */
 float param_value(uint8_t index);
+/* An integer parameter's value (U8 or U16; I16 as its 16-bit two's complement): for U8/U16
+ * the same as (uint16_t)param_value(index), without the two float conversions. Integer
+ * parameters only (suggested for the (uint8_t)/(uint16_t)param_value(...) call sites). */
+uint16_t param_whole(uint8_t index);
 /* Load from EEPROM (PARAMS_FROM_EEPROM) or restore and save the defaults. */
 uint8_t params_init();
 void params_reset_defaults();
