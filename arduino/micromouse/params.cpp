@@ -124,33 +124,39 @@ static uint16_t stored_crc() {
   return (uint16_t)(board_eeprom_read(RECORD_CRC_ADDRESS) | (board_eeprom_read(RECORD_CRC_ADDRESS + 1) << 8));
 }
 
-/* Read the record: true when its header is ours and its CRC holds; with `ram`, also when its
- * values are byte for byte those in RAM (the read-back of params_save). */
-static bool record_checks_out(bool ram) {
+#define RECORD_WRITE 0        /* write the bytes the RAM makes, then their CRC */
+#define RECORD_CHECK 1        /* read: the header must be ours */
+#define RECORD_MATCHES_RAM 2  /* read: header and values must be those in RAM (save's read-back) */
+
+/* One walk over the record's header and values with their CRC (one loop for writing and
+ * reading). Reading: true when the bytes compared (see the modes) are equal and the stored CRC
+ * holds. */
+static bool record_walk(uint8_t mode) {
   uint8_t header[EEPROM_SETTINGS_HEADER_BYTES];
   record_header(header);
   uint16_t crc = 0xFFFF;
   for (uint8_t i = 0; i < RECORD_DATA_BYTES; i++) {
-    uint8_t byte = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + i));
-    if ((i < EEPROM_SETTINGS_HEADER_BYTES || ram) && byte != record_byte(header, i)) return false;
+    uint16_t address = (uint16_t)(EEPROM_SETTINGS_ADDRESS + i);
+    uint8_t byte = record_byte(header, i);
+    if (mode == RECORD_WRITE) {
+      board_eeprom_write(address, byte);
+    } else {
+      uint8_t stored = board_eeprom_read(address);
+      if ((i < EEPROM_SETTINGS_HEADER_BYTES || mode == RECORD_MATCHES_RAM) && stored != byte) return false;
+      byte = stored;
+    }
     crc = crc16_update(crc, byte);
   }
-  return stored_crc() == crc;
+  if (mode != RECORD_WRITE) return stored_crc() == crc;
+  board_eeprom_write(RECORD_CRC_ADDRESS, (uint8_t)crc);
+  board_eeprom_write(RECORD_CRC_ADDRESS + 1, (uint8_t)(crc >> 8));
+  return true;
 }
 
 uint8_t params_save() {
-  uint8_t header[EEPROM_SETTINGS_HEADER_BYTES];
-  record_header(header);
-  uint16_t crc = 0xFFFF;
-  for (uint8_t i = 0; i < RECORD_DATA_BYTES; i++) {
-    uint8_t byte = record_byte(header, i);
-    board_eeprom_write((uint16_t)(EEPROM_SETTINGS_ADDRESS + i), byte);
-    crc = crc16_update(crc, byte);
-  }
-  board_eeprom_write(RECORD_CRC_ADDRESS, (uint8_t)crc);
-  board_eeprom_write(RECORD_CRC_ADDRESS + 1, (uint8_t)(crc >> 8));
+  record_walk(RECORD_WRITE);
   /* verify: the record checks out and holds exactly the values in RAM */
-  return record_checks_out(true) ? RESULT_OK : RESULT_EEPROM_ERROR;
+  return record_walk(RECORD_MATCHES_RAM) ? RESULT_OK : RESULT_EEPROM_ERROR;
 }
 
 /* The value of parameter `index` in the EEPROM record. */
@@ -163,7 +169,7 @@ static float stored_value(uint8_t index) {
 }
 
 bool params_load() {
-  if (!record_checks_out(false)) return false;
+  if (!record_walk(RECORD_CHECK)) return false;
   for (uint8_t i = 0; i < PARAM_COUNT; i++) /* every value in range: the record can be used as it is */
     if (value_check(i, stored_value(i)) != RESULT_OK) return false;
   for (uint8_t i = 0; i < PARAM_STORAGE_BYTES; i++)
