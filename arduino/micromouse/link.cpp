@@ -1,6 +1,8 @@
-/* link.cpp: the protocol handler (see link.h). Every send builds its payload in a stack buffer
- * with room for the frame header and CRC (frame_codec.h) and goes out only when the whole frame
- * fits the serial TX buffer. */
+/* link.cpp: the protocol handler (see link.h). Every send fills the message struct on the stack
+ * and hands it to link_send (one function, not inlined), which frames it and writes it only when
+ * the whole frame fits the serial TX buffer. The small helpers below are kept out of line on
+ * purpose: with LTO everything called once lands in main, whose stack frame then grows past the
+ * AVR's 63-byte displacement and every access to it costs extra instructions. */
 #include "link.h"
 #include <string.h>
 #include "app.h"
@@ -60,8 +62,13 @@ static struct {
 static int16_t walls_cell = -1;
 static uint8_t walls_pending;
 
-typedef uint8_t FrameBuffer[FRAME_BUFFER_BYTES];
-#define PAYLOAD(buffer) ((buffer) + FRAME_HEADER_BYTES)
+/* The request handle_frame is answering: reply() and answer() go to it. */
+static struct {
+  uint8_t type, seq;
+  uint16_t crc;
+} request;
+
+#define NOINLINE __attribute__((noinline))
 
 void link_init() {
   decoder.reset();
@@ -85,17 +92,19 @@ uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
 uint16_t link_rx_frames_bad() { return decoder.frames_bad; }
 uint16_t link_rx_bytes_dropped() { return decoder.bytes_dropped; }
 
-/* The frame goes straight from `buffer` into the TX ring, COBS-encoded on the way (each block's
- * code byte, then its bytes: no second buffer on the stack). A raw frame is shorter than 254
- * bytes, so its encoding is exactly one byte longer, plus the two delimiters. */
-bool link_send(uint8_t type, uint8_t *buffer, uint8_t payload_length) {
+/* The raw frame (type, seq, payload, CRC) is assembled here and goes into the TX ring COBS-encoded
+ * on the way (each block's code byte, then its bytes: no second buffer). A raw frame is shorter
+ * than 254 bytes, so its encoding is exactly one byte longer, plus the two delimiters. */
+bool link_send(uint8_t type, const void *payload, uint8_t payload_length) {
   uint8_t raw_length = (uint8_t)(FRAME_HEADER_BYTES + payload_length + 2);
   if (board_serial_available_for_write() < (uint16_t)(raw_length + 3)) {
     link_stats.tx_frames_dropped++;
     return false;
   }
+  uint8_t buffer[FRAME_BUFFER_BYTES];
   buffer[0] = type;
   buffer[1] = tx_seq;
+  memcpy(buffer + FRAME_HEADER_BYTES, payload, payload_length);
   uint16_t crc = crc16(buffer, (uint16_t)(raw_length - 2));
   buffer[raw_length - 2] = (uint8_t)crc;
   buffer[raw_length - 1] = (uint8_t)(crc >> 8);
@@ -116,26 +125,50 @@ bool link_send(uint8_t type, uint8_t *buffer, uint8_t payload_length) {
   return true;
 }
 
+/* A message struct sent as its payload. On the AVR the struct is the payload byte for byte
+ * (protocol_generated.h asserts it), so it goes to link_send as it is and `pack` is not used;
+ * elsewhere (the native test build) it is packed first. */
+template <typename Msg>
+static inline bool send_message(uint8_t type, const Msg &m, void (*pack)(const Msg *, uint8_t *)) {
+#if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
+  (void)pack;
+  return link_send(type, &m, (uint8_t)sizeof m);
+#else
+  uint8_t payload[MAX_PAYLOAD_BYTES];
+  pack(&m, payload);
+  return link_send(type, payload, (uint8_t)message_payload_bytes(type));
+#endif
+}
+
 static bool room_for(uint8_t payload_length) {
   /* worst case: delimiters, one COBS code byte, header, CRC */
   return board_serial_available_for_write() >= (uint16_t)(payload_length + 2 + 1 + 2 + 2);
 }
 
-static bool send_ack(uint8_t type, uint8_t seq, uint8_t result, uint8_t progress_pct, int16_t detail) {
-  FrameBuffer buffer;
+static NOINLINE bool send_ack(uint8_t type, uint8_t seq, uint8_t result, uint8_t progress_pct, int16_t detail) {
   AckMsg m = {type, seq, result, progress_pct, detail};
-  ack_pack(&m, PAYLOAD(buffer));
-  return link_send(MSG_ACK, buffer, MSG_ACK_PAYLOAD_BYTES);
+  return send_message(MSG_ACK, m, ack_pack);
 }
 
-static void remember_answer(uint8_t type, uint8_t seq, uint16_t crc, uint8_t result, int16_t detail) {
+/* The (only or final) ACK of the request being handled. */
+static NOINLINE void reply(uint8_t result, int16_t detail) {
+  send_ack(request.type, request.seq, result, 100, detail);
+}
+
+/* An ACK of a COMMAND that runs on (long command, calibration): no detail. */
+static NOINLINE void command_ack(uint8_t seq, uint8_t result, uint8_t progress_pct) {
+  send_ack(MSG_COMMAND, seq, result, progress_pct, -1);
+}
+
+/* Remember the request being handled and its answer (the oldest entry goes). */
+static NOINLINE void remember_answer(uint8_t result, int16_t detail) {
   AnsweredRequest &a = answered[answered_next];
-  a.type = type;
-  a.seq = seq;
-  a.crc = crc;
+  a.type = request.type;
+  a.seq = request.seq;
+  a.crc = request.crc;
   a.result = result;
   a.detail = detail;
-  answered_next = (uint8_t)((answered_next + 1) % DEDUPE_ENTRIES);
+  if (++answered_next == DEDUPE_ENTRIES) answered_next = 0;
 }
 
 static const AnsweredRequest *find_answer(uint8_t type, uint8_t seq, uint16_t crc) {
@@ -145,9 +178,16 @@ static const AnsweredRequest *find_answer(uint8_t type, uint8_t seq, uint16_t cr
 }
 
 /* Final answer of a request that changes state: remembered so a retry is not run twice. */
-static void answer(uint8_t type, uint8_t seq, uint16_t crc, uint8_t result, int16_t detail) {
-  remember_answer(type, seq, crc, result, detail);
-  send_ack(type, seq, result, 100, detail);
+static NOINLINE void answer(uint8_t result, int16_t detail) {
+  remember_answer(result, detail);
+  reply(result, detail);
+}
+
+/* A COMMAND that goes on after this call (a run, calibration samples): IN_PROGRESS now, and
+ * remembered as such so a retry is answered IN_PROGRESS too. */
+static NOINLINE void accept_running_command() {
+  remember_answer(RESULT_IN_PROGRESS, -1);
+  command_ack(request.seq, RESULT_IN_PROGRESS, 0);
 }
 
 /* 1 when the robot has stood in the cell (MAP_KIND_VISITED, the progress of a run). */
@@ -159,14 +199,13 @@ static uint16_t maze_cells() {
 
 /* ---- long commands ---- */
 
-static void start_long_command(uint8_t seq, uint16_t crc) {
+static void start_long_command() {
   long_command.active = true;
   long_command.failed = false;
-  long_command.seq = seq;
-  long_command.crc = crc;
+  long_command.seq = request.seq;
+  long_command.crc = request.crc;
   long_command.progress_pct = 0;
-  remember_answer(MSG_COMMAND, seq, crc, RESULT_IN_PROGRESS, -1);
-  send_ack(MSG_COMMAND, seq, RESULT_IN_PROGRESS, 0, -1);
+  accept_running_command();
 }
 
 /* The final ACK; a retry of the command gets it from the dedupe memory from now on. */
@@ -177,7 +216,7 @@ static void finish_long_command(uint8_t result) {
     AnsweredRequest &a = answered[i];
     if (a.type == MSG_COMMAND && a.seq == long_command.seq && a.crc == long_command.crc) a.result = result;
   }
-  send_ack(MSG_COMMAND, long_command.seq, result, result == RESULT_OK ? 100 : long_command.progress_pct, -1);
+  command_ack(long_command.seq, result, result == RESULT_OK ? 100 : long_command.progress_pct);
 }
 
 /* After an event went out: RUN_FAILED marks the run failed; a cell entered updates the progress
@@ -192,7 +231,7 @@ static void follow_long_command(uint8_t event_kind) {
   if (pct > 99) pct = 99;
   if (pct != long_command.progress_pct && room_for(MSG_ACK_PAYLOAD_BYTES)) {
     long_command.progress_pct = (uint8_t)pct;
-    send_ack(MSG_COMMAND, long_command.seq, RESULT_IN_PROGRESS, (uint8_t)pct, -1);
+    command_ack(long_command.seq, RESULT_IN_PROGRESS, (uint8_t)pct);
   }
 }
 
@@ -205,7 +244,6 @@ static void end_long_command_if_done() {
 }
 
 void link_send_hello() {
-  FrameBuffer buffer;
   HelloMsg m;
   m.protocol_version = PROTOCOL_VERSION;
   m.schema_hash = SCHEMA_HASH;
@@ -219,30 +257,29 @@ void link_send_hello() {
   m.param_count = PARAM_COUNT;
   m.boot_count = app_stats.boot_count;
   m.reset_cause = app_stats.reset_cause;
-  hello_pack(&m, PAYLOAD(buffer));
-  link_send(MSG_HELLO, buffer, MSG_HELLO_PAYLOAD_BYTES);
+  send_message(MSG_HELLO, m, hello_pack);
 }
 
 void link_log(uint8_t severity, const char *text_P) {
-  FrameBuffer buffer;
   LogMsg m;
   memset(&m, 0, sizeof m);
   m.severity = severity;
   strncpy_P(m.text, text_P, sizeof m.text);
-  log_pack(&m, PAYLOAD(buffer));
-  link_send(MSG_LOG, buffer, MSG_LOG_PAYLOAD_BYTES);
+  send_message(MSG_LOG, m, log_pack);
 }
 
-static void send_heartbeat(uint32_t now) {
-  FrameBuffer buffer;
+static NOINLINE void send_heartbeat(uint32_t now) {
   HeartbeatMsg m = {now, controller.state, controller.phase, app_mode()};
-  heartbeat_pack(&m, PAYLOAD(buffer));
-  link_send(MSG_HEARTBEAT, buffer, MSG_HEARTBEAT_PAYLOAD_BYTES);
+  send_message(MSG_HEARTBEAT, m, heartbeat_pack);
 }
 
-static void send_telemetry() {
+/* The readings as the protocol carries them: 0..1023 (TELEMETRY, CALIBRATION). */
+static NOINLINE void copy_ir_raw(uint16_t *out) {
+  for (uint8_t i = 0; i < 4; i++) out[i] = app_sensors.ir_raw[i] > 1023 ? 1023 : app_sensors.ir_raw[i];
+}
+
+static NOINLINE void send_telemetry() {
   const SensorFrame &s = app_sensors;
-  FrameBuffer buffer;
   TelemetryMsg m;
   const Controller &c = controller;
   m.time_ms = board_millis(); /* the board's clock, also in HIL mode (as the emulator) */
@@ -264,29 +301,30 @@ static void send_telemetry() {
   m.pwm_right = app_actuators.pwm_right;
   m.profile_pwm = c.profile_pwm();
   m.pd_error = c.pd_error();
-  for (uint8_t i = 0; i < 4; i++) m.ir_raw[i] = s.ir_raw[i] > 1023 ? 1023 : s.ir_raw[i];
+  copy_ir_raw(m.ir_raw);
   m.battery_mv = s.battery_mv;
   m.loop_time_us = app_stats.loop_time_us;
-  telemetry_pack(&m, PAYLOAD(buffer));
-  link_send(MSG_TELEMETRY, buffer, MSG_TELEMETRY_PAYLOAD_BYTES);
+  send_message(MSG_TELEMETRY, m, telemetry_pack);
 }
 
-static void send_calibration_sample(const SensorFrame &s) {
-  FrameBuffer buffer;
+/* The next sample of app_sensors (the last tick's readings). */
+static NOINLINE void send_calibration_sample() {
   CalibrationMsg m;
   m.sample_index = calibration.index;
   m.sample_count = calibration.total;
-  for (uint8_t i = 0; i < 4; i++) m.ir_raw[i] = s.ir_raw[i] > 1023 ? 1023 : s.ir_raw[i];
-  calibration_pack(&m, PAYLOAD(buffer));
-  if (!link_send(MSG_CALIBRATION, buffer, MSG_CALIBRATION_PAYLOAD_BYTES)) return; /* next tick */
+  copy_ir_raw(m.ir_raw);
+  if (!send_message(MSG_CALIBRATION, m, calibration_pack)) return; /* next tick */
   calibration.index++;
   calibration.remaining--;
   if (calibration.remaining == 0) {
-    remember_answer(MSG_COMMAND, calibration.seq, calibration.crc, RESULT_OK, -1);
-    send_ack(MSG_COMMAND, calibration.seq, RESULT_OK, 100, -1);
+    /* remembered as the request it answers, so a retry gets OK */
+    request.type = MSG_COMMAND;
+    request.seq = calibration.seq;
+    request.crc = calibration.crc;
+    remember_answer(RESULT_OK, -1);
+    command_ack(calibration.seq, RESULT_OK, 100);
   } else if (calibration.index % CALIBRATION_PROGRESS_EVERY == 0) {
-    send_ack(MSG_COMMAND, calibration.seq, RESULT_IN_PROGRESS,
-             (uint8_t)((uint16_t)calibration.index * 100 / calibration.total), -1);
+    command_ack(calibration.seq, RESULT_IN_PROGRESS, (uint8_t)((uint16_t)calibration.index * 100 / calibration.total));
   }
 }
 
@@ -295,11 +333,9 @@ void link_tick(const SensorFrame &) {
 }
 
 void link_send_hil_actuator(uint32_t tick) {
-  FrameBuffer buffer;
   HilActuatorMsg m = {tick, app_actuators.pwm_left, app_actuators.pwm_right, app_actuators.mode_left,
                       app_actuators.mode_right, 0, controller.state};
-  hil_actuator_pack(&m, PAYLOAD(buffer));
-  link_send(MSG_HIL_ACTUATOR, buffer, MSG_HIL_ACTUATOR_PAYLOAD_BYTES);
+  send_message(MSG_HIL_ACTUATOR, m, hil_actuator_pack);
 }
 
 /* TELEMETRY at telemetry_rate_hz on the board's clock, in both modes: in HIL mode it goes on
@@ -317,7 +353,7 @@ static void schedule_telemetry(uint32_t now) {
 
 /* ---- transfers ---- */
 
-static void send_param_value(uint8_t index, uint8_t *buffer) {
+static NOINLINE bool send_param_value(uint8_t index) {
   ParamInfo info;
   param_info(index, &info);
   ParamValueMsg m;
@@ -331,11 +367,10 @@ static void send_param_value(uint8_t index, uint8_t *buffer) {
   m.default_ = info.default_value;
   strncpy_P(m.unit, info.unit, sizeof m.unit);
   strncpy_P(m.name, info.name, sizeof m.name);
-  param_value_pack(&m, PAYLOAD(buffer));
+  return send_message(MSG_PARAM_VALUE, m, param_value_pack);
 }
 
-static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
-  FrameBuffer buffer;
+static NOINLINE bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
   MapChunkMsg m;
   memset(&m, 0, sizeof m);
   const KnownMap &map = controller.navigator.known_map();
@@ -351,8 +386,7 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
     else if (kind == MAP_KIND_FLOOD) m.data[i] = dist[cell];
     else m.data[i] = cell_visited(cell);
   }
-  map_chunk_pack(&m, PAYLOAD(buffer));
-  return link_send(MSG_MAP_CHUNK, buffer, MSG_MAP_CHUNK_PAYLOAD_BYTES);
+  return send_message(MSG_MAP_CHUNK, m, map_chunk_pack);
 }
 
 static void continue_transfer() {
@@ -365,9 +399,7 @@ static void continue_transfer() {
     }
     if (transfer.kind == TRANSFER_PARAMS) {
       if (!room_for(MSG_PARAM_VALUE_PAYLOAD_BYTES)) return;
-      FrameBuffer buffer;
-      send_param_value((uint8_t)transfer.next, buffer);
-      if (!link_send(MSG_PARAM_VALUE, buffer, MSG_PARAM_VALUE_PAYLOAD_BYTES)) return;
+      if (!send_param_value((uint8_t)transfer.next)) return;
       transfer.next++;
     } else {
       if (!room_for(MSG_MAP_CHUNK_PAYLOAD_BYTES)) return;
@@ -379,13 +411,13 @@ static void continue_transfer() {
   }
 }
 
-/* Start a paced transfer answered by a final ACK (result, detail); false when one is running. */
-static bool start_transfer(uint8_t kind, uint8_t type, uint8_t seq, uint16_t first, uint16_t end,
-                           uint8_t result, int16_t detail) {
+/* Start a paced transfer for the request being handled, answered by a final ACK (result,
+ * detail); false when one is running. */
+static bool start_transfer(uint8_t kind, uint16_t first, uint16_t end, uint8_t result, int16_t detail) {
   if (transfer.kind != TRANSFER_NONE) return false;
   transfer.kind = kind;
-  transfer.type = type;
-  transfer.seq = seq;
+  transfer.type = request.type;
+  transfer.seq = request.seq;
   transfer.next = first;
   transfer.end = end;
   transfer.result = result;
@@ -396,10 +428,10 @@ static bool start_transfer(uint8_t kind, uint8_t type, uint8_t seq, uint16_t fir
 
 /* ---- requests ---- */
 
-static void handle_param_set(uint8_t seq, uint16_t crc, const uint8_t *payload) {
+static void handle_param_set(const uint8_t *payload) {
   ParamSetMsg m;
   param_set_unpack(payload, &m);
-  if (m.index >= PARAM_COUNT) { answer(MSG_PARAM_SET, seq, crc, RESULT_UNKNOWN_PARAM, m.index); return; }
+  if (m.index >= PARAM_COUNT) { answer(RESULT_UNKNOWN_PARAM, m.index); return; }
   bool shapes_maze = m.index == PARAM_MAZE_WIDTH || m.index == PARAM_MAZE_HEIGHT;
   bool shapes_run = shapes_maze || m.index == PARAM_GOAL_X || m.index == PARAM_GOAL_Y ||
                     m.index == PARAM_GOAL_WIDTH || m.index == PARAM_GOAL_HEIGHT ||
@@ -409,13 +441,26 @@ static void handle_param_set(uint8_t seq, uint16_t crc, const uint8_t *payload) 
   if (shapes_run && controller.run_active()) result = RESULT_BUSY;
   else result = param_set(m.index, m.value);
   if (result == RESULT_OK && shapes_maze && param_value(m.index) != before) app_maze_params_changed();
-  remember_answer(MSG_PARAM_SET, seq, crc, result, m.index);
+  remember_answer(result, m.index);
   /* PARAM_VALUE (the value now in force), then the ACK, paced by the TX space */
-  if (!start_transfer(TRANSFER_PARAMS, MSG_PARAM_SET, seq, m.index, (uint16_t)(m.index + 1), result, m.index))
-    send_ack(MSG_PARAM_SET, seq, result, 100, m.index);
+  if (!start_transfer(TRANSFER_PARAMS, m.index, (uint16_t)(m.index + 1), result, m.index)) reply(result, m.index);
 }
 
-static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
+static void send_diagnostics() {
+  DiagnosticsMsg d;
+  d.flood_cycles = app_stats.flood_cycles;
+  d.tick_cycles_max = app_stats.tick_cycles_max;
+  d.tick_cycles_last = app_stats.tick_cycles_last;
+  d.stack_free_bytes = board_stack_free_bytes();
+  d.rx_frames_ok = decoder.frames_ok;
+  d.rx_frames_bad = decoder.frames_bad;
+  d.rx_bytes_dropped = decoder.bytes_dropped;
+  d.tx_frames_dropped = link_stats.tx_frames_dropped;
+  d.ticks_overrun = app_stats.ticks_overrun;
+  send_message(MSG_DIAGNOSTICS, d, diagnostics_pack);
+}
+
+static void handle_command(const uint8_t *payload) {
   CommandMsg m;
   command_unpack(payload, &m);
   int16_t detail = -1;
@@ -435,7 +480,7 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
       else if (m.command == COMMAND_RETURN_TO_START) result = controller.return_to_start();
       else result = controller.speed_run();
       if (result != RESULT_OK) break;
-      start_long_command(seq, crc);
+      start_long_command();
       return; /* the final ACK follows when the run ends */
     case COMMAND_STOP:
       result = controller.stop();
@@ -454,10 +499,9 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
       if (controller.run_active()) { result = RESULT_BUSY; break; }
       calibration.remaining = calibration.total = (uint8_t)m.arg_value;
       calibration.index = 0;
-      calibration.seq = seq;
-      calibration.crc = crc;
-      remember_answer(MSG_COMMAND, seq, crc, RESULT_IN_PROGRESS, -1);
-      send_ack(MSG_COMMAND, seq, RESULT_IN_PROGRESS, 0, -1);
+      calibration.seq = request.seq;
+      calibration.crc = request.crc;
+      accept_running_command();
       return; /* the final ACK follows the last sample */
     case COMMAND_SET_TELEMETRY_RATE:
       if (m.arg_value > 1000) { result = RESULT_OUT_OF_RANGE; detail = 4; break; }
@@ -466,41 +510,26 @@ static void handle_command(uint8_t seq, uint16_t crc, const uint8_t *payload) {
       break;
     case COMMAND_SET_MODE: result = app_set_mode(m.arg_a); if (result == RESULT_OUT_OF_RANGE) detail = 1; break;
     case COMMAND_SET_POSE: result = controller.set_pose(m.arg_a, m.arg_b, m.arg_c, &detail); break;
-    case COMMAND_REQUEST_DIAGNOSTICS: {
-      FrameBuffer buffer;
-      DiagnosticsMsg d;
-      d.flood_cycles = app_stats.flood_cycles;
-      d.tick_cycles_max = app_stats.tick_cycles_max;
-      d.tick_cycles_last = app_stats.tick_cycles_last;
-      d.stack_free_bytes = board_stack_free_bytes();
-      d.rx_frames_ok = decoder.frames_ok;
-      d.rx_frames_bad = decoder.frames_bad;
-      d.rx_bytes_dropped = decoder.bytes_dropped;
-      d.tx_frames_dropped = link_stats.tx_frames_dropped;
-      d.ticks_overrun = app_stats.ticks_overrun;
-      diagnostics_pack(&d, PAYLOAD(buffer));
-      link_send(MSG_DIAGNOSTICS, buffer, MSG_DIAGNOSTICS_PAYLOAD_BYTES);
-      break;
-    }
+    case COMMAND_REQUEST_DIAGNOSTICS: send_diagnostics(); break;
     default:
       result = RESULT_UNKNOWN_COMMAND;
       detail = 0;
       break;
   }
-  answer(MSG_COMMAND, seq, crc, result, detail);
+  answer(result, detail);
 }
 
-static void handle_map_request(uint8_t seq, const uint8_t *payload) {
+static void handle_map_request(const uint8_t *payload) {
   MapRequestMsg m;
   map_request_unpack(payload, &m);
-  uint16_t cells = (uint16_t)controller.width * controller.height;
-  if (m.kind > MAP_KIND_VISITED) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 0); return; }
-  if (m.offset >= cells) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 1); return; }
+  uint16_t cells = maze_cells();
+  if (m.kind > MAP_KIND_VISITED) { reply(RESULT_OUT_OF_RANGE, 0); return; }
+  if (m.offset >= cells) { reply(RESULT_OUT_OF_RANGE, 1); return; }
   uint16_t count = m.count ? m.count : (uint16_t)(cells - m.offset);
-  if (count > cells - m.offset) { send_ack(MSG_MAP_REQUEST, seq, RESULT_OUT_OF_RANGE, 100, 2); return; }
-  if (transfer.kind != TRANSFER_NONE) { send_ack(MSG_MAP_REQUEST, seq, RESULT_BUSY, 100, -1); return; }
+  if (count > cells - m.offset) { reply(RESULT_OUT_OF_RANGE, 2); return; }
+  if (transfer.kind != TRANSFER_NONE) { reply(RESULT_BUSY, -1); return; }
   transfer.map_kind = m.kind;
-  start_transfer(TRANSFER_MAP, MSG_MAP_REQUEST, seq, m.offset, (uint16_t)(m.offset + count), RESULT_OK, -1);
+  start_transfer(TRANSFER_MAP, m.offset, (uint16_t)(m.offset + count), RESULT_OK, -1);
 }
 
 /* A frame with a good CRC that the SPEC's receiver still drops (unknown_type, bad_length): counted
@@ -511,104 +540,111 @@ static void count_dropped_frame() {
   decoder.bytes_dropped = (uint16_t)(decoder.bytes_dropped + decoder.length + 2);
 }
 
+/* The request types the board takes (the others are answered UNKNOWN_TYPE), in flash; the top
+ * bit marks those that change state, remembered by (type, seq, CRC) so a retry runs nothing.
+ * Every type id is below 0x80. */
+#define CHANGES_STATE 0x80
+static const uint8_t REQUEST_TYPES[] PROGMEM = {
+    MSG_HEARTBEAT, MSG_PING, MSG_HELLO, MSG_MAP_REQUEST, MSG_PARAM_GET, MSG_PARAM_SET | CHANGES_STATE,
+    MSG_PARAM_LIST, MSG_PARAM_SAVE | CHANGES_STATE, MSG_PARAM_RESET | CHANGES_STATE,
+    MSG_COMMAND | CHANGES_STATE, MSG_HIL_SENSOR,
+};
+
+/* The REQUEST_TYPES entry of `type`, 0 when the board does not take it. */
+static uint8_t request_kind(uint8_t type) {
+  for (uint8_t i = 0; i < sizeof REQUEST_TYPES; i++) {
+    uint8_t entry = pgm_read_byte(&REQUEST_TYPES[i]);
+    if ((uint8_t)(entry & ~CHANGES_STATE) == type) return entry;
+  }
+  return 0;
+}
+
+static NOINLINE void handle_hil_sensor(const uint8_t *payload) {
+  if (app_mode() != BOARD_MODE_HIL) { reply(RESULT_NOT_IN_HIL, -1); return; }
+  HilSensorMsg m;
+  hil_sensor_unpack(payload, &m);
+  for (uint8_t i = 0; i < 4; i++)
+    if (m.ir_raw[i] > 1023) { reply(RESULT_OUT_OF_RANGE, 2); return; }
+  app_hil_sensor(m);
+}
+
 static void handle_frame() {
   const uint8_t *raw = decoder.raw;
-  uint8_t type = raw[0], seq = raw[1];
+  uint8_t type = raw[0];
   const uint8_t *payload = raw + 2;
-  uint8_t length = decoder.payload_length();
-  uint16_t crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
+  request.type = type;
+  request.seq = raw[1];
+  request.crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
   link_stats.last_rx_ms = board_millis();
   link_stats.host_seen = true;
-  int16_t expected = message_payload_bytes(type);
-  bool accepted = type == MSG_HEARTBEAT || type == MSG_PING || type == MSG_HELLO ||
-                  type == MSG_MAP_REQUEST || type == MSG_PARAM_GET || type == MSG_PARAM_SET ||
-                  type == MSG_PARAM_LIST || type == MSG_PARAM_SAVE || type == MSG_PARAM_RESET ||
-                  type == MSG_COMMAND || type == MSG_HIL_SENSOR;
-  if (expected < 0 || !accepted) {
+  uint8_t kind = request_kind(type);
+  if (!kind) {
     count_dropped_frame();
-    send_ack(type, seq, RESULT_UNKNOWN_TYPE, 100, type);
+    reply(RESULT_UNKNOWN_TYPE, type);
     return;
   }
   if (type == MSG_HELLO) { link_send_hello(); return; } /* a HELLO from the host asks for ours */
-  if (length != (uint8_t)expected) {
+  uint8_t expected = (uint8_t)message_payload_bytes(type); /* every REQUEST_TYPES entry has one */
+  if (decoder.payload_length() != expected) {
     count_dropped_frame();
-    send_ack(type, seq, RESULT_BAD_LENGTH, 100, expected);
+    reply(RESULT_BAD_LENGTH, expected);
     return;
   }
-  bool changes_state = type == MSG_PARAM_SET || type == MSG_PARAM_SAVE || type == MSG_PARAM_RESET ||
-                       type == MSG_COMMAND;
-  if (changes_state) {
-    const AnsweredRequest *previous = find_answer(type, seq, crc);
+  if (kind & CHANGES_STATE) {
+    const AnsweredRequest *previous = find_answer(type, request.seq, request.crc);
     if (previous) { /* a retry: answer again, run nothing */
       bool running = type == MSG_COMMAND && previous->result == RESULT_IN_PROGRESS;
-      send_ack(type, seq, previous->result, running ? 0 : 100, previous->detail);
+      send_ack(type, request.seq, previous->result, running ? 0 : 100, previous->detail);
       return;
     }
   }
   switch (type) {
-    case MSG_HEARTBEAT: break;
     case MSG_PING: {
-      FrameBuffer buffer;
       PongMsg m = {pg_get_u32(payload), board_millis()};
-      pong_pack(&m, PAYLOAD(buffer));
-      link_send(MSG_PONG, buffer, MSG_PONG_PAYLOAD_BYTES);
+      send_message(MSG_PONG, m, pong_pack);
       break;
     }
-    case MSG_HIL_SENSOR: {
-      if (app_mode() != BOARD_MODE_HIL) { send_ack(type, seq, RESULT_NOT_IN_HIL, 100, -1); break; }
-      HilSensorMsg m;
-      hil_sensor_unpack(payload, &m);
-      for (uint8_t i = 0; i < 4; i++)
-        if (m.ir_raw[i] > 1023) { send_ack(type, seq, RESULT_OUT_OF_RANGE, 100, 2); return; }
-      app_hil_sensor(m);
-      break;
-    }
+    case MSG_HIL_SENSOR: handle_hil_sensor(payload); break;
     case MSG_PARAM_GET: {
       uint8_t index = payload[0];
-      if (index >= PARAM_COUNT) { send_ack(type, seq, RESULT_UNKNOWN_PARAM, 100, index); break; }
-      if (!start_transfer(TRANSFER_PARAMS, type, seq, index, (uint16_t)(index + 1), RESULT_OK, index))
-        send_ack(type, seq, RESULT_BUSY, 100, -1);
+      if (index >= PARAM_COUNT) { reply(RESULT_UNKNOWN_PARAM, index); break; }
+      if (!start_transfer(TRANSFER_PARAMS, index, (uint16_t)(index + 1), RESULT_OK, index)) reply(RESULT_BUSY, -1);
       break;
     }
-    case MSG_PARAM_SET: handle_param_set(seq, crc, payload); break;
+    case MSG_PARAM_SET: handle_param_set(payload); break;
     case MSG_PARAM_LIST:
-      if (!start_transfer(TRANSFER_PARAMS, type, seq, 0, PARAM_COUNT, RESULT_OK, -1))
-        send_ack(type, seq, RESULT_BUSY, 100, -1);
+      if (!start_transfer(TRANSFER_PARAMS, 0, PARAM_COUNT, RESULT_OK, -1)) reply(RESULT_BUSY, -1);
       break;
-    case MSG_PARAM_SAVE: answer(type, seq, crc, params_save(), -1); break;
+    case MSG_PARAM_SAVE: answer(params_save(), -1); break;
     case MSG_PARAM_RESET: {
-      if (controller.run_active()) { answer(type, seq, crc, RESULT_BUSY, -1); break; }
+      if (controller.run_active()) { answer(RESULT_BUSY, -1); break; }
       params_reset_defaults();
       app_maze_params_changed();
-      answer(type, seq, crc, RESULT_OK, -1);
+      answer(RESULT_OK, -1);
       break;
     }
-    case MSG_COMMAND: handle_command(seq, crc, payload); break;
-    case MSG_MAP_REQUEST: handle_map_request(seq, payload); break;
-    default: break;
+    case MSG_COMMAND: handle_command(payload); break;
+    case MSG_MAP_REQUEST: handle_map_request(payload); break;
+    default: break; /* HEARTBEAT: only the link's liveness */
   }
 }
 
 /* ---- events ---- */
 
 static bool send_event(const QueuedEvent &e) {
-  FrameBuffer buffer;
   EventMsg m = {e.kind, e.phase, e.cell_x, e.cell_y, e.heading, e.time_ms, e.count, e.turns, e.floods,
                 e.duration_ms};
   /* FAILSAFE is the board's own event, noticed when no sensor frame came: stamped with the
    * board's clock (as the emulator does); the controller's events carry their tick's time */
   if (e.kind == EVENT_KIND_FAILSAFE) m.time_ms = board_millis();
-  event_pack(&m, PAYLOAD(buffer));
-  return link_send(MSG_EVENT, buffer, MSG_EVENT_PAYLOAD_BYTES);
+  return send_message(MSG_EVENT, m, event_pack);
 }
 
 static bool send_walls(uint16_t cell) {
-  FrameBuffer buffer;
   const KnownMap &map = controller.navigator.known_map();
   WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cells[cell],
                 controller.navigator.flood_distances()[cell]};
-  walls_pack(&m, PAYLOAD(buffer));
-  return link_send(MSG_WALLS, buffer, MSG_WALLS_PAYLOAD_BYTES);
+  return send_message(MSG_WALLS, m, walls_pack);
 }
 
 void link_flush_events() {
@@ -659,7 +695,7 @@ void link_poll() {
   continue_transfer();
   if (calibration_due) {
     calibration_due = false;
-    send_calibration_sample(app_sensors);
+    send_calibration_sample();
   }
   schedule_telemetry(board_millis());
   if (telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {

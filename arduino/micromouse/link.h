@@ -33,7 +33,8 @@ void link_send_hil_actuator(uint32_t tick);
 void link_tick(const SensorFrame &sensors);
 /* Send queued controller events and wall updates (as many as fit). */
 void link_flush_events();
-bool link_send(uint8_t type, uint8_t *buffer, uint8_t payload_length);
+/* One frame of `payload_length` payload bytes; false (and counted as dropped) when it does not fit. */
+bool link_send(uint8_t type, const void *payload, uint8_t payload_length);
 void link_log(uint8_t severity, const char *text_P);
 uint32_t link_rx_frames_ok();
 uint16_t link_rx_frames_bad();
