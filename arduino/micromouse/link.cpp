@@ -15,77 +15,68 @@
 LinkStats link_stats;
 
 static FrameDecoder decoder;
-static uint8_t tx_seq;
-static uint32_t last_heartbeat_ms, last_hello_ms, next_telemetry_ms;
-static bool telemetry_pending;   /* due, sent by link_poll when it fits (app_sensors) */
-static bool defaults_log_pending; /* the boot warning, waiting for TX space */
-static bool failsafe_log_pending; /* the HIL link-loss warning, waiting for TX space */
-static bool calibration_due;      /* a tick's readings wait to be sent as the next sample */
 
 /* Retried requests: the last few answered (type, seq, crc) and their final result. */
 #define DEDUPE_ENTRIES 3
 struct AnsweredRequest {
-  uint8_t type, seq, result;
+  uint8_t type, seq, result; /* type 0 (never a request): an empty entry */
   uint16_t crc;
   int16_t detail;
 };
-static AnsweredRequest answered[DEDUPE_ENTRIES];
-static uint8_t answered_next;
 
 /* One paced transfer at a time: PARAM_LIST or MAP_REQUEST. */
 #define TRANSFER_NONE 0
 #define TRANSFER_PARAMS 1
 #define TRANSFER_MAP 2
-static struct {
-  uint8_t kind, type, seq, map_kind;
-  uint16_t next, end;
-  uint8_t result; /* the final ACK's */
-  int16_t detail;
-} transfer;
 
-/* CALIBRATE_SAMPLE in progress. */
+/* Everything the handler keeps between calls, in one struct so link_init() clears it with one
+ * memset (all its initial values are zero). */
 static struct {
-  uint8_t remaining, total, index, seq;
-  uint16_t crc;
-} calibration;
-
-/* The run a START_EXPLORE, RETURN_TO_START or SPEED_RUN started: answered IN_PROGRESS at once,
- * then (as the emulator) IN_PROGRESS with the visited share at each cell, and a final ACK when the
- * run ends: OK when it finished, FAILED when it failed or was stopped (STOP, ESTOP, failsafe). */
-static struct {
-  bool active, failed;
-  uint8_t seq, progress_pct;
-  uint16_t crc;
-} long_command;
-
-/* Wall updates still to send (WALLS): a cell and its four neighbours, one bit each. */
-static int16_t walls_cell = -1;
-static uint8_t walls_pending;
-
-/* The request handle_frame is answering: reply() and answer() go to it. */
-static struct {
-  uint8_t type, seq;
-  uint16_t crc;
-} request;
+  uint8_t tx_seq;
+  uint32_t last_heartbeat_ms, last_hello_ms, next_telemetry_ms;
+  bool telemetry_pending;    /* due, sent by link_poll when it fits (app_sensors) */
+  bool defaults_log_pending; /* the boot warning, waiting for TX space */
+  bool failsafe_log_pending; /* the HIL link-loss warning, waiting for TX space */
+  bool calibration_due;      /* a tick's readings wait to be sent as the next sample */
+  AnsweredRequest answered[DEDUPE_ENTRIES];
+  uint8_t answered_next;
+  struct {
+    uint8_t kind, type, seq, map_kind;
+    uint16_t next, end;
+    uint8_t result; /* the final ACK's */
+    int16_t detail;
+  } transfer;
+  /* CALIBRATE_SAMPLE in progress. */
+  struct {
+    uint8_t remaining, total, index, seq;
+    uint16_t crc;
+  } calibration;
+  /* The run a START_EXPLORE, RETURN_TO_START or SPEED_RUN started: answered IN_PROGRESS at
+   * once, then (as the emulator) IN_PROGRESS with the visited share at each cell, and a final
+   * ACK when the run ends: OK when it finished, FAILED when it failed or was stopped (STOP,
+   * ESTOP, failsafe). */
+  struct {
+    bool active, failed;
+    uint8_t seq, progress_pct;
+    uint16_t crc;
+  } long_command;
+  /* Wall updates still to send (WALLS): a cell and its four neighbours, one bit each of
+   * walls_pending (walls_cell is read only while a bit is set). */
+  int16_t walls_cell;
+  uint8_t walls_pending;
+  /* The request handle_frame is answering: reply() and answer() go to it. */
+  struct {
+    uint8_t type, seq;
+    uint16_t crc;
+  } request;
+} link_state;
 
 #define NOINLINE __attribute__((noinline))
 
 void link_init() {
-  decoder.reset();
-  decoder.frames_ok = 0;
-  decoder.frames_bad = decoder.bytes_dropped = 0;
+  memset(&decoder, 0, sizeof decoder); /* FrameDecoder::reset() and zero counters */
   memset(&link_stats, 0, sizeof link_stats);
-  memset(answered, 0, sizeof answered);
-  for (uint8_t i = 0; i < DEDUPE_ENTRIES; i++) answered[i].type = 0xFF;
-  answered_next = 0;
-  transfer.kind = TRANSFER_NONE;
-  calibration.remaining = 0;
-  long_command.active = false;
-  tx_seq = 0;
-  last_heartbeat_ms = last_hello_ms = next_telemetry_ms = 0;
-  walls_cell = -1;
-  walls_pending = 0;
-  telemetry_pending = defaults_log_pending = failsafe_log_pending = calibration_due = false;
+  memset(&link_state, 0, sizeof link_state);
 }
 
 uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
@@ -103,7 +94,7 @@ bool link_send(uint8_t type, const void *payload, uint8_t payload_length) {
   }
   uint8_t buffer[FRAME_BUFFER_BYTES];
   buffer[0] = type;
-  buffer[1] = tx_seq;
+  buffer[1] = link_state.tx_seq;
   memcpy(buffer + FRAME_HEADER_BYTES, payload, payload_length);
   uint16_t crc = crc16(buffer, (uint16_t)(raw_length - 2));
   buffer[raw_length - 2] = (uint8_t)crc;
@@ -121,7 +112,7 @@ bool link_send(uint8_t type, const void *payload, uint8_t payload_length) {
     start = (uint8_t)(end + 1); /* the zero is implied by the code */
   }
   board_serial_write(&DELIMITER, 1);
-  tx_seq++;
+  link_state.tx_seq++;
   return true;
 }
 
@@ -152,7 +143,7 @@ static NOINLINE bool send_ack(uint8_t type, uint8_t seq, uint8_t result, uint8_t
 
 /* The (only or final) ACK of the request being handled. */
 static NOINLINE void reply(uint8_t result, int16_t detail) {
-  send_ack(request.type, request.seq, result, 100, detail);
+  send_ack(link_state.request.type, link_state.request.seq, result, 100, detail);
 }
 
 /* An ACK of a COMMAND that runs on (long command, calibration): no detail. */
@@ -162,18 +153,20 @@ static NOINLINE void command_ack(uint8_t seq, uint8_t result, uint8_t progress_p
 
 /* Remember the request being handled and its answer (the oldest entry goes). */
 static NOINLINE void remember_answer(uint8_t result, int16_t detail) {
-  AnsweredRequest &a = answered[answered_next];
-  a.type = request.type;
-  a.seq = request.seq;
-  a.crc = request.crc;
+  AnsweredRequest &a = link_state.answered[link_state.answered_next];
+  a.type = link_state.request.type;
+  a.seq = link_state.request.seq;
+  a.crc = link_state.request.crc;
   a.result = result;
   a.detail = detail;
-  if (++answered_next == DEDUPE_ENTRIES) answered_next = 0;
+  if (++link_state.answered_next == DEDUPE_ENTRIES) link_state.answered_next = 0;
 }
 
 static const AnsweredRequest *find_answer(uint8_t type, uint8_t seq, uint16_t crc) {
-  for (uint8_t i = 0; i < DEDUPE_ENTRIES; i++)
-    if (answered[i].type == type && answered[i].seq == seq && answered[i].crc == crc) return &answered[i];
+  for (uint8_t i = 0; i < DEDUPE_ENTRIES; i++) {
+    const AnsweredRequest &a = link_state.answered[i];
+    if (a.type == type && a.seq == seq && a.crc == crc) return &a;
+  }
   return 0;
 }
 
@@ -187,7 +180,7 @@ static NOINLINE void answer(uint8_t result, int16_t detail) {
  * remembered as such so a retry is answered IN_PROGRESS too. */
 static NOINLINE void accept_running_command() {
   remember_answer(RESULT_IN_PROGRESS, -1);
-  command_ack(request.seq, RESULT_IN_PROGRESS, 0);
+  command_ack(link_state.request.seq, RESULT_IN_PROGRESS, 0);
 }
 
 /* 1 when the robot has stood in the cell (MAP_KIND_VISITED, the progress of a run). */
@@ -200,46 +193,47 @@ static uint16_t maze_cells() {
 /* ---- long commands ---- */
 
 static void start_long_command() {
-  long_command.active = true;
-  long_command.failed = false;
-  long_command.seq = request.seq;
-  long_command.crc = request.crc;
-  long_command.progress_pct = 0;
+  link_state.long_command.active = true;
+  link_state.long_command.failed = false;
+  link_state.long_command.seq = link_state.request.seq;
+  link_state.long_command.crc = link_state.request.crc;
+  link_state.long_command.progress_pct = 0;
   accept_running_command();
 }
 
 /* The final ACK; a retry of the command gets it from the dedupe memory from now on. */
 static void finish_long_command(uint8_t result) {
-  if (!long_command.active) return;
-  long_command.active = false;
+  auto &run = link_state.long_command;
+  if (!run.active) return;
+  run.active = false;
   for (uint8_t i = 0; i < DEDUPE_ENTRIES; i++) {
-    AnsweredRequest &a = answered[i];
-    if (a.type == MSG_COMMAND && a.seq == long_command.seq && a.crc == long_command.crc) a.result = result;
+    AnsweredRequest &a = link_state.answered[i];
+    if (a.type == MSG_COMMAND && a.seq == run.seq && a.crc == run.crc) a.result = result;
   }
-  command_ack(long_command.seq, result, result == RESULT_OK ? 100 : long_command.progress_pct);
+  command_ack(run.seq, result, result == RESULT_OK ? 100 : run.progress_pct);
 }
 
 /* After an event went out: RUN_FAILED marks the run failed; a cell entered updates the progress
  * (the share of the maze's cells visited, at most 99 % until the end). */
 static void follow_long_command(uint8_t event_kind) {
-  if (!long_command.active) return;
-  if (event_kind == EVENT_KIND_RUN_FAILED) long_command.failed = true;
+  if (!link_state.long_command.active) return;
+  if (event_kind == EVENT_KIND_RUN_FAILED) link_state.long_command.failed = true;
   if (event_kind != EVENT_KIND_CELL_ENTERED) return;
   uint16_t cells = maze_cells(), visited = 0;
   for (uint16_t i = 0; i < cells; i++) visited += cell_visited(i);
   uint16_t pct = cells ? (uint16_t)((uint32_t)visited * 100 / cells) : 0;
   if (pct > 99) pct = 99;
-  if (pct != long_command.progress_pct && room_for(MSG_ACK_PAYLOAD_BYTES)) {
-    long_command.progress_pct = (uint8_t)pct;
-    command_ack(long_command.seq, RESULT_IN_PROGRESS, (uint8_t)pct);
+  if (pct != link_state.long_command.progress_pct && room_for(MSG_ACK_PAYLOAD_BYTES)) {
+    link_state.long_command.progress_pct = (uint8_t)pct;
+    command_ack(link_state.long_command.seq, RESULT_IN_PROGRESS, (uint8_t)pct);
   }
 }
 
 /* The run is over (and all its events are out): the final ACK. */
 static void end_long_command_if_done() {
-  if (!long_command.active || controller.event_count || controller.run_active()) return;
+  if (!link_state.long_command.active || controller.event_count || controller.run_active()) return;
   if (!room_for(MSG_ACK_PAYLOAD_BYTES)) return;
-  bool ok = controller.phase == RUN_PHASE_FINISHED && !long_command.failed;
+  bool ok = controller.phase == RUN_PHASE_FINISHED && !link_state.long_command.failed;
   finish_long_command(ok ? RESULT_OK : RESULT_FAILED);
 }
 
@@ -310,26 +304,27 @@ static NOINLINE void send_telemetry() {
 /* The next sample of app_sensors (the last tick's readings). */
 static NOINLINE void send_calibration_sample() {
   CalibrationMsg m;
-  m.sample_index = calibration.index;
-  m.sample_count = calibration.total;
+  m.sample_index = link_state.calibration.index;
+  m.sample_count = link_state.calibration.total;
   copy_ir_raw(m.ir_raw);
   if (!send_message(MSG_CALIBRATION, m, calibration_pack)) return; /* next tick */
-  calibration.index++;
-  calibration.remaining--;
-  if (calibration.remaining == 0) {
+  link_state.calibration.index++;
+  link_state.calibration.remaining--;
+  if (link_state.calibration.remaining == 0) {
     /* remembered as the request it answers, so a retry gets OK */
-    request.type = MSG_COMMAND;
-    request.seq = calibration.seq;
-    request.crc = calibration.crc;
+    link_state.request.type = MSG_COMMAND;
+    link_state.request.seq = link_state.calibration.seq;
+    link_state.request.crc = link_state.calibration.crc;
     remember_answer(RESULT_OK, -1);
-    command_ack(calibration.seq, RESULT_OK, 100);
-  } else if (calibration.index % CALIBRATION_PROGRESS_EVERY == 0) {
-    command_ack(calibration.seq, RESULT_IN_PROGRESS, (uint8_t)((uint16_t)calibration.index * 100 / calibration.total));
+    command_ack(link_state.calibration.seq, RESULT_OK, 100);
+  } else if (link_state.calibration.index % CALIBRATION_PROGRESS_EVERY == 0) {
+    uint8_t pct = (uint8_t)((uint16_t)link_state.calibration.index * 100 / link_state.calibration.total);
+    command_ack(link_state.calibration.seq, RESULT_IN_PROGRESS, pct);
   }
 }
 
 void link_tick(const SensorFrame &) {
-  if (calibration.remaining) calibration_due = true;
+  if (link_state.calibration.remaining) link_state.calibration_due = true;
 }
 
 void link_send_hil_actuator(uint32_t tick) {
@@ -343,12 +338,12 @@ void link_send_hil_actuator(uint32_t tick) {
  * as soon as it fits; a newer one replaces it. */
 static void schedule_telemetry(uint32_t now) {
   uint16_t rate_hz = (uint16_t)param_value(PARAM_TELEMETRY_RATE_HZ);
-  if (!rate_hz || (int32_t)(now - next_telemetry_ms) < 0) return;
-  if (telemetry_pending) link_stats.tx_frames_dropped++;
-  telemetry_pending = true;
+  if (!rate_hz || (int32_t)(now - link_state.next_telemetry_ms) < 0) return;
+  if (link_state.telemetry_pending) link_stats.tx_frames_dropped++;
+  link_state.telemetry_pending = true;
   uint32_t interval_ms = 1000UL / rate_hz;
-  next_telemetry_ms += interval_ms;
-  if ((int32_t)(now - next_telemetry_ms) >= 0) next_telemetry_ms = now + interval_ms;
+  link_state.next_telemetry_ms += interval_ms;
+  if ((int32_t)(now - link_state.next_telemetry_ms) >= 0) link_state.next_telemetry_ms = now + interval_ms;
 }
 
 /* ---- transfers ---- */
@@ -390,23 +385,24 @@ static NOINLINE bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count
 }
 
 static void continue_transfer() {
-  while (transfer.kind != TRANSFER_NONE) {
-    if (transfer.next >= transfer.end) {
+  while (link_state.transfer.kind != TRANSFER_NONE) {
+    if (link_state.transfer.next >= link_state.transfer.end) {
       if (!room_for(MSG_ACK_PAYLOAD_BYTES)) return;
-      send_ack(transfer.type, transfer.seq, transfer.result, 100, transfer.detail);
-      transfer.kind = TRANSFER_NONE;
+      send_ack(link_state.transfer.type, link_state.transfer.seq, link_state.transfer.result, 100,
+               link_state.transfer.detail);
+      link_state.transfer.kind = TRANSFER_NONE;
       return;
     }
-    if (transfer.kind == TRANSFER_PARAMS) {
+    if (link_state.transfer.kind == TRANSFER_PARAMS) {
       if (!room_for(MSG_PARAM_VALUE_PAYLOAD_BYTES)) return;
-      if (!send_param_value((uint8_t)transfer.next)) return;
-      transfer.next++;
+      if (!send_param_value((uint8_t)link_state.transfer.next)) return;
+      link_state.transfer.next++;
     } else {
       if (!room_for(MSG_MAP_CHUNK_PAYLOAD_BYTES)) return;
-      uint16_t left = (uint16_t)(transfer.end - transfer.next);
+      uint16_t left = (uint16_t)(link_state.transfer.end - link_state.transfer.next);
       uint8_t count = (uint8_t)(left > 48 ? 48 : left);
-      if (!send_map_chunk(transfer.map_kind, transfer.next, count)) return;
-      transfer.next = (uint16_t)(transfer.next + count);
+      if (!send_map_chunk(link_state.transfer.map_kind, link_state.transfer.next, count)) return;
+      link_state.transfer.next = (uint16_t)(link_state.transfer.next + count);
     }
   }
 }
@@ -414,14 +410,14 @@ static void continue_transfer() {
 /* Start a paced transfer for the request being handled, answered by a final ACK (result,
  * detail); false when one is running. */
 static bool start_transfer(uint8_t kind, uint16_t first, uint16_t end, uint8_t result, int16_t detail) {
-  if (transfer.kind != TRANSFER_NONE) return false;
-  transfer.kind = kind;
-  transfer.type = request.type;
-  transfer.seq = request.seq;
-  transfer.next = first;
-  transfer.end = end;
-  transfer.result = result;
-  transfer.detail = detail;
+  if (link_state.transfer.kind != TRANSFER_NONE) return false;
+  link_state.transfer.kind = kind;
+  link_state.transfer.type = link_state.request.type;
+  link_state.transfer.seq = link_state.request.seq;
+  link_state.transfer.next = first;
+  link_state.transfer.end = end;
+  link_state.transfer.result = result;
+  link_state.transfer.detail = detail;
   continue_transfer();
   return true;
 }
@@ -469,7 +465,7 @@ static void handle_command(const uint8_t *payload) {
     case COMMAND_START_EXPLORE:
     case COMMAND_RETURN_TO_START:
     case COMMAND_SPEED_RUN:
-      if (long_command.active) {
+      if (link_state.long_command.active) {
         /* a return cuts a running exploration short, which still owes its final ACK */
         if (m.command == COMMAND_RETURN_TO_START) result = controller.return_to_start();
         else result = RESULT_BUSY;
@@ -484,7 +480,7 @@ static void handle_command(const uint8_t *payload) {
       return; /* the final ACK follows when the run ends */
     case COMMAND_STOP:
       result = controller.stop();
-      calibration.remaining = 0;
+      link_state.calibration.remaining = 0;
       finish_long_command(RESULT_FAILED);
       break;
     case COMMAND_ESTOP:
@@ -495,18 +491,18 @@ static void handle_command(const uint8_t *payload) {
     case COMMAND_RESET_MAZE: result = controller.reset_maze(); break;
     case COMMAND_CALIBRATE_SAMPLE:
       if (m.arg_value < 1 || m.arg_value > 255) { result = RESULT_OUT_OF_RANGE; detail = 4; break; }
-      if (calibration.remaining) { result = RESULT_BUSY; break; }
+      if (link_state.calibration.remaining) { result = RESULT_BUSY; break; }
       if (controller.run_active()) { result = RESULT_BUSY; break; }
-      calibration.remaining = calibration.total = (uint8_t)m.arg_value;
-      calibration.index = 0;
-      calibration.seq = request.seq;
-      calibration.crc = request.crc;
+      link_state.calibration.remaining = link_state.calibration.total = (uint8_t)m.arg_value;
+      link_state.calibration.index = 0;
+      link_state.calibration.seq = link_state.request.seq;
+      link_state.calibration.crc = link_state.request.crc;
       accept_running_command();
       return; /* the final ACK follows the last sample */
     case COMMAND_SET_TELEMETRY_RATE:
       if (m.arg_value > 1000) { result = RESULT_OUT_OF_RANGE; detail = 4; break; }
       result = param_set(PARAM_TELEMETRY_RATE_HZ, (float)m.arg_value);
-      next_telemetry_ms = 0;
+      link_state.next_telemetry_ms = 0;
       break;
     case COMMAND_SET_MODE: result = app_set_mode(m.arg_a); if (result == RESULT_OUT_OF_RANGE) detail = 1; break;
     case COMMAND_SET_POSE: result = controller.set_pose(m.arg_a, m.arg_b, m.arg_c, &detail); break;
@@ -527,8 +523,8 @@ static void handle_map_request(const uint8_t *payload) {
   if (m.offset >= cells) { reply(RESULT_OUT_OF_RANGE, 1); return; }
   uint16_t count = m.count ? m.count : (uint16_t)(cells - m.offset);
   if (count > cells - m.offset) { reply(RESULT_OUT_OF_RANGE, 2); return; }
-  if (transfer.kind != TRANSFER_NONE) { reply(RESULT_BUSY, -1); return; }
-  transfer.map_kind = m.kind;
+  if (link_state.transfer.kind != TRANSFER_NONE) { reply(RESULT_BUSY, -1); return; }
+  link_state.transfer.map_kind = m.kind;
   start_transfer(TRANSFER_MAP, m.offset, (uint16_t)(m.offset + count), RESULT_OK, -1);
 }
 
@@ -572,9 +568,9 @@ static void handle_frame() {
   const uint8_t *raw = decoder.raw;
   uint8_t type = raw[0];
   const uint8_t *payload = raw + 2;
-  request.type = type;
-  request.seq = raw[1];
-  request.crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
+  link_state.request.type = type;
+  link_state.request.seq = raw[1];
+  link_state.request.crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
   link_stats.last_rx_ms = board_millis();
   link_stats.host_seen = true;
   uint8_t kind = request_kind(type);
@@ -591,10 +587,10 @@ static void handle_frame() {
     return;
   }
   if (kind & CHANGES_STATE) {
-    const AnsweredRequest *previous = find_answer(type, request.seq, request.crc);
+    const AnsweredRequest *previous = find_answer(type, link_state.request.seq, link_state.request.crc);
     if (previous) { /* a retry: answer again, run nothing */
       bool running = type == MSG_COMMAND && previous->result == RESULT_IN_PROGRESS;
-      send_ack(type, request.seq, previous->result, running ? 0 : 100, previous->detail);
+      send_ack(type, link_state.request.seq, previous->result, running ? 0 : 100, previous->detail);
       return;
     }
   }
@@ -649,23 +645,23 @@ static bool send_walls(uint16_t cell) {
 
 void link_flush_events() {
   if (controller.wall_update_cell >= 0) { /* the sensed cell and its neighbours */
-    walls_cell = controller.wall_update_cell;
-    walls_pending = controller.wall_update_mask; /* bit 0 the cell, bit 1 + d its neighbour d */
+    link_state.walls_cell = controller.wall_update_cell;
+    link_state.walls_pending = controller.wall_update_mask; /* bit 0 the cell, bit 1 + d its neighbour d */
     controller.wall_update_cell = -1;
   }
-  while (walls_pending && room_for(MSG_WALLS_PAYLOAD_BYTES)) {
+  while (link_state.walls_pending && room_for(MSG_WALLS_PAYLOAD_BYTES)) {
     uint8_t bit = 0;
-    while (!(walls_pending & (1 << bit))) bit++;
-    walls_pending &= (uint8_t)~(1 << bit);
+    while (!(link_state.walls_pending & (1 << bit))) bit++;
+    link_state.walls_pending &= (uint8_t)~(1 << bit);
     uint8_t width = controller.width;
-    uint8_t x = (uint8_t)(walls_cell % width), y = (uint8_t)(walls_cell / width);
+    uint8_t x = (uint8_t)(link_state.walls_cell % width), y = (uint8_t)(link_state.walls_cell / width);
     if (bit > 0) {
       uint8_t d = (uint8_t)(bit - 1);
       int16_t nx = (int16_t)x + dir_dx(d), ny = (int16_t)y + dir_dy(d);
       if (!controller.navigator.known_map().in_bounds(nx, ny)) continue;
       send_walls((uint16_t)(ny * width + nx));
     } else {
-      send_walls((uint16_t)walls_cell);
+      send_walls((uint16_t)link_state.walls_cell);
     }
   }
   QueuedEvent e;
@@ -677,8 +673,8 @@ void link_flush_events() {
   end_long_command_if_done();
 }
 
-void link_report_defaults_restored() { defaults_log_pending = true; }
-void link_report_failsafe() { failsafe_log_pending = true; }
+void link_report_defaults_restored() { link_state.defaults_log_pending = true; }
+void link_report_failsafe() { link_state.failsafe_log_pending = true; }
 
 static const char LOG_DEFAULTS[] PROGMEM = "EEPROM settings invalid: defaults restored";
 static const char LOG_FAILSAFE[] PROGMEM = "HIL link lost: motors stopped";
@@ -693,31 +689,31 @@ void link_poll() {
     if (decoder.feed((uint8_t)byte) == FRAME_OK) handle_frame();
   }
   continue_transfer();
-  if (calibration_due) {
-    calibration_due = false;
+  if (link_state.calibration_due) {
+    link_state.calibration_due = false;
     send_calibration_sample();
   }
   schedule_telemetry(board_millis());
-  if (telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
+  if (link_state.telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
     send_telemetry();
-    telemetry_pending = false;
+    link_state.telemetry_pending = false;
   }
-  if (failsafe_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
+  if (link_state.failsafe_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
     link_log(SEVERITY_WARNING, LOG_FAILSAFE);
-    failsafe_log_pending = false;
+    link_state.failsafe_log_pending = false;
   }
-  if (defaults_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
+  if (link_state.defaults_log_pending && room_for(MSG_LOG_PAYLOAD_BYTES)) {
     link_log(SEVERITY_WARNING, LOG_DEFAULTS);
-    defaults_log_pending = false;
+    link_state.defaults_log_pending = false;
   }
   link_flush_events();
   uint32_t now = board_millis();
-  if (now - last_heartbeat_ms >= HEARTBEAT_PERIOD_MS && room_for(MSG_HEARTBEAT_PAYLOAD_BYTES)) {
-    last_heartbeat_ms = now; /* due: waits for TX space (a telemetry frame may just have gone) */
+  if (now - link_state.last_heartbeat_ms >= HEARTBEAT_PERIOD_MS && room_for(MSG_HEARTBEAT_PAYLOAD_BYTES)) {
+    link_state.last_heartbeat_ms = now; /* due: waits for TX space (a telemetry frame may just have gone) */
     send_heartbeat(now);
   }
-  if (!link_stats.host_seen && now - last_hello_ms >= HELLO_REPEAT_MS) {
-    last_hello_ms = now;
+  if (!link_stats.host_seen && now - link_state.last_hello_ms >= HELLO_REPEAT_MS) {
+    link_state.last_hello_ms = now;
     link_send_hello();
   }
 }
