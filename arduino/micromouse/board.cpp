@@ -68,7 +68,8 @@ void board_init() {
 
 uint32_t board_millis() { return millis(); }
 uint32_t board_micros() { return micros(); }
-uint32_t board_cycles() { return micros() * (F_CPU / 1000000UL); }
+/* Out of line: LTO would otherwise copy micros() into each of its callers. */
+__attribute__((noinline)) uint32_t board_cycles() { return micros() * (F_CPU / 1000000UL); }
 
 int16_t board_serial_read() {
   if (rx_head == rx_tail) return -1;

@@ -61,8 +61,8 @@ static struct {
     uint16_t crc;
   } long_command;
   /* Wall updates still to send (WALLS): a cell and its four neighbours, one bit each of
-   * walls_pending (walls_cell is read only while a bit is set). */
-  int16_t walls_cell;
+   * walls_pending (walls_x/y are read only while a bit is set). */
+  uint8_t walls_x, walls_y;
   uint8_t walls_pending;
   /* The request handle_frame is answering: reply() and answer() go to it. */
   struct {
@@ -341,7 +341,7 @@ static void schedule_telemetry(uint32_t now) {
   if (!rate_hz || (int32_t)(now - link_state.next_telemetry_ms) < 0) return;
   if (link_state.telemetry_pending) link_stats.tx_frames_dropped++;
   link_state.telemetry_pending = true;
-  uint32_t interval_ms = 1000UL / rate_hz;
+  uint16_t interval_ms = (uint16_t)(1000u / rate_hz); /* 16-bit: the same quotient, a shorter division */
   link_state.next_telemetry_ms += interval_ms;
   if ((int32_t)(now - link_state.next_telemetry_ms) >= 0) link_state.next_telemetry_ms = now + interval_ms;
 }
@@ -636,33 +636,36 @@ static bool send_event(const QueuedEvent &e) {
   return send_message(MSG_EVENT, m, event_pack);
 }
 
-static bool send_walls(uint16_t cell) {
+static bool send_walls(uint8_t x, uint8_t y) {
   const KnownMap &map = controller.navigator.known_map();
-  WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cells[cell],
-                controller.navigator.flood_distances()[cell]};
+  uint16_t cell = (uint16_t)((uint16_t)y * map.width + x);
+  WallsMsg m = {x, y, map.cells[cell], controller.navigator.flood_distances()[cell]};
   return send_message(MSG_WALLS, m, walls_pack);
 }
 
 void link_flush_events() {
   if (controller.wall_update_cell >= 0) { /* the sensed cell and its neighbours */
-    link_state.walls_cell = controller.wall_update_cell;
+    uint8_t width = controller.width;
+    link_state.walls_x = (uint8_t)((uint16_t)controller.wall_update_cell % width);
+    link_state.walls_y = (uint8_t)((uint16_t)controller.wall_update_cell / width);
     link_state.walls_pending = controller.wall_update_mask; /* bit 0 the cell, bit 1 + d its neighbour d */
     controller.wall_update_cell = -1;
   }
   while (link_state.walls_pending && room_for(MSG_WALLS_PAYLOAD_BYTES)) {
-    uint8_t bit = 0;
-    while (!(link_state.walls_pending & (1 << bit))) bit++;
-    link_state.walls_pending &= (uint8_t)~(1 << bit);
-    uint8_t width = controller.width;
-    uint8_t x = (uint8_t)(link_state.walls_cell % width), y = (uint8_t)(link_state.walls_cell / width);
+    uint8_t bit = 0, mask = 1; /* the lowest pending bit */
+    while (!(link_state.walls_pending & mask)) {
+      mask = (uint8_t)(mask << 1);
+      bit++;
+    }
+    link_state.walls_pending &= (uint8_t)~mask;
+    int16_t x = link_state.walls_x, y = link_state.walls_y;
     if (bit > 0) {
       uint8_t d = (uint8_t)(bit - 1);
-      int16_t nx = (int16_t)x + dir_dx(d), ny = (int16_t)y + dir_dy(d);
-      if (!controller.navigator.known_map().in_bounds(nx, ny)) continue;
-      send_walls((uint16_t)(ny * width + nx));
-    } else {
-      send_walls((uint16_t)link_state.walls_cell);
+      x = (int16_t)(x + dir_dx(d));
+      y = (int16_t)(y + dir_dy(d));
+      if (!controller.navigator.known_map().in_bounds(x, y)) continue;
     }
+    send_walls((uint8_t)x, (uint8_t)y);
   }
   QueuedEvent e;
   while (controller.event_count && room_for(MSG_EVENT_PAYLOAD_BYTES)) {
