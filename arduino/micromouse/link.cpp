@@ -284,11 +284,19 @@ static NOINLINE void send_telemetry() {
   m.heading = c.heading;
   m.flags = (uint8_t)(c.wall_flags() | (c.estop_latched ? 8 : 0) | (app_mode() == BOARD_MODE_HIL ? 16 : 0) |
                       (c.motion_active() ? 32 : 0));
-  m.pose_x_mm = c.odometry.x_mm;
-  m.pose_y_mm = c.odometry.y_mm;
-  m.pose_theta_rad = c.odometry.theta_rad;
-  m.encoder_left = s.encoder_left;
-  m.encoder_right = s.encoder_right;
+  /* x, y, theta and the two encoder counts are runs of equal fields on both sides: one copy
+   * loop each instead of a load and a store per byte (the asserts keep the layouts in step) */
+  static_assert(offsetof(Odometry, y_mm) == offsetof(Odometry, x_mm) + 4 &&
+                    offsetof(Odometry, theta_rad) == offsetof(Odometry, x_mm) + 8,
+                "Odometry: x_mm, y_mm, theta_rad in a row");
+  static_assert(offsetof(TelemetryMsg, pose_y_mm) == offsetof(TelemetryMsg, pose_x_mm) + 4 &&
+                    offsetof(TelemetryMsg, pose_theta_rad) == offsetof(TelemetryMsg, pose_x_mm) + 8,
+                "TelemetryMsg: the pose in a row");
+  memcpy(&m.pose_x_mm, &c.odometry.x_mm, 3 * sizeof(float));
+  static_assert(offsetof(SensorFrame, encoder_right) == offsetof(SensorFrame, encoder_left) + 4 &&
+                    offsetof(TelemetryMsg, encoder_right) == offsetof(TelemetryMsg, encoder_left) + 4,
+                "encoder_left, encoder_right in a row");
+  memcpy(&m.encoder_left, &s.encoder_left, 2 * sizeof(int32_t));
   m.speed_left_mm_s = round_to_i16(c.odometry.speed_left_mm_s);
   m.speed_right_mm_s = round_to_i16(c.odometry.speed_right_mm_s);
   m.pwm_left = app_actuators.pwm_left;
