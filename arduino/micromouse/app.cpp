@@ -6,6 +6,8 @@
  * plan (outside the region; the flood is region 2). HIL mode: the same for each HIL_SENSOR frame,
  * the readings taken from the frame and the outputs answered in HIL_ACTUATOR. */
 #include "app.h"
+#include <stddef.h>
+#include <string.h>
 #include "board.h"
 #include "config.h"
 #include "encoders.h"
@@ -65,11 +67,16 @@ void app_hil_sensor(const HilSensorMsg &frame) {
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  app_sensors.time_ms = frame.time_ms;
-  for (uint8_t i = 0; i < 4; i++) app_sensors.ir_raw[i] = frame.ir_raw[i];
-  app_sensors.encoder_left = frame.encoder_left;
-  app_sensors.encoder_right = frame.encoder_right;
-  app_sensors.battery_mv = frame.battery_mv;
+  /* the frame after its tick number is a SensorFrame field for field: one copy */
+  static_assert(offsetof(HilSensorMsg, ir_raw) - offsetof(HilSensorMsg, time_ms) == offsetof(SensorFrame, ir_raw) &&
+                    offsetof(HilSensorMsg, encoder_left) - offsetof(HilSensorMsg, time_ms) ==
+                        offsetof(SensorFrame, encoder_left) &&
+                    offsetof(HilSensorMsg, encoder_right) - offsetof(HilSensorMsg, time_ms) ==
+                        offsetof(SensorFrame, encoder_right) &&
+                    offsetof(HilSensorMsg, battery_mv) - offsetof(HilSensorMsg, time_ms) ==
+                        offsetof(SensorFrame, battery_mv),
+                "HIL_SENSOR from time_ms is laid out as SensorFrame");
+  memcpy(&app_sensors, &frame.time_ms, offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv);
   controller.tick(app_sensors, app_actuators);
   link_tick(app_sensors);
   MEASURE_END();
@@ -92,11 +99,16 @@ uint8_t app_set_mode(uint8_t new_mode) {
   return RESULT_OK;
 }
 
-void app_estop() {
-  controller.estop();
+/* Both motors short-braked now (not at the next tick), and app_actuators says so. */
+static __attribute__((noinline)) void brake_outputs() {
   app_actuators.pwm_left = app_actuators.pwm_right = 0;
   app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
-  motors_brake(); /* now, not at the next tick */
+  motors_brake();
+}
+
+void app_estop() {
+  controller.estop();
+  brake_outputs();
 }
 
 void app_maze_params_changed() {
@@ -113,8 +125,7 @@ void app_setup() {
   app_stats.params_status = params_init();
   app_stats.boot_count = boot_count_increment();
   controller.init();
-  app_actuators.pwm_left = app_actuators.pwm_right = 0;
-  app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
+  brake_outputs(); /* motors_init braked them already: the same pins again */
   app_sensors = SensorFrame();
   mode = BOARD_MODE_NORMAL;
   acquiring = false;
@@ -153,9 +164,7 @@ void app_loop() {
     hil_failsafe_done = true;
     bool was_moving = controller.run_active();
     controller.failsafe();
-    app_actuators.pwm_left = app_actuators.pwm_right = 0;
-    app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
-    motors_brake();
+    brake_outputs();
     if (was_moving) link_report_failsafe();
   }
   link_poll();

@@ -336,8 +336,19 @@ void link_tick(const SensorFrame &) {
 }
 
 void link_send_hil_actuator(uint32_t tick) {
-  HilActuatorMsg m = {tick, app_actuators.pwm_left, app_actuators.pwm_right, app_actuators.mode_left,
-                      app_actuators.mode_right, 0, controller.state};
+  HilActuatorMsg m;
+  m.tick = tick;
+  /* pwm_left .. mode_right are an ActuatorFrame field for field: one copy */
+  static_assert(offsetof(HilActuatorMsg, pwm_right) - offsetof(HilActuatorMsg, pwm_left) ==
+                        offsetof(ActuatorFrame, pwm_right) &&
+                    offsetof(HilActuatorMsg, mode_left) - offsetof(HilActuatorMsg, pwm_left) ==
+                        offsetof(ActuatorFrame, mode_left) &&
+                    offsetof(HilActuatorMsg, mode_right) - offsetof(HilActuatorMsg, pwm_left) ==
+                        offsetof(ActuatorFrame, mode_right),
+                "HIL_ACTUATOR pwm_left .. mode_right is laid out as ActuatorFrame");
+  memcpy(&m.pwm_left, &app_actuators, offsetof(ActuatorFrame, mode_right) + 1);
+  m.ir_emitters = 0;
+  m.state = controller.state;
   send_message(MSG_HIL_ACTUATOR, m, hil_actuator_pack);
 }
 
