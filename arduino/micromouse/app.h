@@ -9,7 +9,7 @@
 #include "protocol_generated.h"
 
 struct AppStats {
-  uint32_t tick_cycles_last, tick_cycles_max, flood_cycles;
+  uint32_t flood_cycles, tick_cycles_max, tick_cycles_last; /* DIAGNOSTICS' order: one copy */
   uint16_t ticks_overrun;
   uint16_t loop_time_us;
   uint16_t boot_count;

@@ -463,13 +463,20 @@ static void handle_param_set(const uint8_t *payload) {
 
 static void send_diagnostics() {
   DiagnosticsMsg d;
-  d.flood_cycles = app_stats.flood_cycles;
-  d.tick_cycles_max = app_stats.tick_cycles_max;
-  d.tick_cycles_last = app_stats.tick_cycles_last;
+  /* two runs of fields laid out alike on both sides: one copy each (asserted) */
+  static_assert(offsetof(DiagnosticsMsg, tick_cycles_max) - offsetof(DiagnosticsMsg, flood_cycles) ==
+                        offsetof(AppStats, tick_cycles_max) - offsetof(AppStats, flood_cycles) &&
+                    offsetof(DiagnosticsMsg, tick_cycles_last) - offsetof(DiagnosticsMsg, flood_cycles) ==
+                        offsetof(AppStats, tick_cycles_last) - offsetof(AppStats, flood_cycles),
+                "AppStats: the cycle counts in DIAGNOSTICS' order");
+  memcpy(&d.flood_cycles, &app_stats.flood_cycles, 3 * sizeof(uint32_t));
   d.stack_free_bytes = board_stack_free_bytes();
-  d.rx_frames_ok = decoder.frames_ok;
-  d.rx_frames_bad = decoder.frames_bad;
-  d.rx_bytes_dropped = decoder.bytes_dropped;
+  static_assert(offsetof(DiagnosticsMsg, rx_frames_bad) - offsetof(DiagnosticsMsg, rx_frames_ok) ==
+                        offsetof(FrameDecoder, frames_bad) - offsetof(FrameDecoder, frames_ok) &&
+                    offsetof(DiagnosticsMsg, rx_bytes_dropped) - offsetof(DiagnosticsMsg, rx_frames_ok) ==
+                        offsetof(FrameDecoder, bytes_dropped) - offsetof(FrameDecoder, frames_ok),
+                "FrameDecoder: the counters in DIAGNOSTICS' order");
+  memcpy(&d.rx_frames_ok, &decoder.frames_ok, sizeof(uint32_t) + 2 * sizeof(uint16_t));
   d.tx_frames_dropped = link_stats.tx_frames_dropped;
   d.ticks_overrun = app_stats.ticks_overrun;
   send_message(MSG_DIAGNOSTICS, d, diagnostics_pack);
