@@ -99,8 +99,8 @@ bool link_send(uint8_t type, const void *payload, uint8_t payload_length) {
   uint16_t crc = crc16(buffer, (uint16_t)(raw_length - 2));
   buffer[raw_length - 2] = (uint8_t)crc;
   buffer[raw_length - 1] = (uint8_t)(crc >> 8);
-  static const uint8_t DELIMITER = 0;
-  board_serial_write(&DELIMITER, 1);
+  const uint8_t delimiter = 0; /* on the stack: a static const would take a byte of SRAM */
+  board_serial_write(&delimiter, 1);
   uint8_t start = 0;
   for (;;) {
     uint8_t end = start;
@@ -111,7 +111,7 @@ bool link_send(uint8_t type, const void *payload, uint8_t payload_length) {
     if (end >= raw_length) break;
     start = (uint8_t)(end + 1); /* the zero is implied by the code */
   }
-  board_serial_write(&DELIMITER, 1);
+  board_serial_write(&delimiter, 1);
   link_state.tx_seq++;
   return true;
 }
@@ -597,7 +597,6 @@ static void handle_frame() {
   link_state.request.type = type;
   link_state.request.seq = raw[1];
   link_state.request.crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
-  link_stats.last_rx_ms = board_millis();
   link_stats.host_seen = true;
   uint8_t kind = request_kind(type);
   if (!kind) {

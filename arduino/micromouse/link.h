@@ -12,8 +12,7 @@
 
 struct LinkStats {
   uint16_t tx_frames_dropped;
-  uint32_t last_rx_ms;
-  bool host_seen;
+  bool host_seen; /* a valid frame came: HELLO stops repeating */
 };
 
 extern LinkStats link_stats;
