@@ -220,8 +220,19 @@ static void follow_long_command(uint8_t event_kind) {
   if (event_kind == EVENT_KIND_RUN_FAILED) link_state.long_command.failed = true;
   if (event_kind != EVENT_KIND_CELL_ENTERED) return;
   uint16_t cells = maze_cells(), visited = 0;
-  for (uint16_t i = 0; i < cells; i++) visited += cell_visited(i);
-  uint16_t pct = cells ? (uint16_t)((uint32_t)visited * 100 / cells) : 0;
+  /* Controller::is_visited's bits walked with a moving mask (no variable shift per cell) */
+  const uint8_t *bits = controller.visited;
+  uint8_t mask = 1;
+  for (uint16_t i = 0; i < cells; i++) {
+    if (*bits & mask) visited++;
+    mask = (uint8_t)(mask << 1);
+    if (!mask) {
+      mask = 1;
+      bits++;
+    }
+  }
+  static_assert(MAZE_MAX_CELLS * 100UL <= 65535UL, "the progress fits 16 bits");
+  uint16_t pct = cells ? (uint16_t)((uint16_t)(visited * 100u) / cells) : 0;
   if (pct > 99) pct = 99;
   if (pct != link_state.long_command.progress_pct && room_for(MSG_ACK_PAYLOAD_BYTES)) {
     link_state.long_command.progress_pct = (uint8_t)pct;
