@@ -54,7 +54,8 @@ uint8_t frame_encode(uint8_t *buffer, uint8_t type, uint8_t seq, uint8_t payload
   return (uint8_t)(encoded + 2);
 }
 
-void FrameDecoder::reset() {
+/* Out of line: feed() resets in three places. */
+__attribute__((noinline)) void FrameDecoder::reset() {
   length = frame_bytes = block_remaining = block_code = 0;
   discarding = false;
 }
