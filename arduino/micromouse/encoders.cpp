@@ -12,13 +12,16 @@ static volatile int32_t left_counts, right_counts;
 ISR(INT0_vect) { /* left A (PD2) changed; B is PD4 */
   uint8_t pins = PIND;
   bool a = pins & _BV(PD2), b = pins & _BV(PD4);
-  left_counts += (a != b) ? ENCODER_LEFT_SIGN : -ENCODER_LEFT_SIGN;
+  /* ++ or -- rather than adding +-1: no 32-bit constant and fewer registers saved */
+  if ((a != b) == (ENCODER_LEFT_SIGN > 0)) left_counts++;
+  else left_counts--;
 }
 
 ISR(INT1_vect) { /* right A (PD3) changed; B is PD5 */
   uint8_t pins = PIND;
   bool a = pins & _BV(PD3), b = pins & _BV(PD5);
-  right_counts += (a != b) ? ENCODER_RIGHT_SIGN : -ENCODER_RIGHT_SIGN;
+  if ((a != b) == (ENCODER_RIGHT_SIGN > 0)) right_counts++;
+  else right_counts--;
 }
 
 void encoders_init() {
