@@ -9,24 +9,42 @@
 #include "ir_sensors.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include "config.h"
 
 #define EMITTER_SIDE _BV(PC4)
 #define EMITTER_FRONT _BV(PC5)
 #define STEP_COUNT 12
-#define DISCARD 0xFF
+#define NO_CHANGE 0x80
 
-/* per step: ADC channel, where the result goes (0..3 off, 4..7 on, 8 battery, DISCARD), and the
- * emitters to set when the step's conversion has finished (0x80 = no change) */
-static const uint8_t STEP_CHANNEL[STEP_COUNT] = {0, 3, 1, 2, ADC_CHANNEL_BATTERY, 0, 0, 3, 1, 1, 1, 2};
-static const uint8_t STEP_SLOT[STEP_COUNT] = {0, 3, 1, 2, 8, DISCARD, 4, 7, DISCARD, DISCARD, 5, 6};
-static const uint8_t STEP_EMITTERS_AFTER[STEP_COUNT] = {0x80, 0x80, 0x80, EMITTER_SIDE, 0x80, 0x80, 0x80,
-                                                        EMITTER_FRONT, 0x80, 0x80, 0x80, 0};
+/* One byte per step: bits 0-2 the ADC channel; bit 3 set: when the conversion has finished, the
+ * emitters become bits 4-5 (the PORTC bits of EMITTER_SIDE and EMITTER_FRONT); bits 6-7 what is
+ * done with the reading: an emitter-off value (kept in readings[channel]), an emitter-on value
+ * (readings[channel] becomes on - off, floored at 0: the off value is no longer needed, so 5
+ * words of RAM instead of 9), the battery, or a settling dummy. */
+#define STEP_SET_EMITTERS 0x08
+#define STEP_EMITTER_BITS (EMITTER_SIDE | EMITTER_FRONT)
+#define STEP_ACTION_MASK 0xC0
+#define STEP_OFF 0x00
+#define STEP_ON 0x40
+#define STEP_BATTERY 0x80
+#define STEP_DISCARD 0xC0
+
+/* In flash (pgm_read_byte): as a plain const array it would be copied to RAM at start-up. */
+static const uint8_t STEPS[STEP_COUNT] PROGMEM = {
+    0 | STEP_OFF, 3 | STEP_OFF, 1 | STEP_OFF, 2 | STEP_OFF | STEP_SET_EMITTERS | EMITTER_SIDE,
+    ADC_CHANNEL_BATTERY | STEP_BATTERY, 0 | STEP_DISCARD, 0 | STEP_ON,
+    3 | STEP_ON | STEP_SET_EMITTERS | EMITTER_FRONT, 1 | STEP_DISCARD, 1 | STEP_DISCARD, 1 | STEP_ON,
+    2 | STEP_ON | STEP_SET_EMITTERS,
+};
 
 static volatile uint8_t step; /* STEP_COUNT: idle, the results are complete */
-static volatile uint16_t slots[9];
+/* readings[0..3]: the off reading, then (after the sensor's on step) on - off; readings[4]: the
+ * battery. Complete only when step == STEP_COUNT (ir_results is called after ir_done). */
+static volatile uint16_t readings[5];
 
-static void convert(uint8_t channel) {
+/* Inlined: a call from the ISR would make it save every call-clobbered register. */
+static inline __attribute__((always_inline)) void convert(uint8_t channel) {
   ADMUX = (uint8_t)(_BV(REFS0) | (channel & 0x07));
   ADCSRA |= _BV(ADSC);
 }
@@ -34,13 +52,21 @@ static void convert(uint8_t channel) {
 ISR(ADC_vect) {
   uint8_t s = step;
   uint16_t value = ADC;
-  uint8_t slot = STEP_SLOT[s];
-  if (slot != DISCARD) slots[slot] = value;
-  uint8_t emitters = STEP_EMITTERS_AFTER[s];
-  if (emitters != 0x80) PORTC = (uint8_t)((PORTC & (uint8_t)~(EMITTER_SIDE | EMITTER_FRONT)) | emitters);
+  uint8_t code = pgm_read_byte(&STEPS[s]);
+  uint8_t channel = (uint8_t)(code & 0x07);
+  uint8_t action = (uint8_t)(code & STEP_ACTION_MASK);
+  if (action == STEP_OFF) {
+    readings[channel] = value;
+  } else if (action == STEP_ON) {
+    uint16_t off = readings[channel];
+    readings[channel] = value > off ? (uint16_t)(value - off) : 0;
+  } else if (action == STEP_BATTERY) {
+    readings[4] = value;
+  }
+  if (code & STEP_SET_EMITTERS) PORTC = (uint8_t)((PORTC & (uint8_t)~STEP_EMITTER_BITS) | (code & STEP_EMITTER_BITS));
   s++;
   step = s;
-  if (s < STEP_COUNT) convert(STEP_CHANNEL[s]);
+  if (s < STEP_COUNT) convert(pgm_read_byte(&STEPS[s]));
 }
 
 void ir_init() {
@@ -57,16 +83,14 @@ void ir_init() {
 void ir_start() {
   if (step < STEP_COUNT) return; /* one is running */
   step = 0;
-  convert(STEP_CHANNEL[0]);
+  convert(pgm_read_byte(&STEPS[0]));
 }
 
 bool ir_done() { return step >= STEP_COUNT; }
 
-static uint16_t difference(uint16_t on, uint16_t off) { return on > off ? (uint16_t)(on - off) : 0; }
-
 void ir_results(uint16_t *ir_raw, uint16_t *battery_mv) {
-  for (uint8_t i = 0; i < 4; i++) ir_raw[i] = difference(slots[4 + i], slots[i]);
-  *battery_mv = (uint16_t)((uint32_t)slots[8] * (ADC_REFERENCE_MV * BATTERY_DIVIDER) / 1024UL);
+  for (uint8_t i = 0; i < 4; i++) ir_raw[i] = readings[i];
+  *battery_mv = (uint16_t)((uint32_t)readings[4] * (ADC_REFERENCE_MV * BATTERY_DIVIDER) / 1024UL);
 }
 
 uint8_t ir_emitters_state() {

@@ -2,7 +2,8 @@
 #include "navigator.h"
 #include "protocol_generated.h"
 
-static const uint8_t STRATEGY_TO_RUN_PHASE[5] = {RUN_PHASE_SEARCH, RUN_PHASE_EXPLORE, RUN_PHASE_RETURN,
+/* In flash: a plain const array would be copied to RAM at start-up. */
+static const uint8_t STRATEGY_TO_RUN_PHASE[5] PROGMEM = {RUN_PHASE_SEARCH, RUN_PHASE_EXPLORE, RUN_PHASE_RETURN,
                                                  RUN_PHASE_SPEED_RUN, RUN_PHASE_FINISHED};
 
 void Navigator::clear_flags() {
@@ -60,7 +61,7 @@ void Navigator::reset_map() {
 }
 
 uint8_t Navigator::phase() const {
-  if (mode == RUN_STRATEGY) return STRATEGY_TO_RUN_PHASE[strategy.phase];
+  if (mode == RUN_STRATEGY) return pgm_read_byte(&STRATEGY_TO_RUN_PHASE[strategy.phase]);
   if (mode == RUN_RETURN) return RUN_PHASE_RETURN;
   if (mode == RUN_SPEED) return RUN_PHASE_SPEED_RUN;
   return RUN_PHASE_NONE;
