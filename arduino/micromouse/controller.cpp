@@ -167,7 +167,7 @@ void Controller::sense_update() {
       cx = (uint8_t)nx;
       cy = (uint8_t)ny;
     }
-    before[k] = map.cells[(uint16_t)cy * width + cx];
+    before[k] = map.cell(cx, cy);
   }
   uint8_t phase_before = phase;
   uint8_t direction = nav.step(x, y, heading, seen_mask, walls_mask);
@@ -180,7 +180,7 @@ void Controller::sense_update() {
       cx = (uint8_t)nx;
       cy = (uint8_t)ny;
     }
-    if (map.cells[(uint16_t)cy * width + cx] != before[k]) changed |= (uint8_t)(1u << k);
+    if (map.cell(cx, cy) != before[k]) changed |= (uint8_t)(1u << k);
   }
   if (changed) {
     wall_update_cell = (int16_t)((uint16_t)y * width + x);

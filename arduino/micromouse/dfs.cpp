@@ -77,7 +77,7 @@ uint8_t DfsExplorer::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
 }
 
 uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) const {
-  uint8_t byte = known_map->cells[(uint16_t)y * width + x];
+  uint8_t byte = known_map->cell(x, y);
   const uint8_t order[3] = {turn_left(heading), heading, turn_right(heading)};
   for (uint8_t i = 0; i < 3; i++) {
     uint8_t d = order[i];

@@ -1,6 +1,7 @@
 /* floodfill.cpp: BFS flood fill and the lowest-neighbour move (see floodfill.h). The inner loop
- * is written for the AVR: byte indices (the border walls keep every neighbour inside the maze,
- * so index arithmetic modulo 256 is exact), one byte per queue slot, no bounds checks. */
+ * is written for the AVR: byte indices and map coordinates (the border walls keep every
+ * neighbour inside the maze, so arithmetic modulo 256 is exact), one byte per queue slot, no
+ * bounds checks. */
 #include "floodfill.h"
 #include <string.h>
 #include "measure.h"
@@ -17,15 +18,17 @@ void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage
 
 #define QUEUE_MASK (FLOOD_QUEUE_CAPACITY - 1)
 
-/* Relax the four sides of `current`: a neighbour whose value exceeds current + 1 gets it and is
- * queued (or, when the queue is full, left for the repair pass). */
-#define RELAX(side_bit, neighbour_expression)                               \
+/* Relax one side of `current`: a neighbour whose value exceeds current + 1 gets it and is queued
+ * (or, when the queue is full, left for the repair pass). The queue holds map coordinates
+ * (known_map.h: a neighbour is +-1 or +-16 away); `index` is the dist index (y * width + x) of
+ * the cell being relaxed from. */
+#define RELAX(side_bit, neighbour_index_expression, neighbour_coord_expression) \
   if (!(byte & (side_bit))) {                                               \
-    uint8_t neighbour = (uint8_t)(neighbour_expression);                    \
+    uint8_t neighbour = (uint8_t)(neighbour_index_expression);              \
     if (d[neighbour] > next_value) {                                        \
       d[neighbour] = next_value;                                            \
       if (count < FLOOD_QUEUE_CAPACITY) {                                   \
-        queue[tail] = neighbour;                                            \
+        queue[tail] = (uint8_t)(neighbour_coord_expression);                \
         tail = (uint8_t)((tail + 1) & QUEUE_MASK);                          \
         count++;                                                            \
       } else {                                                              \
@@ -34,11 +37,17 @@ void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage
     }                                                                       \
   }
 
+/* The four sides of the cell at map coordinate `c` and dist index `index`. */
+#define RELAX_ALL()                                                         \
+  RELAX(1, index + w, c + MAP_COORD_NORTH) /* N */                          \
+  RELAX(2, index + 1, c + MAP_COORD_EAST)  /* E */                          \
+  RELAX(4, index - w, c - MAP_COORD_NORTH) /* S */                          \
+  RELAX(8, index - 1, c - MAP_COORD_EAST)  /* W */
+
 void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall) {
   MEASURE_BEGIN(MEASURE_REGION_FLOOD);
   flood_count++;
-  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular */
-  const uint8_t *cells = known_map.cells;
+  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular, map coordinates */
   uint8_t *d = dist;
   const uint8_t w = width;
   memset(d, UNREACHABLE_U8, cell_count);
@@ -51,7 +60,7 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
       if (d[goal] != 0) {
         d[goal] = 0;
         if (count < FLOOD_QUEUE_CAPACITY) {
-          queue[tail] = goal;
+          queue[tail] = map_coord(gx, gy);
           tail = (uint8_t)((tail + 1) & QUEUE_MASK);
           count++;
         } else {
@@ -63,16 +72,14 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
   bool counted_overflow = false;
   for (;;) {
     while (count) {
-      uint8_t current = queue[head];
+      uint8_t c = queue[head];
       head = (uint8_t)((head + 1) & QUEUE_MASK);
       count--;
-      uint8_t byte = cells[current];
+      uint8_t index = (uint8_t)((c >> 4) * w + (c & 15));
+      uint8_t byte = known_map.cell_byte(c);
       byte |= (uint8_t)(~(byte >> 4)) & unknown_mask; /* unknown sides become walls */
-      uint8_t next_value = (uint8_t)(d[current] + 1);
-      RELAX(1, current + w)  /* N */
-      RELAX(2, current + 1)  /* E */
-      RELAX(4, current - w)  /* S */
-      RELAX(8, current - 1)  /* W */
+      uint8_t next_value = (uint8_t)(d[index] + 1);
+      RELAX_ALL()
     }
     if (!overflowed) break;
     /* Repair pass: relax every reached cell again; stops when a pass changes nothing. */
@@ -81,16 +88,16 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
       counted_overflow = true;
     }
     overflowed = false;
-    for (uint16_t i = 0; i < cell_count; i++) {
-      uint8_t current = (uint8_t)i;
-      if (d[current] == UNREACHABLE_U8) continue;
-      uint8_t byte = cells[current];
-      byte |= (uint8_t)(~(byte >> 4)) & unknown_mask;
-      uint8_t next_value = (uint8_t)(d[current] + 1);
-      RELAX(1, current + w)
-      RELAX(2, current + 1)
-      RELAX(4, current - w)
-      RELAX(8, current - 1)
+    uint8_t index = 0;
+    for (uint8_t y = 0; y < height; y++) {
+      for (uint8_t x = 0; x < w; x++, index++) {
+        if (d[index] == UNREACHABLE_U8) continue;
+        uint8_t c = map_coord(x, y);
+        uint8_t byte = known_map.cell_byte(c);
+        byte |= (uint8_t)(~(byte >> 4)) & unknown_mask;
+        uint8_t next_value = (uint8_t)(d[index] + 1);
+        RELAX_ALL()
+      }
     }
     if (!count && !overflowed) break;
   }
@@ -101,7 +108,7 @@ uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, ui
                               uint8_t heading, bool unknown_is_wall) {
   uint8_t width = known_map.width;
   uint16_t index = (uint16_t)y * width + x;
-  uint8_t byte = known_map.cells[index];
+  uint8_t byte = known_map.cell(x, y);
   uint8_t best_direction = DIRECTION_NONE;
   uint8_t best_value = dist[index];
   const uint8_t order[4] = {heading, turn_right(heading), turn_left(heading), opposite(heading)};

@@ -1,8 +1,15 @@
-/* known_map.h: the maze as the robot knows it, one byte per cell (mirror of
- * emulator/planners/known_map.py, docs/PLANNERS.md): walls in the low nibble (N=1 E=2 S=4 W=8),
- * "known" bits in the high nibble (16 << side). Every side is written into both cells that share
- * it; the outer border is known and closed and can never be opened, so the flood needs no bounds
- * checks. */
+/* known_map.h: the maze as the robot knows it (mirror of emulator/planners/known_map.py,
+ * docs/PLANNERS.md). Readers see Python's cell byte: walls in the low nibble (N=1 E=2 S=4 W=8),
+ * "known" bits in the high nibble (16 << side); the outer border is known and closed and can
+ * never be opened, so the flood needs no bounds checks.
+ *
+ * Difference from Python, for SRAM (docs/FIRMWARE.md): Python writes every side into both cells
+ * that share it (one byte per cell, 256 B); the firmware stores each side once, 4 bits per cell
+ * (128 B): a cell keeps its north and east sides, its south side is the north side of the cell
+ * below and its west side the east side of the cell to the left; the south side of row 0 and the
+ * west side of column 0 are the border (closed, known) and are not stored. Cells are addressed
+ * by a map coordinate, y * 16 + x (MAZE_MAX_WIDTH), so finding a neighbour needs no division;
+ * cell_byte() rebuilds Python's byte from the three nibbles. */
 #ifndef MICROMOUSE_KNOWN_MAP_H
 #define MICROMOUSE_KNOWN_MAP_H
 
@@ -42,22 +49,43 @@ struct GoalArea {
 #define RECORD_CHANGED 1
 #define RECORD_NEW_WALL 2
 
+/* The nibble of a cell: its north and east sides. */
+#define SIDE_WALL_N 1
+#define SIDE_WALL_E 2
+#define SIDE_KNOWN_N 4
+#define SIDE_KNOWN_E 8
+
+/* Map coordinate of (x, y): its row stride is MAZE_MAX_WIDTH (16) whatever the maze's width. */
+static inline uint8_t map_coord(uint8_t x, uint8_t y) { return (uint8_t)((y << 4) | x); }
+#define MAP_COORD_NORTH 16 /* coordinate step to the neighbour on side N (S: minus) */
+#define MAP_COORD_EAST 1   /* ... on side E (W: minus) */
+
 class KnownMap {
  public:
   uint8_t width;
   uint8_t height;
-  uint8_t cells[MAZE_MAX_CELLS];
+  uint8_t sides[MAZE_MAX_CELLS / 2]; /* the nibble of coordinate c: byte c / 2, high nibble for odd c */
 
   void init(uint8_t width_cells, uint8_t height_cells);
   /* Forget everything except the outer border (known, closed). */
   void reset();
   bool in_bounds(int16_t x, int16_t y) const { return x >= 0 && y >= 0 && x < width && y < height; }
   uint8_t index(uint8_t x, uint8_t y) const { return (uint8_t)(y * width + x); }
+  /* Python's cell byte of map coordinate c (see the file comment). */
+  uint8_t cell_byte(uint8_t c) const;
+  uint8_t cell(uint8_t x, uint8_t y) const { return cell_byte(map_coord(x, y)); }
+  /* The byte of cell index y * width + x (Python's cells[index]: the protocol's MAP and WALLS). */
+  uint8_t cell_at_index(uint16_t cell_index) const {
+    return cell((uint8_t)(cell_index % width), (uint8_t)(cell_index / width));
+  }
+  /* Load Python-layout cell bytes (width * height, both twins of every side consistent, as
+   * KnownMap.set_wall writes them): each cell's north and east sides are taken. */
+  void load_cells(const uint8_t *bytes);
   /* True when side d is known closed (unknown sides read as open). */
-  bool has_wall(uint8_t x, uint8_t y, uint8_t d) const { return cells[index(x, y)] & wall_bit(d); }
-  bool is_known(uint8_t x, uint8_t y, uint8_t d) const { return cells[index(x, y)] & known_bit(d); }
+  bool has_wall(uint8_t x, uint8_t y, uint8_t d) const { return cell(x, y) & wall_bit(d); }
+  bool is_known(uint8_t x, uint8_t y, uint8_t d) const { return cell(x, y) & known_bit(d); }
   /* True when all four sides of the cell have been seen. */
-  bool is_cell_known(uint8_t x, uint8_t y) const { return (cells[index(x, y)] & ALL_KNOWN) == ALL_KNOWN; }
+  bool is_cell_known(uint8_t x, uint8_t y) const { return (cell(x, y) & ALL_KNOWN) == ALL_KNOWN; }
   /* Record side d of (x, y) and its twin in the neighbour; true if anything changed. A border
    * side stays closed whatever is reported. */
   bool set_wall(uint8_t x, uint8_t y, uint8_t d, bool present);
@@ -66,7 +94,12 @@ class KnownMap {
   uint16_t known_cell_count() const;
 
  private:
-  bool write_side(uint8_t cell_index, uint8_t d, bool present);
+  uint8_t nibble(uint8_t c) const {
+    uint8_t pair = sides[(uint8_t)(c >> 1)];
+    return (uint8_t)((c & 1) ? pair >> 4 : pair & 0x0F);
+  }
+  /* Write the bits of `mask` (a nibble) of coordinate c to `value`; true if they changed. */
+  bool write_nibble_bits(uint8_t c, uint8_t mask, uint8_t value);
 };
 
 #endif /* MICROMOUSE_KNOWN_MAP_H */

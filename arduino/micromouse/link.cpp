@@ -347,7 +347,7 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
   m.count = count;
   for (uint8_t i = 0; i < count; i++) {
     uint16_t cell = (uint16_t)(offset + i);
-    if (kind == MAP_KIND_WALLS) m.data[i] = map.cells[cell];
+    if (kind == MAP_KIND_WALLS) m.data[i] = map.cell_at_index(cell);
     else if (kind == MAP_KIND_FLOOD) m.data[i] = dist[cell];
     else m.data[i] = cell_visited(cell);
   }
@@ -605,7 +605,7 @@ static bool send_event(const QueuedEvent &e) {
 static bool send_walls(uint16_t cell) {
   FrameBuffer buffer;
   const KnownMap &map = controller.navigator.known_map();
-  WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cells[cell],
+  WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cell_at_index(cell),
                 controller.navigator.flood_distances()[cell]};
   walls_pack(&m, PAYLOAD(buffer));
   return link_send(MSG_WALLS, buffer, MSG_WALLS_PAYLOAD_BYTES);

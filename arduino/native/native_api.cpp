@@ -83,7 +83,7 @@ static PdController pure_pd;
 static void load_map(const uint8_t *cells, int width, int height) {
   pure_map.width = (uint8_t)width;
   pure_map.height = (uint8_t)height;
-  memcpy(pure_map.cells, cells, (size_t)(width * height));
+  pure_map.load_cells(cells);
 }
 
 API int mm_queue_capacity() { return FLOOD_QUEUE_CAPACITY; }
@@ -124,7 +124,8 @@ API void mm_strategy_info(int32_t *out) {
   out[9] = pure_strategy.dfs.depth;
 }
 API void mm_strategy_cells(uint8_t *out) {
-  memcpy(out, pure_strategy.known_map.cells, (size_t)(pure_strategy.known_map.width * pure_strategy.known_map.height));
+  const KnownMap &map = pure_strategy.known_map;
+  for (uint16_t i = 0; i < (uint16_t)(map.width * map.height); i++) out[i] = map.cell_at_index(i);
 }
 API void mm_strategy_dist(uint8_t *out) {
   memcpy(out, pure_strategy.flood.dist, pure_strategy.flood.cell_count);
