@@ -1,6 +1,6 @@
-/* walls.cpp: see walls.h. ir_power: raw = 2^e * m (m in [1, 2)); log2(m) from IR_LOG2_Q16 with
- * linear interpolation; y = b * log2(raw) rounded to 1/65536; 2^-y = 2^-(n + 1) * 2^(1 - f) with
- * 2^(1 - f) from IR_EXP2_Q16, interpolated; all integer but two float multiplications. */
+/* walls.cpp: see walls.h. ir_power: raw = 2^e * m (m in [1, 2)); log2(m) from IR_LOG2_DEV_Q18;
+ * y = b * log2(raw) rounded to 1/65536; 2^-y = 2^-(n + 1) * 2^(1 - f) with 2^(1 - f) from
+ * IR_EXP2_DEV_Q18; all integer but two float multiplications. */
 #include "walls.h"
 #include <math.h>
 #include "ir_tables.h"
@@ -10,10 +10,21 @@
 #define pgm_read_word(address) (*(const uint16_t *)(address))
 #endif
 
-static uint16_t table_q16(const uint16_t *table, uint8_t index, uint8_t fraction, uint8_t fraction_bits) {
-  uint16_t low = pgm_read_word(&table[index]);
-  uint32_t high = index == 255 ? 65536UL : pgm_read_word(&table[index + 1]);
-  return (uint16_t)(low + (((uint32_t)(high - low) * fraction) >> fraction_bits));
+/* 65536 * f(u / 65536) for u in [0, 65536), f(x) = x + the table's departure (ir_tables.h),
+ * rounded: Newton's forward quadratic through the nodes i, i + 1, i + 2 of u's interval i,
+ * g = g0 + s * d1 + s * (s - 1) / 2 * d2 with s = t / 1024, in units of 2^-28 (Q18 * 1024), all
+ * 16 x 16 -> 32-bit products. */
+static uint32_t table_q16(const int16_t *table, uint16_t u) {
+  uint8_t i = (uint8_t)(u >> 10);         /* the interval, of IR_TABLE_INTERVALS */
+  uint16_t t = (uint16_t)(u & 1023);      /* where u lies in it, Q10 */
+  int16_t g0 = (int16_t)pgm_read_word(&table[i]);
+  int16_t g1 = (int16_t)pgm_read_word(&table[i + 1]);
+  int16_t g2 = (int16_t)pgm_read_word(&table[i + 2]);
+  int16_t d1 = (int16_t)(g1 - g0);
+  int16_t d2 = (int16_t)(g2 - 2 * g1 + g0);
+  uint16_t q = (uint16_t)(((uint32_t)t * (uint16_t)(1024 - t)) >> 10); /* -1024 s (s - 1), 0..256 */
+  int32_t departure_q28 = ((int32_t)g0 << 10) + (int32_t)d1 * (int16_t)t - (((int32_t)d2 * (int16_t)q) >> 1);
+  return (uint32_t)((int32_t)u + ((departure_q28 + 2048) >> 12));
 }
 
 float ir_power(uint16_t raw, float b) {
@@ -23,13 +34,13 @@ float ir_power(uint16_t raw, float b) {
     m = (uint16_t)(m << 1);
     e--;
   }
-  uint32_t log2_q16 = ((uint32_t)e << 16) | table_q16(IR_LOG2_Q16, (uint8_t)(m >> 7), (uint8_t)(m & 127), 7);
+  uint32_t log2_q16 = ((uint32_t)e << 16) + table_q16(IR_LOG2_DEV_Q18, (uint16_t)(m << 1));
   uint32_t y_q16 = (uint32_t)(b * (float)log2_q16 + 0.5f);
   int16_t n = (int16_t)(y_q16 >> 16);
   uint16_t f = (uint16_t)y_q16;
   if (f == 0) return ldexpf(1.0f, -n);
   uint16_t u = (uint16_t)(0u - f); /* 65536 - f: 2^-(n + f) = 2^-(n + 1) * 2^u */
-  uint32_t mantissa = 65536UL + table_q16(IR_EXP2_Q16, (uint8_t)(u >> 8), (uint8_t)u, 8);
+  uint32_t mantissa = 65536UL + table_q16(IR_EXP2_DEV_Q18, u);
   return ldexpf((float)mantissa, -(n + 17));
 }
 
