@@ -2,13 +2,13 @@
 #include "dfs.h"
 #include <string.h>
 
-void DfsExplorer::init(KnownMap *map, const GoalArea &goals) {
+void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes) {
   known_map = map;
   width = map->width;
   capacity = (uint16_t)map->width * map->height;
   goal_cells = goals;
-  memset(stack_heading, 0, sizeof stack_heading);
-  memset(visited, 0, sizeof visited);
+  storage = storage_bytes;
+  if (storage) memset(storage, 0, DFS_STORAGE_BYTES); /* none: a flood-fill strategy's unused DFS */
   depth = 0;
   max_depth = 0;
   reached_target = false;
@@ -17,12 +17,12 @@ void DfsExplorer::init(KnownMap *map, const GoalArea &goals) {
 
 bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const {
   uint16_t index = (uint16_t)y * width + x;
-  return visited[index >> 3] & (1u << (index & 7));
+  return visited()[index >> 3] & (1u << (index & 7));
 }
 
 void DfsExplorer::mark_visited(uint8_t x, uint8_t y) {
   uint16_t index = (uint16_t)y * width + x;
-  visited[index >> 3] |= (uint8_t)(1u << (index & 7));
+  visited()[index >> 3] |= (uint8_t)(1u << (index & 7));
 }
 
 void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
@@ -30,14 +30,14 @@ void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
   (void)y;
   if (depth >= capacity) return; /* cannot happen: each push enters an unvisited cell */
   uint8_t shift = (uint8_t)((depth & 3) * 2);
-  uint8_t *slot = &stack_heading[depth >> 2];
+  uint8_t *slot = &stack_heading()[depth >> 2];
   *slot = (uint8_t)((*slot & ~(3u << shift)) | ((heading & 3u) << shift));
   depth++;
   if (depth > max_depth) max_depth = depth;
 }
 
 uint8_t DfsExplorer::heading_at(uint16_t entry) const {
-  return (uint8_t)((stack_heading[entry >> 2] >> ((entry & 3) * 2)) & 3);
+  return (uint8_t)((stack_heading()[entry >> 2] >> ((entry & 3) * 2)) & 3);
 }
 
 uint8_t DfsExplorer::pop_direction() {

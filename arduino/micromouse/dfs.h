@@ -6,7 +6,8 @@
  * Memory (docs/FIRMWARE.md): the Python stack keeps parallel arrays stack_x, stack_y and
  * stack_heading, but only stack_heading is ever read (the cells follow from the start and the
  * directions), so the firmware keeps stack_heading alone, packed 2 bits per entry: 64 bytes for
- * 256 entries instead of 768. */
+ * 256 entries instead of 768. The stack and the visited bits (96 B) live in storage lent by the
+ * owner: the strategy lends its flood distances, which a DFS search never uses (strategy.h). */
 #ifndef MICROMOUSE_DFS_H
 #define MICROMOUSE_DFS_H
 
@@ -29,20 +30,24 @@ enum DfsState {
   DFS_FAILED = 12, /* every reachable cell explored, no target found */
 };
 
+#define DFS_STACK_BYTES (MAZE_MAX_CELLS / 4)   /* stack_heading, 2 bits per entry */
+#define DFS_VISITED_BYTES (MAZE_MAX_CELLS / 8) /* visited, 1 bit per cell */
+#define DFS_STORAGE_BYTES (DFS_STACK_BYTES + DFS_VISITED_BYTES)
+
 class DfsExplorer {
  public:
   KnownMap *known_map;
   uint8_t width;
   uint16_t capacity;
   GoalArea goal_cells;
-  uint8_t stack_heading[MAZE_MAX_CELLS / 4]; /* 2 bits per entry */
-  uint8_t visited[MAZE_MAX_CELLS / 8];
+  /* DFS_STORAGE_BYTES: stack_heading (2 bits per entry), then the visited bits */
+  uint8_t *storage;
   uint16_t depth;
   uint16_t max_depth;
   bool reached_target;
   uint8_t state; /* DfsState */
 
-  void init(KnownMap *map, const GoalArea &goals);
+  void init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes);
   bool is_visited(uint8_t x, uint8_t y) const;
   void mark_visited(uint8_t x, uint8_t y);
   void push(uint8_t x, uint8_t y, uint8_t heading);
@@ -56,6 +61,8 @@ class DfsExplorer {
   uint8_t select_direction(uint8_t x, uint8_t y, uint8_t heading) const;
 
  private:
+  uint8_t *stack_heading() const { return storage; }
+  uint8_t *visited() const { return storage + DFS_STACK_BYTES; }
   uint8_t return_step();
 };
 

@@ -339,7 +339,6 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
   MapChunkMsg m;
   memset(&m, 0, sizeof m);
   const KnownMap &map = controller.navigator.known_map();
-  const uint8_t *dist = controller.navigator.flood_distances();
   m.kind = kind;
   m.width = map.width;
   m.height = map.height;
@@ -348,7 +347,7 @@ static bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count) {
   for (uint8_t i = 0; i < count; i++) {
     uint16_t cell = (uint16_t)(offset + i);
     if (kind == MAP_KIND_WALLS) m.data[i] = map.cell_at_index(cell);
-    else if (kind == MAP_KIND_FLOOD) m.data[i] = dist[cell];
+    else if (kind == MAP_KIND_FLOOD) m.data[i] = controller.navigator.flood_distance(cell);
     else m.data[i] = cell_visited(cell);
   }
   map_chunk_pack(&m, PAYLOAD(buffer));
@@ -606,7 +605,7 @@ static bool send_walls(uint16_t cell) {
   FrameBuffer buffer;
   const KnownMap &map = controller.navigator.known_map();
   WallsMsg m = {(uint8_t)(cell % map.width), (uint8_t)(cell / map.width), map.cell_at_index(cell),
-                controller.navigator.flood_distances()[cell]};
+                controller.navigator.flood_distance(cell)};
   walls_pack(&m, PAYLOAD(buffer));
   return link_send(MSG_WALLS, buffer, MSG_WALLS_PAYLOAD_BYTES);
 }

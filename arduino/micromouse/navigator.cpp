@@ -25,6 +25,7 @@ void Navigator::init(uint8_t width_cells, uint8_t height_cells, const GoalArea &
   explored_goal_indices = goals;
   home_flood_stale = true;
   clear_flags();
+  strategy.flood_dist_taken();
   strategy.flood.flood(strategy.known_map, goal_indices, false); /* a meaningful flood at boot */
 }
 
@@ -46,6 +47,7 @@ void Navigator::begin_return() {
 
 bool Navigator::begin_speed_run(uint8_t x, uint8_t y, uint8_t heading) {
   if (!explored) return false;
+  strategy.flood_dist_taken(); /* the DFS of a stopped run is over */
   speed_flood.flood(strategy.known_map, explored_goal_indices, true);
   home_flood_stale = true; /* the shared array no longer holds the home flood */
   if (speed_run_path(strategy.known_map, speed_flood.dist, x, y, heading, 0, 0) == 0) return false;
@@ -57,6 +59,7 @@ bool Navigator::begin_speed_run(uint8_t x, uint8_t y, uint8_t heading) {
 void Navigator::reset_map() {
   strategy.known_map.reset();
   explored = false;
+  strategy.flood_dist_taken();
   strategy.flood.flood(strategy.known_map, goal_indices, false);
 }
 
@@ -119,6 +122,7 @@ uint8_t Navigator::return_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t se
   }
   if (home_flood_stale) {
     GoalArea start = {NAV_START_X, NAV_START_Y, 1, 1};
+    strategy.flood_dist_taken(); /* a commanded return ends the strategy's run (and its DFS) */
     home_flood.flood(map, start, false);
     home_flood_stale = false;
   }

@@ -67,7 +67,8 @@ class Navigator {
    * the goal) and *cells. */
   uint8_t next_speed_move(uint8_t x, uint8_t y, uint8_t heading, uint8_t *cells);
   int16_t shortest_known_path_cells();
-  const uint8_t *flood_distances() const { return strategy.flood_dist; }
+  /* The distance of `cell` in the flood the shared array holds (Python: flood_distances()[cell]). */
+  uint8_t flood_distance(uint16_t cell) const { return strategy.flood_distance(cell); }
   uint16_t flood_count() const {
     return (uint16_t)(strategy.flood.flood_count + home_flood.flood_count + speed_flood.flood_count);
   }

@@ -16,7 +16,9 @@ void ContestStrategy::init(uint8_t width_cells, uint8_t height_cells, uint8_t st
   goal_cells = goals;
   algorithm = algorithm_id;
   explore = explore_until_proven;
-  dfs.init(&known_map, goal_cells);
+  dfs_in_flood_dist = algorithm_id == ALGORITHM_DFS;
+  if (dfs_in_flood_dist) dfs.init(&known_map, goal_cells, flood_dist);
+  else dfs.init(&known_map, goal_cells, 0); /* never used (Python: dfs is None) */
   phase = PHASE_SEARCH;
   reached_goal = false;
   proven = false;
@@ -52,6 +54,7 @@ uint8_t ContestStrategy::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
 }
 
 void ContestStrategy::flood_to(const GoalArea &targets, bool unknown_is_wall) {
+  flood_dist_taken();
   flood.flood(known_map, targets, unknown_is_wall);
   flood_counts[phase < 3 ? phase : 3]++;
 }

@@ -19,8 +19,12 @@ class ContestStrategy {
  public:
   KnownMap known_map;
   FloodFill flood;
-  uint8_t flood_dist[MAZE_MAX_CELLS]; /* flood.dist (and the navigator's other floods) */
+  /* flood.dist (and the navigator's other floods); with ALGORITHM_DFS, until the first flood,
+   * also the DFS stack and visited bits (dfs_in_flood_dist): a DFS search floods nothing, and
+   * once anything floods the DFS is over (after its target, its return, or the run). */
+  uint8_t flood_dist[MAZE_MAX_CELLS];
   DfsExplorer dfs; /* used when algorithm == ALGORITHM_DFS (Python: dfs is None otherwise) */
+  bool dfs_in_flood_dist; /* flood_dist holds the DFS's storage: the distances read as 255 */
   uint8_t width;
   uint8_t start_x, start_y, start_heading;
   GoalArea goal_cells;
@@ -45,6 +49,11 @@ class ContestStrategy {
   /* The one entry point: record the sensed walls, then the next direction (or DIRECTION_NONE). */
   uint8_t step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);
+  /* Python's flood.dist[cell]: all unreachable while the DFS borrows the array (its flood has
+   * not run since the strategy began, as in Python). */
+  uint8_t flood_distance(uint16_t cell) const { return dfs_in_flood_dist ? UNREACHABLE_U8 : flood_dist[cell]; }
+  /* A flood is about to overwrite flood_dist: the DFS's storage is given up. */
+  void flood_dist_taken() { dfs_in_flood_dist = false; }
   /* The first cell on the optimistic shortest path from the start that is not fully known
    * (cell index), or -1 when the path is known end to end. */
   int16_t find_explore_target();

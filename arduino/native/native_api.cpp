@@ -77,6 +77,7 @@ static uint8_t pure_flood_dist[MAZE_MAX_CELLS];
 static ContestStrategy pure_strategy;
 static DfsExplorer pure_dfs;
 static KnownMap pure_dfs_map;
+static uint8_t pure_dfs_storage[DFS_STORAGE_BYTES];
 static TrapezoidProfile pure_profile;
 static PdController pure_pd;
 
@@ -128,13 +129,13 @@ API void mm_strategy_cells(uint8_t *out) {
   for (uint16_t i = 0; i < (uint16_t)(map.width * map.height); i++) out[i] = map.cell_at_index(i);
 }
 API void mm_strategy_dist(uint8_t *out) {
-  memcpy(out, pure_strategy.flood.dist, pure_strategy.flood.cell_count);
+  for (uint16_t i = 0; i < pure_strategy.flood.cell_count; i++) out[i] = pure_strategy.flood_distance(i);
 }
 
 API void mm_dfs_init(int width, int height, int goal_x, int goal_y, int goal_width, int goal_height) {
   pure_dfs_map.init((uint8_t)width, (uint8_t)height);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
-  pure_dfs.init(&pure_dfs_map, goals);
+  pure_dfs.init(&pure_dfs_map, goals, pure_dfs_storage);
 }
 API int mm_dfs_step(int x, int y, int heading, int seen_mask, int walls_mask) {
   return pure_dfs.step((uint8_t)x, (uint8_t)y, (uint8_t)heading, (uint8_t)seen_mask, (uint8_t)walls_mask);
