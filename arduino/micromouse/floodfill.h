@@ -7,7 +7,11 @@
  * levels) of every real maze: 192 bytes of SRAM saved. Should a frontier ever be larger, the
  * cell that does not fit keeps its (correct, upper-bound) distance and a repair pass re-relaxes
  * every cell until nothing changes (Bellman-Ford on the same graph), so the distances are
- * always exactly the BFS distances, only slower (queue_overflows counts such floods). */
+ * always exactly the BFS distances, only slower (queue_overflows counts such floods).
+ *
+ * The distances are indexed by map coordinate, y * 16 + x (known_map.h), not Python's
+ * y * width + x: the flood then walks one index for the map and the distances alike
+ * (dist_at(); readers of Python's layout convert, as ContestStrategy::flood_distance does). */
 #ifndef MICROMOUSE_FLOODFILL_H
 #define MICROMOUSE_FLOODFILL_H
 
@@ -35,8 +39,11 @@ class FloodFill {
   /* BFS from every cell of `goals` through sides that are not blocked: known walls, and with
    * unknown_is_wall also unknown sides. Marked as measured region 2 (measure.h). */
   void flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall);
-  uint8_t distance(uint8_t x, uint8_t y) const { return dist[(uint16_t)y * width + x]; }
+  uint8_t distance(uint8_t x, uint8_t y) const { return dist[map_coord(x, y)]; }
 };
+
+/* The distance of (x, y) in a flood's array (indexed by map coordinate). */
+static inline uint8_t dist_at(const uint8_t *dist, uint8_t x, uint8_t y) { return dist[map_coord(x, y)]; }
 
 /* A side blocks the flood when it is a known wall, or unknown while unknown counts as wall. */
 static inline bool side_is_blocked(uint8_t cell_byte, uint8_t d, bool unknown_is_wall) {

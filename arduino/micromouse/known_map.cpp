@@ -10,8 +10,8 @@ void KnownMap::init(uint8_t width_cells, uint8_t height_cells) {
 void KnownMap::reset() {
   for (uint8_t i = 0; i < sizeof sides; i++) sides[i] = 0;
   /* the north and east border; the south and west border are implied (known_map.h) */
-  for (uint8_t x = 0; x < width; x++) write_nibble_bits(map_coord(x, (uint8_t)(height - 1)), SIDE_WALL_N | SIDE_KNOWN_N, SIDE_WALL_N | SIDE_KNOWN_N);
-  for (uint8_t y = 0; y < height; y++) write_nibble_bits(map_coord((uint8_t)(width - 1), y), SIDE_WALL_E | SIDE_KNOWN_E, SIDE_WALL_E | SIDE_KNOWN_E);
+  for (uint8_t x = 0; x < width; x++) write_side_bits(map_coord(x, (uint8_t)(height - 1)), SIDE_WALL_N | SIDE_KNOWN_N, SIDE_WALL_N | SIDE_KNOWN_N);
+  for (uint8_t y = 0; y < height; y++) write_side_bits(map_coord((uint8_t)(width - 1), y), SIDE_WALL_E | SIDE_KNOWN_E, SIDE_WALL_E | SIDE_KNOWN_E);
 }
 
 void KnownMap::load_cells(const uint8_t *bytes) {
@@ -19,31 +19,13 @@ void KnownMap::load_cells(const uint8_t *bytes) {
   for (uint8_t y = 0; y < height; y++) {
     for (uint8_t x = 0; x < width; x++) {
       uint8_t byte = bytes[(uint16_t)y * width + x];
-      uint8_t own = (uint8_t)((byte & (SIDE_WALL_N | SIDE_WALL_E)) | ((byte >> 2) & (SIDE_KNOWN_N | SIDE_KNOWN_E)));
-      write_nibble_bits(map_coord(x, y), 0x0F, own);
+      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, byte); /* its N and E: the same bits */
     }
   }
 }
 
-/* A nibble spread so that one mask puts each side bit where the cell byte wants it: with
- * n | n << 2, bit 0 = wall N, bit 1 = wall E, bit 4 = known N, bit 5 = known E. */
-static inline uint8_t spread(uint8_t n) { return (uint8_t)(n | (uint8_t)(n << 2)); }
-
-uint8_t KnownMap::cell_byte(uint8_t c) const {
-  uint8_t byte = (uint8_t)(spread(nibble(c)) & 0x33); /* its own north and east sides */
-  if (c >= MAP_COORD_NORTH) /* y > 0: south = the north side of the cell below (bits 2, 6) */
-    byte |= (uint8_t)((spread(nibble((uint8_t)(c - MAP_COORD_NORTH))) & 0x11) << 2);
-  else
-    byte |= wall_bit(DIR_S) | known_bit(DIR_S);
-  if (c & 15) /* x > 0: west = the east side of the cell to the left (bits 3, 7) */
-    byte |= (uint8_t)((spread(nibble((uint8_t)(c - MAP_COORD_EAST))) & 0x22) << 2);
-  else
-    byte |= wall_bit(DIR_W) | known_bit(DIR_W);
-  return byte;
-}
-
-bool KnownMap::write_nibble_bits(uint8_t c, uint8_t mask, uint8_t value) {
-  uint8_t shift = (uint8_t)((c & 1) ? 4 : 0);
+bool KnownMap::write_side_bits(uint8_t c, uint8_t mask, uint8_t value) {
+  uint8_t shift = (uint8_t)((c & 1) ? 2 : 0);
   uint8_t *pair = &sides[c >> 1];
   uint8_t before = *pair;
   uint8_t after = (uint8_t)((before & ~(mask << shift)) | ((value & mask) << shift));
@@ -58,7 +40,7 @@ bool KnownMap::set_wall(uint8_t x, uint8_t y, uint8_t d, bool present) {
    * Python writes both twins, which change together: the same "changed". */
   uint8_t owner = d == DIR_N || d == DIR_E ? map_coord(x, y) : map_coord((uint8_t)nx, (uint8_t)ny);
   uint8_t mask = d == DIR_N || d == DIR_S ? (uint8_t)(SIDE_WALL_N | SIDE_KNOWN_N) : (uint8_t)(SIDE_WALL_E | SIDE_KNOWN_E);
-  return write_nibble_bits(owner, mask, present ? mask : (uint8_t)(mask & (SIDE_KNOWN_N | SIDE_KNOWN_E)));
+  return write_side_bits(owner, mask, present ? mask : (uint8_t)(mask & (SIDE_KNOWN_N | SIDE_KNOWN_E)));
 }
 
 uint8_t KnownMap::record_walls(uint8_t x, uint8_t y, uint8_t seen_mask, uint8_t walls_mask) {

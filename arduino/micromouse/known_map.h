@@ -8,8 +8,11 @@
  * (128 B): a cell keeps its north and east sides, its south side is the north side of the cell
  * below and its west side the east side of the cell to the left; the south side of row 0 and the
  * west side of column 0 are the border (closed, known) and are not stored. Cells are addressed
- * by a map coordinate, y * 16 + x (MAZE_MAX_WIDTH), so finding a neighbour needs no division;
- * cell_byte() rebuilds Python's byte from the three nibbles. */
+ * by a map coordinate, y * 16 + x (MAZE_MAX_WIDTH), so finding a neighbour needs no division.
+ * Byte c / 2 holds the even cell c & ~1 in bits 0, 1, 4, 5 (wall N, wall E, known N, known E:
+ * where Python's byte has them) and the odd cell in bits 2, 3, 6, 7 (the same shifted left by 2),
+ * so cell_byte() rebuilds Python's byte with masks and one shift per part: the cell below has
+ * the same parity (its north bits move to the south ones), the cell to the left the other. */
 #ifndef MICROMOUSE_KNOWN_MAP_H
 #define MICROMOUSE_KNOWN_MAP_H
 
@@ -49,11 +52,12 @@ struct GoalArea {
 #define RECORD_CHANGED 1
 #define RECORD_NEW_WALL 2
 
-/* The nibble of a cell: its north and east sides. */
-#define SIDE_WALL_N 1
-#define SIDE_WALL_E 2
-#define SIDE_KNOWN_N 4
-#define SIDE_KNOWN_E 8
+/* A cell's stored sides, as the even cell of a byte holds them (the odd cell: << 2). */
+#define SIDE_WALL_N 0x01
+#define SIDE_WALL_E 0x02
+#define SIDE_KNOWN_N 0x10
+#define SIDE_KNOWN_E 0x20
+#define SIDES_OF_EVEN 0x33
 
 /* Map coordinate of (x, y): its row stride is MAZE_MAX_WIDTH (16) whatever the maze's width. */
 static inline uint8_t map_coord(uint8_t x, uint8_t y) { return (uint8_t)((y << 4) | x); }
@@ -64,15 +68,28 @@ class KnownMap {
  public:
   uint8_t width;
   uint8_t height;
-  uint8_t sides[MAZE_MAX_CELLS / 2]; /* the nibble of coordinate c: byte c / 2, high nibble for odd c */
+  uint8_t sides[MAZE_MAX_CELLS / 2]; /* the sides of coordinates c and c + 1 (c even): byte c / 2 */
 
   void init(uint8_t width_cells, uint8_t height_cells);
   /* Forget everything except the outer border (known, closed). */
   void reset();
   bool in_bounds(int16_t x, int16_t y) const { return x >= 0 && y >= 0 && x < width && y < height; }
   uint8_t index(uint8_t x, uint8_t y) const { return (uint8_t)(y * width + x); }
-  /* Python's cell byte of map coordinate c (see the file comment). */
-  uint8_t cell_byte(uint8_t c) const;
+  /* Python's cell byte of map coordinate c (see the file comment). Inline: the flood's inner
+   * loop; about 20 instructions. */
+  uint8_t cell_byte(uint8_t c) const {
+    const uint8_t *pair = &sides[c >> 1];
+    uint8_t byte;
+    if (c & 1) {
+      byte = (uint8_t)(((pair[0] & 0xCC) >> 2) | ((pair[0] & 0x22) << 2)); /* own; W = left's E */
+      byte |= c >= MAP_COORD_NORTH ? (uint8_t)(pair[-8] & 0x44) : (uint8_t)0x44; /* S = below's N */
+    } else {
+      byte = (uint8_t)(pair[0] & 0x33);
+      byte |= (c & 15) ? (uint8_t)(pair[-1] & 0x88) : (uint8_t)0x88;
+      byte |= c >= MAP_COORD_NORTH ? (uint8_t)((pair[-8] & 0x11) << 2) : (uint8_t)0x44;
+    }
+    return byte;
+  }
   uint8_t cell(uint8_t x, uint8_t y) const { return cell_byte(map_coord(x, y)); }
   /* The byte of cell index y * width + x (Python's cells[index]: the protocol's MAP and WALLS). */
   uint8_t cell_at_index(uint16_t cell_index) const {
@@ -94,12 +111,9 @@ class KnownMap {
   uint16_t known_cell_count() const;
 
  private:
-  uint8_t nibble(uint8_t c) const {
-    uint8_t pair = sides[(uint8_t)(c >> 1)];
-    return (uint8_t)((c & 1) ? pair >> 4 : pair & 0x0F);
-  }
-  /* Write the bits of `mask` (a nibble) of coordinate c to `value`; true if they changed. */
-  bool write_nibble_bits(uint8_t c, uint8_t mask, uint8_t value);
+  /* Write the bits of `mask` (SIDE_*, as for an even cell) of coordinate c to `value`; true if
+   * they changed. */
+  bool write_side_bits(uint8_t c, uint8_t mask, uint8_t value);
 };
 
 #endif /* MICROMOUSE_KNOWN_MAP_H */

@@ -138,14 +138,14 @@ uint8_t Navigator::next_speed_move(uint8_t x, uint8_t y, uint8_t heading, uint8_
   const KnownMap &map = strategy.known_map;
   const uint8_t *dist = speed_flood.dist;
   *cells = 0;
-  if (dist[(uint16_t)y * width + x] == 0) return DIRECTION_NONE;
+  if (dist_at(dist, x, y) == 0) return DIRECTION_NONE;
   uint8_t direction = choose_next_direction(map, dist, x, y, heading, true);
   if (direction == DIRECTION_NONE) return DIRECTION_NONE;
   for (;;) {
     (*cells)++;
     x = (uint8_t)(x + dir_dx(direction));
     y = (uint8_t)(y + dir_dy(direction));
-    if (dist[(uint16_t)y * width + x] == 0) break;
+    if (dist_at(dist, x, y) == 0) break;
     if (choose_next_direction(map, dist, x, y, direction, true) != direction) break;
   }
   return direction;

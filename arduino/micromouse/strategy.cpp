@@ -98,7 +98,7 @@ int16_t ContestStrategy::find_explore_target() {
   uint8_t x = start_x, y = start_y, heading = start_heading;
   for (uint16_t i = 0; i < flood.cell_count; i++) {
     if (!known_map.is_cell_known(x, y)) return (int16_t)((uint16_t)y * width + x);
-    if (flood.dist[(uint16_t)y * width + x] == 0) return -1;
+    if (dist_at(flood.dist, x, y) == 0) return -1;
     heading = choose_next_direction(known_map, flood.dist, x, y, heading, false);
     if (heading == DIRECTION_NONE) return -1;
     x = (uint8_t)(x + dir_dx(heading));
@@ -108,11 +108,10 @@ int16_t ContestStrategy::find_explore_target() {
 }
 
 bool ContestStrategy::is_proven() {
-  uint16_t start = (uint16_t)start_y * width + start_x;
   flood_to(goal_cells, false);
-  uint8_t open_cost = flood.dist[start];
+  uint8_t open_cost = dist_at(flood.dist, start_x, start_y);
   flood_to(goal_cells, true);
-  closed_cost = flood.dist[start];
+  closed_cost = dist_at(flood.dist, start_x, start_y);
   return closed_cost == open_cost;
 }
 
@@ -169,7 +168,7 @@ void ContestStrategy::begin_speed_run() {
 }
 
 uint8_t ContestStrategy::speed_run_step(uint8_t x, uint8_t y, uint8_t heading) {
-  if (flood.dist[(uint16_t)y * width + x] == 0) {
+  if (dist_at(flood.dist, x, y) == 0) {
     enter(PHASE_DONE);
     return DIRECTION_NONE;
   }

@@ -51,7 +51,10 @@ class ContestStrategy {
   uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);
   /* Python's flood.dist[cell]: all unreachable while the DFS borrows the array (its flood has
    * not run since the strategy began, as in Python). */
-  uint8_t flood_distance(uint16_t cell) const { return dfs_in_flood_dist ? UNREACHABLE_U8 : flood_dist[cell]; }
+  uint8_t flood_distance(uint16_t cell) const {
+    if (dfs_in_flood_dist) return UNREACHABLE_U8;
+    return dist_at(flood_dist, (uint8_t)(cell % width), (uint8_t)(cell / width)); /* cell: y * width + x */
+  }
   /* A flood is about to overwrite flood_dist: the DFS's storage is given up. */
   void flood_dist_taken() { dfs_in_flood_dist = false; }
   /* The first cell on the optimistic shortest path from the start that is not fully known

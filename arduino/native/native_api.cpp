@@ -95,14 +95,19 @@ API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int go
   pure_flood.init((uint8_t)width, (uint8_t)height, pure_flood_dist);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
   pure_flood.flood(pure_map, goals, unknown_is_wall != 0);
-  memcpy(dist_out, pure_flood.dist, (size_t)(width * height));
+  for (int y = 0; y < height; y++) /* the firmware's dist is indexed by map coordinate (floodfill.h) */
+    for (int x = 0; x < width; x++) dist_out[y * width + x] = pure_flood.distance((uint8_t)x, (uint8_t)y);
   return pure_flood.queue_overflows;
 }
 
 API int mm_choose_next_direction(const uint8_t *cells, int width, int height, const uint8_t *dist,
                                  int x, int y, int heading, int unknown_is_wall) {
   load_map(cells, width, height);
-  return choose_next_direction(pure_map, dist, (uint8_t)x, (uint8_t)y, (uint8_t)heading, unknown_is_wall != 0);
+  uint8_t coord_dist[MAZE_MAX_CELLS]; /* Python's layout -> map coordinates (floodfill.h) */
+  memset(coord_dist, UNREACHABLE_U8, sizeof coord_dist);
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++) coord_dist[map_coord((uint8_t)x, (uint8_t)y)] = dist[y * width + x];
+  return choose_next_direction(pure_map, coord_dist, (uint8_t)x, (uint8_t)y, (uint8_t)heading, unknown_is_wall != 0);
 }
 
 API void mm_strategy_init(int width, int height, int start_x, int start_y, int goal_x, int goal_y,
