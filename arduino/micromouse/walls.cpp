@@ -12,19 +12,25 @@
 
 /* 65536 * f(u / 65536) for u in [0, 65536), f(x) = x + the table's departure (ir_tables.h),
  * rounded: Newton's forward quadratic through the nodes i, i + 1, i + 2 of u's interval i,
- * g = g0 + s * d1 + s * (s - 1) / 2 * d2 with s = t / 1024, in units of 2^-28 (Q18 * 1024), all
- * 16 x 16 -> 32-bit products. */
+ * g = g0 + s * d1 - s * (1 - s) / 2 * d2 with s the position in the interval, in units of 2^-34
+ * (Q18 * Q16): |g0| <= 22,563 and |d1| <= 1,768 (gen_ir_tables.py) keep it inside an int32. The
+ * scales make every shift but two a whole number of bytes (free on the AVR; a shift loop costs
+ * some 6 cycles per bit of a 32-bit value), and no product is wider than 16 x 16 -> 32 bits. */
 static uint32_t table_q16(const int16_t *table, uint16_t u) {
-  uint8_t i = (uint8_t)(u >> 10);         /* the interval, of IR_TABLE_INTERVALS */
-  uint16_t t = (uint16_t)(u & 1023);      /* where u lies in it, Q10 */
+  uint8_t i = (uint8_t)(u >> 10);      /* the interval, of IR_TABLE_INTERVALS */
+  uint16_t s_q16 = (uint16_t)(u << 6); /* the position in it, Q16 */
   int16_t g0 = (int16_t)pgm_read_word(&table[i]);
   int16_t g1 = (int16_t)pgm_read_word(&table[i + 1]);
   int16_t g2 = (int16_t)pgm_read_word(&table[i + 2]);
   int16_t d1 = (int16_t)(g1 - g0);
   int16_t d2 = (int16_t)(g2 - 2 * g1 + g0);
-  uint16_t q = (uint16_t)(((uint32_t)t * (uint16_t)(1024 - t)) >> 10); /* -1024 s (s - 1), 0..256 */
-  int32_t departure_q28 = ((int32_t)g0 << 10) + (int32_t)d1 * (int16_t)t - (((int32_t)d2 * (int16_t)q) >> 1);
-  return (uint32_t)((int32_t)u + ((departure_q28 + 2048) >> 12));
+  /* s (1 - s), Q16, from s to 8 bits (one 8 x 8 multiply; the product's term is at most 90 / 8
+   * of Q18, so the truncation costs below 0.05 of the result's last bit) */
+  uint8_t s_q8 = (uint8_t)(s_q16 >> 8);
+  uint16_t spread_q16 = (uint16_t)((uint16_t)s_q8 * (uint8_t)~s_q8);
+  int32_t departure_q34 = ((int32_t)g0 << 16) + (int32_t)d1 * s_q16 - (((int32_t)d2 * spread_q16) >> 1);
+  int16_t departure_q16 = (int16_t)((int16_t)((departure_q34 + (1L << 17)) >> 16) >> 2); /* rounded */
+  return (uint32_t)((int32_t)u + departure_q16);
 }
 
 float ir_power(uint16_t raw, float b) {
