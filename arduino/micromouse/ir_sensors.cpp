@@ -15,7 +15,6 @@
 #define EMITTER_SIDE _BV(PC4)
 #define EMITTER_FRONT _BV(PC5)
 #define STEP_COUNT 12
-#define NO_CHANGE 0x80
 
 /* One byte per step: bits 0-2 the ADC channel; bit 3 set: when the conversion has finished, the
  * emitters become bits 4-5 (the PORTC bits of EMITTER_SIDE and EMITTER_FRONT); bits 6-7 what is

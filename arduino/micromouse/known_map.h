@@ -74,7 +74,6 @@ class KnownMap {
   /* Forget everything except the outer border (known, closed). */
   void reset();
   bool in_bounds(int16_t x, int16_t y) const { return x >= 0 && y >= 0 && x < width && y < height; }
-  uint8_t index(uint8_t x, uint8_t y) const { return (uint8_t)(y * width + x); }
   /* Python's cell byte of map coordinate c (see the file comment). Inline: the flood's inner
    * loop; about 20 instructions. */
   uint8_t cell_byte(uint8_t c) const {

@@ -10,7 +10,8 @@
  * readings (24 B instead of 48 B of distances) and a distance is computed when it is read, with
  * the parameters in force then (Python converts each reading when it arrives: the two differ
  * only for a calibration changed within the last three ticks); raw^(-b) comes from a table-driven
- * power function (ir_power, relative error below 2e-5) instead of powf (about 4,900 cycles on
+ * power function (ir_power: two 66-entry tables, quadratic interpolation; within 3e-5 of Python
+ * with the test's absolute allowance, about 1,100 cycles) instead of powf (about 4,900 cycles on
  * the AVR). Most ticks read no distance at all; ALIGN_FRONT reads two. */
 #ifndef MICROMOUSE_WALLS_H
 #define MICROMOUSE_WALLS_H
