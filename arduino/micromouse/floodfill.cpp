@@ -1,6 +1,7 @@
 /* floodfill.cpp: BFS flood fill and the lowest-neighbour move (see floodfill.h). The inner loop
- * is written for the AVR: byte indices (the border walls keep every neighbour inside the maze,
- * so index arithmetic modulo 256 is exact), one byte per queue slot, no bounds checks. */
+ * is written for the AVR: byte indices and map coordinates (the border walls keep every
+ * neighbour inside the maze, so arithmetic modulo 256 is exact), one byte per queue slot, no
+ * bounds checks. */
 #include "floodfill.h"
 #include <string.h>
 #include "measure.h"
@@ -17,8 +18,10 @@ void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage
 
 #define QUEUE_MASK (FLOOD_QUEUE_CAPACITY - 1)
 
-/* Relax the four sides of `current`: a neighbour whose value exceeds current + 1 gets it and is
- * queued (or, when the queue is full, left for the repair pass). */
+/* Relax one side of the cell at map coordinate c: a neighbour whose value exceeds current + 1
+ * gets it and is queued (or, when the queue is full, left for the repair pass). The border
+ * walls keep every open neighbour inside the maze, so it is c +- 16 or c +- 1 (known_map.h), in
+ * the map and in dist alike. */
 #define RELAX(side_bit, neighbour_expression)                               \
   if (!(byte & (side_bit))) {                                               \
     uint8_t neighbour = (uint8_t)(neighbour_expression);                    \
@@ -37,17 +40,15 @@ void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage
 void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall) {
   MEASURE_BEGIN(MEASURE_REGION_FLOOD);
   flood_count++;
-  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular */
-  const uint8_t *cells = known_map.cells;
+  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular, map coordinates */
   uint8_t *d = dist;
-  const uint8_t w = width;
-  memset(d, UNREACHABLE_U8, cell_count);
+  memset(d, UNREACHABLE_U8, MAZE_MAX_CELLS);
   uint8_t head = 0, tail = 0, count = 0;
   bool overflowed = false;
   const uint8_t unknown_mask = unknown_is_wall ? 0x0F : 0x00;
   for (uint8_t gy = goals.y; gy < goals.y + goals.height; gy++) {
     for (uint8_t gx = goals.x; gx < goals.x + goals.width; gx++) {
-      uint8_t goal = (uint8_t)(gy * w + gx);
+      uint8_t goal = map_coord(gx, gy);
       if (d[goal] != 0) {
         d[goal] = 0;
         if (count < FLOOD_QUEUE_CAPACITY) {
@@ -60,55 +61,64 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
       }
     }
   }
-  bool counted_overflow = false;
+  /* After an overflow, repair passes: each reached cell in turn is queued again (into the then
+   * empty queue) and relaxed, with whatever that lowers, until a whole pass overflows nothing
+   * (Bellman-Ford on the same graph; one relaxation site for both). That is enough: a side can
+   * only become too long when a distance is lowered, and a lowered cell is queued (so its sides
+   * are relaxed) unless the queue overflows. */
+  bool repairing = false;
+  uint8_t repair_x = 0, repair_y = 0;
   for (;;) {
     while (count) {
-      uint8_t current = queue[head];
+      uint8_t c = queue[head];
       head = (uint8_t)((head + 1) & QUEUE_MASK);
       count--;
-      uint8_t byte = cells[current];
+      uint8_t byte = known_map.cell_byte(c);
       byte |= (uint8_t)(~(byte >> 4)) & unknown_mask; /* unknown sides become walls */
-      uint8_t next_value = (uint8_t)(d[current] + 1);
-      RELAX(1, current + w)  /* N */
-      RELAX(2, current + 1)  /* E */
-      RELAX(4, current - w)  /* S */
-      RELAX(8, current - 1)  /* W */
+      uint8_t next_value = (uint8_t)(d[c] + 1);
+      RELAX(1, c + MAP_COORD_NORTH) /* N */
+      RELAX(2, c + MAP_COORD_EAST)  /* E */
+      RELAX(4, c - MAP_COORD_NORTH) /* S */
+      RELAX(8, c - MAP_COORD_EAST)  /* W */
     }
-    if (!overflowed) break;
-    /* Repair pass: relax every reached cell again; stops when a pass changes nothing. */
-    if (!counted_overflow) {
+    if (repairing) {
+      bool queued = false;
+      while (!queued && repair_y < height) { /* the next reached cell of this pass */
+        uint8_t c = map_coord(repair_x, repair_y);
+        if (d[c] != UNREACHABLE_U8) {
+          queue[tail] = c;
+          tail = (uint8_t)((tail + 1) & QUEUE_MASK);
+          count++;
+          queued = true;
+        }
+        if (++repair_x == width) {
+          repair_x = 0;
+          repair_y++;
+        }
+      }
+      if (queued) continue;
+    }
+    if (!overflowed) break; /* the BFS, or a whole repair pass, overflowed nothing: done */
+    if (!repairing) {
       queue_overflows++;
-      counted_overflow = true;
+      repairing = true;
     }
+    repair_x = repair_y = 0; /* a (new) pass */
     overflowed = false;
-    for (uint16_t i = 0; i < cell_count; i++) {
-      uint8_t current = (uint8_t)i;
-      if (d[current] == UNREACHABLE_U8) continue;
-      uint8_t byte = cells[current];
-      byte |= (uint8_t)(~(byte >> 4)) & unknown_mask;
-      uint8_t next_value = (uint8_t)(d[current] + 1);
-      RELAX(1, current + w)
-      RELAX(2, current + 1)
-      RELAX(4, current - w)
-      RELAX(8, current - 1)
-    }
-    if (!count && !overflowed) break;
   }
   MEASURE_END();
 }
 
 uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,
                               uint8_t heading, bool unknown_is_wall) {
-  uint8_t width = known_map.width;
-  uint16_t index = (uint16_t)y * width + x;
-  uint8_t byte = known_map.cells[index];
+  uint8_t byte = known_map.cell(x, y);
   uint8_t best_direction = DIRECTION_NONE;
-  uint8_t best_value = dist[index];
+  uint8_t best_value = dist_at(dist, x, y);
   const uint8_t order[4] = {heading, turn_right(heading), turn_left(heading), opposite(heading)};
   for (uint8_t i = 0; i < 4; i++) {
     uint8_t d = order[i];
     if (side_is_blocked(byte, d, unknown_is_wall)) continue;
-    uint8_t value = dist[(uint16_t)(y + dir_dy(d)) * width + x + dir_dx(d)];
+    uint8_t value = dist_at(dist, (uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)));
     if (value < best_value) {
       best_value = value;
       best_direction = d;
@@ -120,8 +130,7 @@ uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, ui
 uint16_t speed_run_path(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,
                         uint8_t heading, uint8_t *out, uint16_t capacity) {
   uint16_t length = 0;
-  uint8_t width = known_map.width;
-  while (dist[(uint16_t)y * width + x] != 0) {
+  while (dist_at(dist, x, y) != 0) {
     heading = choose_next_direction(known_map, dist, x, y, heading, true);
     if (heading == DIRECTION_NONE) return 0;
     if (out) {

@@ -399,7 +399,6 @@ static NOINLINE bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count
   MapChunkMsg m;
   memset(&m, 0, sizeof m);
   const KnownMap &map = controller.navigator.known_map();
-  const uint8_t *dist = controller.navigator.flood_distances();
   m.kind = kind;
   m.width = map.width;
   m.height = map.height;
@@ -407,8 +406,8 @@ static NOINLINE bool send_map_chunk(uint8_t kind, uint16_t offset, uint8_t count
   m.count = count;
   for (uint8_t i = 0; i < count; i++) {
     uint16_t cell = (uint16_t)(offset + i);
-    if (kind == MAP_KIND_WALLS) m.data[i] = map.cells[cell];
-    else if (kind == MAP_KIND_FLOOD) m.data[i] = dist[cell];
+    if (kind == MAP_KIND_WALLS) m.data[i] = map.cell_at_index(cell);
+    else if (kind == MAP_KIND_FLOOD) m.data[i] = controller.navigator.flood_distance(cell);
     else m.data[i] = cell_visited(cell);
   }
   return send_message(MSG_MAP_CHUNK, m, map_chunk_pack);
@@ -675,7 +674,7 @@ static bool send_event(const QueuedEvent &e) {
 static bool send_walls(uint8_t x, uint8_t y) {
   const KnownMap &map = controller.navigator.known_map();
   uint16_t cell = (uint16_t)((uint16_t)y * map.width + x);
-  WallsMsg m = {x, y, map.cells[cell], controller.navigator.flood_distances()[cell]};
+  WallsMsg m = {x, y, map.cell(x, y), controller.navigator.flood_distance(cell)};
   return send_message(MSG_WALLS, m, walls_pack);
 }
 

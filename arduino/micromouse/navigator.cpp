@@ -2,7 +2,8 @@
 #include "navigator.h"
 #include "protocol_generated.h"
 
-static const uint8_t STRATEGY_TO_RUN_PHASE[5] = {RUN_PHASE_SEARCH, RUN_PHASE_EXPLORE, RUN_PHASE_RETURN,
+/* In flash: a plain const array would be copied to RAM at start-up. */
+static const uint8_t STRATEGY_TO_RUN_PHASE[5] PROGMEM = {RUN_PHASE_SEARCH, RUN_PHASE_EXPLORE, RUN_PHASE_RETURN,
                                                  RUN_PHASE_SPEED_RUN, RUN_PHASE_FINISHED};
 
 void Navigator::clear_flags() {
@@ -24,6 +25,7 @@ void Navigator::init(uint8_t width_cells, uint8_t height_cells, const GoalArea &
   explored_goal_indices = goals;
   home_flood_stale = true;
   clear_flags();
+  strategy.flood_dist_taken();
   strategy.flood.flood(strategy.known_map, goal_indices, false); /* a meaningful flood at boot */
 }
 
@@ -45,6 +47,7 @@ void Navigator::begin_return() {
 
 bool Navigator::begin_speed_run(uint8_t x, uint8_t y, uint8_t heading) {
   if (!explored) return false;
+  strategy.flood_dist_taken(); /* the DFS of a stopped run is over */
   speed_flood.flood(strategy.known_map, explored_goal_indices, true);
   home_flood_stale = true; /* the shared array no longer holds the home flood */
   if (speed_run_path(strategy.known_map, speed_flood.dist, x, y, heading, 0, 0) == 0) return false;
@@ -56,11 +59,12 @@ bool Navigator::begin_speed_run(uint8_t x, uint8_t y, uint8_t heading) {
 void Navigator::reset_map() {
   strategy.known_map.reset();
   explored = false;
+  strategy.flood_dist_taken();
   strategy.flood.flood(strategy.known_map, goal_indices, false);
 }
 
 uint8_t Navigator::phase() const {
-  if (mode == RUN_STRATEGY) return STRATEGY_TO_RUN_PHASE[strategy.phase];
+  if (mode == RUN_STRATEGY) return pgm_read_byte(&STRATEGY_TO_RUN_PHASE[strategy.phase]);
   if (mode == RUN_RETURN) return RUN_PHASE_RETURN;
   if (mode == RUN_SPEED) return RUN_PHASE_SPEED_RUN;
   return RUN_PHASE_NONE;
@@ -118,6 +122,7 @@ uint8_t Navigator::return_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t se
   }
   if (home_flood_stale) {
     GoalArea start = {NAV_START_X, NAV_START_Y, 1, 1};
+    strategy.flood_dist_taken(); /* a commanded return ends the strategy's run (and its DFS) */
     home_flood.flood(map, start, false);
     home_flood_stale = false;
   }
@@ -133,14 +138,14 @@ uint8_t Navigator::next_speed_move(uint8_t x, uint8_t y, uint8_t heading, uint8_
   const KnownMap &map = strategy.known_map;
   const uint8_t *dist = speed_flood.dist;
   *cells = 0;
-  if (dist[(uint16_t)y * width + x] == 0) return DIRECTION_NONE;
+  if (dist_at(dist, x, y) == 0) return DIRECTION_NONE;
   uint8_t direction = choose_next_direction(map, dist, x, y, heading, true);
   if (direction == DIRECTION_NONE) return DIRECTION_NONE;
   for (;;) {
     (*cells)++;
     x = (uint8_t)(x + dir_dx(direction));
     y = (uint8_t)(y + dir_dy(direction));
-    if (dist[(uint16_t)y * width + x] == 0) break;
+    if (dist_at(dist, x, y) == 0) break;
     if (choose_next_direction(map, dist, x, y, direction, true) != direction) break;
   }
   return direction;

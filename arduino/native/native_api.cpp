@@ -77,13 +77,14 @@ static uint8_t pure_flood_dist[MAZE_MAX_CELLS];
 static ContestStrategy pure_strategy;
 static DfsExplorer pure_dfs;
 static KnownMap pure_dfs_map;
+static uint8_t pure_dfs_storage[DFS_STORAGE_BYTES];
 static TrapezoidProfile pure_profile;
 static PdController pure_pd;
 
 static void load_map(const uint8_t *cells, int width, int height) {
   pure_map.width = (uint8_t)width;
   pure_map.height = (uint8_t)height;
-  memcpy(pure_map.cells, cells, (size_t)(width * height));
+  pure_map.load_cells(cells);
 }
 
 API int mm_queue_capacity() { return FLOOD_QUEUE_CAPACITY; }
@@ -94,14 +95,19 @@ API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int go
   pure_flood.init((uint8_t)width, (uint8_t)height, pure_flood_dist);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
   pure_flood.flood(pure_map, goals, unknown_is_wall != 0);
-  memcpy(dist_out, pure_flood.dist, (size_t)(width * height));
+  for (int y = 0; y < height; y++) /* the firmware's dist is indexed by map coordinate (floodfill.h) */
+    for (int x = 0; x < width; x++) dist_out[y * width + x] = pure_flood.distance((uint8_t)x, (uint8_t)y);
   return pure_flood.queue_overflows;
 }
 
 API int mm_choose_next_direction(const uint8_t *cells, int width, int height, const uint8_t *dist,
                                  int x, int y, int heading, int unknown_is_wall) {
   load_map(cells, width, height);
-  return choose_next_direction(pure_map, dist, (uint8_t)x, (uint8_t)y, (uint8_t)heading, unknown_is_wall != 0);
+  uint8_t coord_dist[MAZE_MAX_CELLS]; /* Python's layout -> map coordinates (floodfill.h) */
+  memset(coord_dist, UNREACHABLE_U8, sizeof coord_dist);
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++) coord_dist[map_coord((uint8_t)x, (uint8_t)y)] = dist[y * width + x];
+  return choose_next_direction(pure_map, coord_dist, (uint8_t)x, (uint8_t)y, (uint8_t)heading, unknown_is_wall != 0);
 }
 
 API void mm_strategy_init(int width, int height, int start_x, int start_y, int goal_x, int goal_y,
@@ -124,16 +130,17 @@ API void mm_strategy_info(int32_t *out) {
   out[9] = pure_strategy.dfs.depth;
 }
 API void mm_strategy_cells(uint8_t *out) {
-  memcpy(out, pure_strategy.known_map.cells, (size_t)(pure_strategy.known_map.width * pure_strategy.known_map.height));
+  const KnownMap &map = pure_strategy.known_map;
+  for (uint16_t i = 0; i < (uint16_t)(map.width * map.height); i++) out[i] = map.cell_at_index(i);
 }
 API void mm_strategy_dist(uint8_t *out) {
-  memcpy(out, pure_strategy.flood.dist, pure_strategy.flood.cell_count);
+  for (uint16_t i = 0; i < pure_strategy.flood.cell_count; i++) out[i] = pure_strategy.flood_distance(i);
 }
 
 API void mm_dfs_init(int width, int height, int goal_x, int goal_y, int goal_width, int goal_height) {
   pure_dfs_map.init((uint8_t)width, (uint8_t)height);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
-  pure_dfs.init(&pure_dfs_map, goals);
+  pure_dfs.init(&pure_dfs_map, goals, pure_dfs_storage);
 }
 API int mm_dfs_step(int x, int y, int heading, int seen_mask, int walls_mask) {
   return pure_dfs.step((uint8_t)x, (uint8_t)y, (uint8_t)heading, (uint8_t)seen_mask, (uint8_t)walls_mask);
