@@ -20,14 +20,10 @@ PYTHON_BIN_DIR="$(cd "$(dirname "$(command -v $PYTHON)")" && pwd)"
 export PATH="$PYTHON_BIN_DIR:$PATH"     # the `gs` of that environment first
 status=0
 $PYTHON -m pytest -q -p no:cacheprovider "$@" || status=$?
-# The HIL suite again, against the firmware in simavr (it ran against the emulator above);
-# not when the caller picked tests of their own. The firmware's maze runs do not pass yet
-# (issue 8: its controller is not yet the mirror of the Python one, see
-# arduino/wip/controller-mirror.md), so CI runs the link and safety tests there; the
-# whole suite is `python3 -m pytest tests/hil --board sim`.
+# The HIL suite again, against the firmware in simavr (it ran against the emulator above):
+# protocol HIL and pin-level co-simulation on paper-4x4 and three classic 16x16 mazes (about
+# 5 minutes here); not when the caller picked tests of their own.
 if [ $# -eq 0 ]; then
-    $PYTHON -m pytest -q -p no:cacheprovider --board sim tests/hil/test_board_link.py \
-        tests/hil/test_safety.py \
-        "tests/hil/test_maze_runs.py::test_gs_hil_refuses_bad_arguments_in_one_line" || status=$?
+    $PYTHON -m pytest -q -p no:cacheprovider --board sim tests/hil || status=$?
 fi
 exit $status

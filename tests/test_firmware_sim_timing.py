@@ -71,8 +71,6 @@ def test_full_flood_fill_within_48000_cycles(run, record_property):
     assert flood.max_cycles <= FLOOD_BUDGET_CYCLES
 
 
-@pytest.mark.xfail(strict=True, reason="the control tick takes up to ~10,100 cycles against 8,000 "
-                   "(issue 7 open; docs/BENCHMARKS.md)")
 def test_control_tick_within_8000_cycles(run, record_property):
     stats, diagnostics = run
     tick = stats.regions.get(REGION_TICK)
@@ -84,7 +82,6 @@ def test_control_tick_within_8000_cycles(run, record_property):
     assert tick.max_cycles <= TICK_BUDGET_CYCLES
 
 
-@pytest.mark.xfail(strict=True, reason="81 B of SRAM stay unused against 256 (issue 7 open)")
 def test_stack_leaves_256_bytes_unused(run, record_property):
     stats, diagnostics = run
     record_property("stack_unused_bytes", stats.stack_unused_bytes)
