@@ -13,7 +13,7 @@
 /* 65536 * f(u / 65536) for u in [0, 65536), f(x) = x + the table's departure (ir_tables.h),
  * rounded: Newton's forward quadratic through the nodes i, i + 1, i + 2 of u's interval i,
  * g = g0 + s * d1 - s * (1 - s) / 2 * d2 with s the position in the interval, in units of 2^-34
- * (Q18 * Q16): |g0| <= 22,563 and |d1| <= 1,768 (gen_ir_tables.py) keep it inside an int32. The
+ * (Q18 * Q16; g0 * 2^16 is a multiplication because a left shift of a negative value is undefined): |g0| <= 22,563 and |d1| <= 1,768 (gen_ir_tables.py) keep it inside an int32. The
  * scales make every shift but two a whole number of bytes (free on the AVR; a shift loop costs
  * some 6 cycles per bit of a 32-bit value), and no product is wider than 16 x 16 -> 32 bits. */
 static uint32_t table_q16(const int16_t *table, uint16_t u) {
@@ -28,7 +28,7 @@ static uint32_t table_q16(const int16_t *table, uint16_t u) {
    * of Q18, so the truncation costs below 0.05 of the result's last bit) */
   uint8_t s_q8 = (uint8_t)(s_q16 >> 8);
   uint16_t spread_q16 = (uint16_t)((uint16_t)s_q8 * (uint8_t)~s_q8);
-  int32_t departure_q34 = ((int32_t)g0 << 16) + (int32_t)d1 * s_q16 - (((int32_t)d2 * spread_q16) >> 1);
+  int32_t departure_q34 = (int32_t)g0 * 65536L + (int32_t)d1 * s_q16 - (((int32_t)d2 * spread_q16) >> 1);
   int16_t departure_q16 = (int16_t)((int16_t)((departure_q34 + (1L << 17)) >> 16) >> 2); /* rounded */
   return (uint32_t)((int32_t)u + departure_q16);
 }
