@@ -1,6 +1,7 @@
 /* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
  * the same name without the leading underscore). */
 #include "controller.h"
+#include <string.h>
 #include "params.h"
 #include "protocol_generated.h"
 
@@ -30,6 +31,10 @@ void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
 }
 
 void Controller::init() {
+  /* Python builds a new controller: every field whose initial value there is 0, 0.0 or False is
+   * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
+   * the non-zero fields follow. */
+  memset(this, 0, sizeof *this);
   width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
   height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
   default_goal_cells = goal_cells = goal_cells_from_params(width, height);
@@ -38,31 +43,12 @@ void Controller::init() {
   walls.reset();
   motion.init();
   navigator.init(width, height, goal_cells);
-  state = STATE_IDLE;
-  phase = RUN_PHASE_NONE;
-  cell_x = NAV_START_X;
-  cell_y = NAV_START_Y;
-  heading = 0;
-  for (uint8_t i = 0; i < sizeof visited; i++) visited[i] = 0;
+  /* state IDLE, phase RUN_PHASE_NONE, the start cell (0, 0) facing North: all zero */
   mark_visited(cell_x, cell_y);
-  estop_latched = false;
-  time_ms = 0;
-  ticked = false;
   references_stale = true;
-  encoder_left = encoder_right = 0;
   pending_direction = DIRECTION_NONE;
-  pending_turn = 0;
-  pending_cells = cells_entered = 0;
-  finish_at_goal = return_requested = false;
-  run_start_ms = 0;
-  run_moves = run_turns = run_floods_start = 0;
-  plan_pending = pose_pending = false;
-  pose_dt_ms = 0;
   theta_reset_heading = -1;
-  event_head = event_count = 0;
-  events_dropped = 0;
   wall_update_cell = -1;
-  wall_update_mask = 0;
   cell_centre_pose(cell_x, cell_y, heading);
 }
 

@@ -1,16 +1,16 @@
 /* motion.cpp: see motion.h (each method is the Python method of the same name, without the
  * leading underscore). */
 #include "motion.h"
+#include <math.h>
+#include <string.h>
 #include "params.h"
 
 int16_t round_to_i16(float value) {
   if (!(value < 32767.0f)) return value != value ? 0 : 32767; /* NaN: 0 */
   if (value < -32767.0f) return -32767;
-  int16_t n = (int16_t)value; /* towards zero */
-  float fraction = value - (float)n;
-  if (fraction > 0.5f || (fraction == 0.5f && (n & 1))) n++;
-  else if (fraction < -0.5f || (fraction == -0.5f && (n & 1))) n--;
-  return n;
+  /* lrint rounds half to even in the default rounding mode (avr-libc always), as Python's
+   * round(); the value is within +-32767 here, so the long fits an int16_t. */
+  return (int16_t)lrintf(value);
 }
 
 int16_t clamp_pwm(float value) {
@@ -28,19 +28,12 @@ static float magnitude_floor(float value, float floor, float limit) {
 }
 
 void Motion::init() {
+  /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
+  memset(this, 0, sizeof *this);
   kind = MOTION_NONE;
   stage = STAGE_DONE;
-  profile.init(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
-  pd.reset();
-  heading_reference_counts = distance_reference_counts = 0.0f;
-  start_left = start_right = 0;
-  target_counts = progress_counts = 0.0f;
+  profile.phase = PROFILE_DONE; /* TrapezoidProfile(): zeros, phase DONE */
   turn_sign = 1;
-  brake_ticks = still_ticks = settled_ticks = align_measure_ticks = 0;
-  stall_ms = 0;
-  elapsed_ms = 0;
-  stalled = align_squaring = false;
-  align_distance_error_mm = align_rotation_error_mm = align_target_mm = 0.0f;
   output_brake();
 }
 
