@@ -19,13 +19,20 @@ int16_t clamp_pwm(float value) {
   return round_to_i16(value);
 }
 
+/* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
+ * _magnitude_floor; fabsf is a bit operation, so one magnitude test replaces two comparisons). */
 static float magnitude_floor(float value, float floor, float limit) {
-  if (value > limit) return limit;
-  if (value < -limit) return -limit;
-  if (0.0f < value && value < floor) return floor;
-  if (-floor < value && value < 0.0f) return -floor;
-  return value;
+  float magnitude = fabsf(value);
+  if (magnitude > limit) magnitude = limit;
+  else if (0.0f < magnitude && magnitude < floor) magnitude = floor;
+  else return value;
+  return value < 0.0f ? -magnitude : magnitude;
 }
+
+/* 0.5 * counts, for a sum or difference of encoder counts: Python's 0.5 * (a + b). Exact in f32
+ * below 2^24 counts; one out-of-line call instead of a conversion and a multiplication at each
+ * of its eight uses. */
+static __attribute__((noinline)) float half_counts(int32_t counts) { return 0.5f * (float)counts; }
 
 void Motion::init() {
   /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
@@ -39,7 +46,7 @@ void Motion::init() {
 
 void Motion::set_references(int32_t encoder_left, int32_t encoder_right) {
   heading_reference_counts = (float)(encoder_left - encoder_right);
-  distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
+  distance_reference_counts = half_counts(encoder_left + encoder_right);
 }
 
 void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
@@ -60,7 +67,11 @@ void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, in
                           const RobotGeometry &geometry) {
   begin(MOTION_FORWARD, encoder_left, encoder_right);
   distance_reference_counts += (float)cells * geometry.cell_counts;
-  target_counts = distance_reference_counts - 0.5f * (float)(encoder_left + encoder_right);
+  target_counts = distance_reference_counts - half_counts(encoder_left + encoder_right);
+  init_profile(max_pwm);
+}
+
+void Motion::init_profile(float max_pwm) {
   profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), max_pwm,
                param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
                param_value(PARAM_PROFILE_DECEL_COUNTS));
@@ -69,13 +80,12 @@ void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, in
 void Motion::turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
                        const RobotGeometry &geometry) {
   begin(MOTION_TURN, encoder_left, encoder_right);
-  heading_reference_counts += 2.0f * (float)quarter_turns * geometry.quarter_turn_counts;
+  /* 2.0 * quarter_turns and 0.5 * turn_sign are exact small numbers: formed without float ops */
+  heading_reference_counts += (float)(2 * quarter_turns) * geometry.quarter_turn_counts;
   turn_sign = quarter_turns > 0 ? 1 : -1;
   float difference_now = (float)(encoder_left - encoder_right);
-  target_counts = 0.5f * (float)turn_sign * (heading_reference_counts - difference_now);
-  profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), param_value(PARAM_TURN_MAX_PWM),
-               param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
-               param_value(PARAM_PROFILE_DECEL_COUNTS));
+  target_counts = (turn_sign > 0 ? 0.5f : -0.5f) * (heading_reference_counts - difference_now);
+  init_profile(param_value(PARAM_TURN_MAX_PWM));
 }
 
 void Motion::align_init(int32_t encoder_left, int32_t encoder_right) {
@@ -109,9 +119,9 @@ void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_l
 
 void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                      const WallSensor &walls) {
-  progress_counts = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
-  float speed = 0.5f * (float)(delta_left + delta_right);
-  if (speed < 0.0f) speed = 0.0f;
+  progress_counts = half_counts((encoder_left - start_left) + (encoder_right - start_right));
+  int32_t speed_sum = delta_left + delta_right; /* speed < 0.0 exactly when the sum is < 0 */
+  float speed = half_counts(speed_sum < 0 ? 0 : speed_sum);
   float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
@@ -130,15 +140,19 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
 
 void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
   int32_t turned = (encoder_left - start_left) - (encoder_right - start_right);
-  progress_counts = 0.5f * (float)(turn_sign * turned);
-  float speed = 0.5f * (float)(turn_sign * (delta_left - delta_right));
-  if (speed < 0.0f) speed = 0.0f;
+  int32_t speed_difference = delta_left - delta_right;
+  if (turn_sign < 0) { /* sign * x without a multiplication */
+    turned = -turned;
+    speed_difference = -speed_difference;
+  }
+  progress_counts = half_counts(turned);
+  float speed = half_counts(speed_difference < 0 ? 0 : speed_difference);
   float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
     return;
   }
-  float drift = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
+  float drift = half_counts((encoder_left - start_left) + (encoder_right - start_right));
   float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
   float signed_pwm = turn_sign > 0 ? pwm : -pwm;
   output_drive(signed_pwm - correction, -signed_pwm - correction);
@@ -161,7 +175,7 @@ void Motion::align(const WallSensor &walls) {
         return;
       }
       float rotation_mm = align_rotation_error_mm;
-      align_squaring = rotation_mm > ALIGN_SQUARE_MIN_MM || rotation_mm < -ALIGN_SQUARE_MIN_MM;
+      align_squaring = fabsf(rotation_mm) > ALIGN_SQUARE_MIN_MM; /* > 5 or < -5 */
     }
     return;
   }
@@ -170,8 +184,8 @@ void Motion::align(const WallSensor &walls) {
   float distance_f = align_distance_error_mm;
   float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
   pd.error = rotation_f;
-  bool distance_ok = -ALIGN_TOLERANCE_MM <= distance_f && distance_f <= ALIGN_TOLERANCE_MM;
-  bool rotation_ok = -ALIGN_TOLERANCE_MM <= rotation_f && rotation_f <= ALIGN_TOLERANCE_MM;
+  bool distance_ok = fabsf(distance_f) <= ALIGN_TOLERANCE_MM; /* -1.5 <= x <= 1.5 */
+  bool rotation_ok = fabsf(rotation_f) <= ALIGN_TOLERANCE_MM;
   if (distance_ok && rotation_ok) {
     settled_ticks++;
     if (settled_ticks >= ALIGN_SETTLE_TICKS) {
@@ -223,11 +237,9 @@ void Motion::brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_le
 
 void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
   stage = STAGE_DONE;
-  if (kind == MOTION_TURN) {
-    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
-  } else if (kind == MOTION_ALIGN) {
-    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
-    if (align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
+  if (kind == MOTION_TURN || kind == MOTION_ALIGN) {
+    distance_reference_counts = half_counts(encoder_left + encoder_right);
+    if (kind == MOTION_ALIGN && align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
   }
 }
 

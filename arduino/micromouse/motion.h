@@ -85,6 +85,8 @@ struct Motion {
 
  private:
   void begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right);
+  /* profile.init over target_counts with the profile parameters (forward_init, turn_init) */
+  void init_profile(float max_pwm);
   void forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                const WallSensor &walls);
   void turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right);
