@@ -13,7 +13,8 @@ int16_t round_to_i16(float value) {
   return (int16_t)lrintf(value);
 }
 
-int16_t clamp_pwm(float value) {
+/* out of line: output_drive calls it twice */
+__attribute__((noinline)) int16_t clamp_pwm(float value) {
   if (value > PWM_LIMIT) return PWM_LIMIT;
   if (value < -PWM_LIMIT) return -PWM_LIMIT;
   return round_to_i16(value);
@@ -21,7 +22,7 @@ int16_t clamp_pwm(float value) {
 
 /* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
  * _magnitude_floor; fabsf is a bit operation, so one magnitude test replaces two comparisons). */
-static float magnitude_floor(float value, float floor, float limit) {
+static __attribute__((noinline)) float magnitude_floor(float value, float floor, float limit) {
   float magnitude = fabsf(value);
   if (magnitude > limit) magnitude = limit;
   else if (0.0f < magnitude && magnitude < floor) magnitude = floor;
@@ -249,7 +250,8 @@ void Motion::output_drive(float left, float right) {
   mode_left = mode_right = MOTOR_DRIVE;
 }
 
-void Motion::output_brake() {
+/* out of line: it is the outcome of most branches of the tick (LTO would copy it into each) */
+__attribute__((noinline)) void Motion::output_brake() {
   pwm_left = pwm_right = 0;
   mode_left = mode_right = MOTOR_SHORT_BRAKE;
 }
