@@ -5,20 +5,24 @@
 #include <string.h>
 #include "params.h"
 
-int16_t round_to_i16(float value) {
-  if (!(value < 32767.0f)) return value != value ? 0 : 32767; /* NaN: 0 */
-  if (value < -32767.0f) return -32767;
-  /* lrint rounds half to even in the default rounding mode (avr-libc always), as Python's
-   * round(); the value is within +-32767 here, so the long fits an int16_t. */
+static inline uint32_t float_bits(float value) {
+  uint32_t bits;
+  memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+/* int(round(value)) with the result saturated to +-limit (an integer); NaN: 0. One magnitude
+ * test (fabsf is a bit operation) instead of two comparisons; lrint rounds half to even in the
+ * default rounding mode (avr-libc always), as Python's round(). */
+static __attribute__((noinline)) int16_t round_saturated(float value, float limit) {
+  if (fabsf(value) > limit) return (int16_t)(float_bits(value) >> 31 ? -limit : limit);
+  if ((float_bits(value) & 0x7FFFFFFFUL) > 0x7F800000UL) return 0; /* NaN */
   return (int16_t)lrintf(value);
 }
 
-/* out of line: output_drive calls it twice */
-__attribute__((noinline)) int16_t clamp_pwm(float value) {
-  if (value > PWM_LIMIT) return PWM_LIMIT;
-  if (value < -PWM_LIMIT) return -PWM_LIMIT;
-  return round_to_i16(value);
-}
+int16_t round_to_i16(float value) { return round_saturated(value, 32767.0f); }
+
+int16_t clamp_pwm(float value) { return round_saturated(value, (float)PWM_LIMIT); }
 
 /* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
  * _magnitude_floor; fabsf is a bit operation, so one magnitude test replaces two comparisons). */
@@ -30,10 +34,16 @@ static __attribute__((noinline)) float magnitude_floor(float value, float floor,
   return value < 0.0f ? -magnitude : magnitude;
 }
 
-/* 0.5 * counts, for a sum or difference of encoder counts: Python's 0.5 * (a + b). Exact in f32
- * below 2^24 counts; one out-of-line call instead of a conversion and a multiplication at each
- * of its eight uses. */
-static __attribute__((noinline)) float half_counts(int32_t counts) { return 0.5f * (float)counts; }
+/* 0.5 * counts, for a sum or difference of encoder counts: Python's 0.5 * (a + b), the same f32
+ * as 0.5f * (float)counts (exact below 2^24 counts). The halving is one less in the exponent
+ * field (|value| >= 1 is far from the denormals), not a soft-float multiplication. */
+static __attribute__((noinline)) float half_counts(int32_t counts) {
+  float value = (float)counts;
+  if (counts == 0) return value;
+  uint32_t bits = float_bits(value) - (1UL << 23);
+  memcpy(&value, &bits, sizeof value);
+  return value;
+}
 
 void Motion::init() {
   /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
