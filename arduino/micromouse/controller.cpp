@@ -144,29 +144,17 @@ void Controller::sense_update() {
   if (sensed & WALL_FLAG_RIGHT) walls_mask |= wall_bit(turn_right(heading));
   uint8_t x = cell_x, y = cell_y;
   const KnownMap &map = nav.known_map();
-  uint8_t before[5];
+  uint8_t before[5]; /* _neighbourhood_bytes */
   for (uint8_t k = 0; k < 5; k++) {
-    uint8_t cx = x, cy = y;
-    if (k > 0) {
-      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
-      if (!map.in_bounds(nx, ny)) continue;
-      cx = (uint8_t)nx;
-      cy = (uint8_t)ny;
-    }
-    before[k] = map.cells[(uint16_t)cy * width + cx];
+    int16_t index = neighbourhood_index(x, y, k);
+    if (index >= 0) before[k] = map.cells[index];
   }
   uint8_t phase_before = phase;
   uint8_t direction = nav.step(x, y, heading, seen_mask, walls_mask);
   uint8_t changed = 0; /* _report_wall_updates */
   for (uint8_t k = 0; k < 5; k++) {
-    uint8_t cx = x, cy = y;
-    if (k > 0) {
-      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
-      if (!map.in_bounds(nx, ny)) continue;
-      cx = (uint8_t)nx;
-      cy = (uint8_t)ny;
-    }
-    if (map.cells[(uint16_t)cy * width + cx] != before[k]) changed |= (uint8_t)(1u << k);
+    int16_t index = neighbourhood_index(x, y, k);
+    if (index >= 0 && map.cells[index] != before[k]) changed |= (uint8_t)(1u << k);
   }
   if (changed) {
     wall_update_cell = (int16_t)((uint16_t)y * width + x);
@@ -199,6 +187,16 @@ void Controller::sense_update() {
     return;
   }
   dispatch(direction, 1, sensed & WALL_FLAG_FRONT);
+}
+
+int16_t Controller::neighbourhood_index(uint8_t x, uint8_t y, uint8_t k) const {
+  int16_t nx = x, ny = y;
+  if (k > 0) {
+    nx += dir_dx((uint8_t)(k - 1));
+    ny += dir_dy((uint8_t)(k - 1));
+    if (!navigator.known_map().in_bounds(nx, ny)) return -1;
+  }
+  return (int16_t)((uint16_t)ny * width + (uint16_t)nx);
 }
 
 void Controller::reached_goal() {

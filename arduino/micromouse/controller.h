@@ -106,6 +106,9 @@ class Controller {
  private:
   void run_state_machine(int32_t left, int32_t right, uint16_t dt_ms);
   void sense_update();
+  /* The map index of (x, y) (k = 0) or of its neighbour in direction k - 1, -1 outside the maze
+   * (the cells of Python's _neighbourhood_bytes and _report_wall_updates). */
+  int16_t neighbourhood_index(uint8_t x, uint8_t y, uint8_t k) const;
   void reached_goal();
   void dispatch(uint8_t direction, uint8_t cells, bool front_wall);
   void start_turn();

@@ -60,7 +60,8 @@ void Motion::set_references(int32_t encoder_left, int32_t encoder_right) {
   distance_reference_counts = half_counts(encoder_left + encoder_right);
 }
 
-void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
+/* out of line: the three *_init start with it (LTO would copy it into each) */
+__attribute__((noinline)) void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
   kind = new_kind;
   stage = STAGE_RUN;
   start_left = encoder_left;

@@ -1,6 +1,7 @@
 /* odometry.cpp: see odometry.h. */
 #include "odometry.h"
 #include <math.h>
+#include <string.h>
 
 #define TWO_PI_F 6.2831853f
 #define PI_F 3.14159265f
@@ -12,11 +13,7 @@ float wrap_angle_rad(float angle_rad) {
 }
 
 void Odometry::init() {
-  x_mm = y_mm = theta_rad = 0.0f;
-  encoder_left = encoder_right = 0;
-  delta_left_counts = delta_right_counts = 0;
-  speed_left_mm_s = speed_right_mm_s = 0.0f;
-  primed = false;
+  memset(this, 0, sizeof *this); /* Python's constructor: every field 0, 0.0 or False (zero bits) */
 }
 
 void Odometry::reset(float x, float y, float theta) {
