@@ -26,8 +26,13 @@ void Controller::mark_visited(uint8_t x, uint8_t y) {
   visited[index >> 3] |= (uint8_t)(1u << (index & 7));
 }
 
+/* (x + 0.5) * CELL_MM is (2x + 1) * CELL_MM / 2, an integer number of mm below 2^24 (exact in
+ * f32): one int -> float conversion instead of three float operations per coordinate. */
+static_assert(CELL_MM / 2 == (int16_t)(CELL_MM / 2), "cell_centre_mm needs an even CELL_MM in mm");
+static float cell_centre_mm(uint8_t index) { return (float)((2 * (int16_t)index + 1) * (int16_t)(CELL_MM / 2)); }
+
 void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
-  odometry.reset(((float)x + 0.5f) * CELL_MM, ((float)y + 0.5f) * CELL_MM, HEADING_THETA_RAD[h & 3]);
+  odometry.reset(cell_centre_mm(x), cell_centre_mm(y), HEADING_THETA_RAD[h & 3]);
 }
 
 void Controller::init() {
@@ -429,7 +434,9 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
     events_dropped++;
     return;
   }
-  QueuedEvent &e = events[(uint8_t)((event_head + event_count) % EVENT_QUEUE_LENGTH)];
+  uint8_t slot = (uint8_t)(event_head + event_count); /* < 2 x EVENT_QUEUE_LENGTH: no division */
+  if (slot >= EVENT_QUEUE_LENGTH) slot = (uint8_t)(slot - EVENT_QUEUE_LENGTH);
+  QueuedEvent &e = events[slot];
   int32_t floods = (int32_t)navigator.flood_count() - run_floods_start;
   e.kind = kind;
   e.phase = phase;
@@ -447,7 +454,7 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
 bool Controller::pop_event(QueuedEvent *out) {
   if (!event_count) return false;
   *out = events[event_head];
-  event_head = (uint8_t)((event_head + 1) % EVENT_QUEUE_LENGTH);
+  event_head = (uint8_t)(event_head + 1 == EVENT_QUEUE_LENGTH ? 0 : event_head + 1);
   event_count--;
   return true;
 }
