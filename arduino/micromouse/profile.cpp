@@ -2,11 +2,12 @@
 #include "profile.h"
 
 float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
-  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f)
-    return speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  /* the lag term of both returns, formed once (0 when the speed is not positive) */
+  float lag_counts = speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f) return lag_counts;
   float ticks = (pwm - floor_pwm) / decel_pwm;
-  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (2.0f * pwm);
-  return ticks * mean_speed + speed_counts_per_tick * PROFILE_LAG_TICKS;
+  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (pwm + pwm); /* 2 * pwm, exact */
+  return ticks * mean_speed + lag_counts;
 }
 
 void TrapezoidProfile::init(float total, float start, float max, float accel, float decel,
