@@ -65,9 +65,7 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   uint16_t dt_ms = dt <= 0 ? period_ms : (dt > 65535 ? 65535 : (uint16_t)dt);
   time_ms = sensors.time_ms;
   ticked = true;
-  int32_t left = sensors.encoder_left, right = sensors.encoder_right;
-  encoder_left = left;
-  encoder_right = right;
+  int32_t left = sensors.encoder_left, right = sensors.encoder_right; /* Python's encoder_left/right */
   if (references_stale) {
     motion.set_references(left, right);
     references_stale = false;
@@ -222,7 +220,7 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
   }
   pending_turn = delta == 1 ? 1 : (delta == 3 ? -1 : 2);
   if (front_wall) {
-    motion.align_init(encoder_left, encoder_right);
+    motion.align_init(odometry.encoder_left, odometry.encoder_right);
     state = STATE_ALIGN_FRONT;
   } else {
     start_turn();
@@ -231,14 +229,14 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
 
 void Controller::start_turn() {
   geometry.load();
-  motion.turn_init(pending_turn, encoder_left, encoder_right, geometry);
+  motion.turn_init(pending_turn, odometry.encoder_left, odometry.encoder_right, geometry);
   state = STATE_EXECUTE_TURN;
 }
 
 void Controller::start_forward() {
   geometry.load();
   float max_pwm = param_value(navigator.mode == RUN_SPEED ? PARAM_SPEEDRUN_MAX_PWM : PARAM_PROFILE_MAX_PWM);
-  motion.forward_init(pending_cells, max_pwm, encoder_left, encoder_right, geometry);
+  motion.forward_init(pending_cells, max_pwm, odometry.encoder_left, odometry.encoder_right, geometry);
   cells_entered = 0;
   state = STATE_EXECUTE_FORWARD;
 }

@@ -55,7 +55,8 @@ class Controller {
   uint32_t time_ms;
   bool ticked;
   bool references_stale;
-  int32_t encoder_left, encoder_right;
+  /* Python's encoder_left/right (the last reading) are odometry.encoder_left/right: both are set
+   * from the same reading at every tick, before anything reads them; kept once for SRAM. */
   uint8_t pending_direction;
   int8_t pending_turn;
   uint8_t pending_cells;

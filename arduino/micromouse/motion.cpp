@@ -151,7 +151,9 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
 }
 
 void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
-  int32_t turned = (encoder_left - start_left) - (encoder_right - start_right);
+  int32_t left_counts = encoder_left - start_left, right_counts = encoder_right - start_right;
+  int32_t turned = left_counts - right_counts;
+  int32_t drift_counts = left_counts + right_counts;
   int32_t speed_difference = delta_left - delta_right;
   if (turn_sign < 0) { /* sign * x without a multiplication */
     turned = -turned;
@@ -164,7 +166,7 @@ void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_lef
     enter_brake();
     return;
   }
-  float drift = half_counts((encoder_left - start_left) + (encoder_right - start_right));
+  float drift = half_counts(drift_counts);
   float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
   float signed_pwm = turn_sign > 0 ? pwm : -pwm;
   output_drive(signed_pwm - correction, -signed_pwm - correction);
