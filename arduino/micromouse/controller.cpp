@@ -60,9 +60,9 @@ void Controller::init() {
 /* ---- the control tick ---- */
 
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
-  uint16_t period_ms = (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS);
-  int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : (int32_t)period_ms;
-  uint16_t dt_ms = dt <= 0 ? period_ms : (dt > 65535 ? 65535 : (uint16_t)dt);
+  int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
+  /* control_period_ms (a float to convert) only when it is the answer: the first tick, or dt <= 0 */
+  uint16_t dt_ms = dt <= 0 ? (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
   time_ms = sensors.time_ms;
   ticked = true;
   int32_t left = sensors.encoder_left, right = sensors.encoder_right; /* Python's encoder_left/right */

@@ -34,16 +34,17 @@ static __attribute__((noinline)) float magnitude_floor(float value, float floor,
   return value < 0.0f ? -magnitude : magnitude;
 }
 
-/* 0.5 * counts, for a sum or difference of encoder counts: Python's 0.5 * (a + b), the same f32
- * as 0.5f * (float)counts (exact below 2^24 counts). The halving is one less in the exponent
- * field (|value| >= 1 is far from the denormals), not a soft-float multiplication. */
-static __attribute__((noinline)) float half_counts(int32_t counts) {
+__attribute__((noinline)) float counts_halved(int32_t counts, uint8_t halvings) {
   float value = (float)counts;
   if (counts == 0) return value;
-  uint32_t bits = float_bits(value) - (1UL << 23);
+  /* |value| >= 1: lowering the exponent field by <= 2 stays far from the denormals (two constant
+   * steps: a variable 32-bit shift would be a loop on the AVR) */
+  uint32_t bits = float_bits(value) - (halvings == 2 ? 2UL << 23 : 1UL << 23);
   memcpy(&value, &bits, sizeof value);
   return value;
 }
+
+static_assert(BRAKE_LEAD_TICKS == 0.5f, "forward() and turn() form speed * BRAKE_LEAD_TICKS as a halving");
 
 void Motion::init() {
   /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
@@ -133,8 +134,10 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
                      const WallSensor &walls) {
   progress_counts = half_counts((encoder_left - start_left) + (encoder_right - start_right));
   int32_t speed_sum = delta_left + delta_right; /* speed < 0.0 exactly when the sum is < 0 */
-  float speed = half_counts(speed_sum < 0 ? 0 : speed_sum);
-  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  if (speed_sum < 0) speed_sum = 0;
+  float speed = half_counts(speed_sum);
+  /* speed * BRAKE_LEAD_TICKS = speed_sum / 4, exact */
+  float pwm = profile.update(progress_counts, speed, counts_halved(speed_sum, 2));
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
     return;
@@ -160,8 +163,9 @@ void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_lef
     speed_difference = -speed_difference;
   }
   progress_counts = half_counts(turned);
-  float speed = half_counts(speed_difference < 0 ? 0 : speed_difference);
-  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  if (speed_difference < 0) speed_difference = 0;
+  float speed = half_counts(speed_difference);
+  float pwm = profile.update(progress_counts, speed, counts_halved(speed_difference, 2)); /* as forward */
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
     return;

@@ -29,7 +29,7 @@
 #define STAGE_BRAKE 1
 #define STAGE_DONE 2
 
-#define BRAKE_LEAD_TICKS 0.5f
+#define BRAKE_LEAD_TICKS 0.5f /* forward/turn form speed * 0.5 exactly as counts_halved(.., 2) */
 #define BRAKE_STILL_TICKS 2
 #define BRAKE_MAX_TICKS 25
 #define STALL_MS 1000
@@ -47,6 +47,12 @@
 int16_t round_to_i16(float value);
 /* int(round(value)) clamped to +-PWM_LIMIT (round half to even, as Python). */
 int16_t clamp_pwm(float value);
+
+/* counts * 0.5^halvings (halvings 1 or 2) as f32, for sums and differences of encoder counts:
+ * the same f32 as 0.5f * (float)counts (exact below 2^24 counts), with the halving done in the
+ * exponent field instead of a soft-float multiplication. half_counts: Python's 0.5 * (a + b). */
+float counts_halved(int32_t counts, uint8_t halvings);
+static inline float half_counts(int32_t counts) { return counts_halved(counts, 1); }
 
 struct Motion {
   uint8_t kind;  /* MOTION_* */
