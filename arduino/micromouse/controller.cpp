@@ -420,6 +420,9 @@ uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t 
 int16_t Controller::pd_error() const { return motion.is_active() ? round_to_i16(motion.pd.error) : 0; }
 int16_t Controller::profile_pwm() const { return motion.is_active() ? round_to_i16(motion.profile.pwm) : 0; }
 
+/* out of line: five emits pass it (each inline copy is a 32-bit subtraction of two fields) */
+__attribute__((noinline)) uint32_t Controller::run_duration_ms() const { return time_ms - run_start_ms; }
+
 void Controller::set_phase(uint8_t new_phase) {
   if (new_phase != phase) {
     phase = new_phase;

@@ -121,7 +121,7 @@ class Controller {
   void finish_run();
   void fail_run(uint8_t reason);
   void end_run(uint8_t new_phase);
-  uint32_t run_duration_ms() const { return time_ms - run_start_ms; }
+  uint32_t run_duration_ms() const;
   void set_phase(uint8_t new_phase);
   void emit(uint8_t kind, int32_t count, uint32_t duration_ms);
   void mark_visited(uint8_t x, uint8_t y);

@@ -34,6 +34,11 @@ static __attribute__((noinline)) float magnitude_floor(float value, float floor,
   return value < 0.0f ? -magnitude : magnitude;
 }
 
+/* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
+static __attribute__((noinline)) float smoothed(float average, float sample) {
+  return average + ALIGN_FILTER * (sample - average);
+}
+
 __attribute__((noinline)) float counts_halved(int32_t counts, uint8_t halvings) {
   float value = (float)counts;
   if (counts == 0) return value;
@@ -197,8 +202,8 @@ void Motion::align(const WallSensor &walls) {
     }
     return;
   }
-  align_distance_error_mm += ALIGN_FILTER * (distance_error - align_distance_error_mm);
-  align_rotation_error_mm += ALIGN_FILTER * (rotation_error - align_rotation_error_mm);
+  align_distance_error_mm = smoothed(align_distance_error_mm, distance_error);
+  align_rotation_error_mm = smoothed(align_rotation_error_mm, rotation_error);
   float distance_f = align_distance_error_mm;
   float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
   pd.error = rotation_f;

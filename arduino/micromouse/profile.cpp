@@ -33,10 +33,11 @@ float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_ti
     pwm = 0.0f;
     return 0.0f;
   }
-  if (phase != PROFILE_DECEL) {
-    float needed = stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick);
-    if (remaining <= decel_counts || remaining <= needed + brake_lead) phase = PROFILE_DECEL;
-  }
+  /* stopping_counts (two divisions) only when the paper's decel point has not decided it */
+  if (phase != PROFILE_DECEL &&
+      (remaining <= decel_counts ||
+       remaining <= stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick) + brake_lead))
+    phase = PROFILE_DECEL;
   if (phase == PROFILE_ACCEL) {
     pwm += accel_pwm;
     if (pwm >= max_pwm) {
