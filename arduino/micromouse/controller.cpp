@@ -7,7 +7,14 @@
 
 #define ALL_SIDE_WALLS (WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT)
 
-static const float HEADING_THETA_RAD[4] = {1.5707963f, 0.0f, -1.5707963f, 3.1415927f}; /* N E S W */
+/* Python's HEADING_THETA_RAD (N, E, S, W), as branches: their constants live in flash, where a
+ * const float table would take 16 B of SRAM on the AVR. */
+static float heading_theta_rad(uint8_t h) {
+  if (h == 0) return 1.5707963f;
+  if (h == 1) return 0.0f;
+  if (h == 2) return -1.5707963f;
+  return 3.1415927f;
+}
 
 GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
   GoalArea goal = {(uint8_t)param_value(PARAM_GOAL_X), (uint8_t)param_value(PARAM_GOAL_Y),
@@ -32,7 +39,7 @@ static_assert(CELL_MM / 2 == (int16_t)(CELL_MM / 2), "cell_centre_mm needs an ev
 static float cell_centre_mm(uint8_t index) { return (float)((2 * (int16_t)index + 1) * (int16_t)(CELL_MM / 2)); }
 
 void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
-  odometry.reset(cell_centre_mm(x), cell_centre_mm(y), HEADING_THETA_RAD[h & 3]);
+  odometry.reset(cell_centre_mm(x), cell_centre_mm(y), heading_theta_rad(h & 3));
 }
 
 void Controller::init() {
@@ -89,7 +96,7 @@ void Controller::after_tick() {
   pose_pending = false;
   odometry.update_pose(pose_dt_ms, pose_mm_per_count, pose_wheel_base_mm);
   if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
-    odometry.theta_rad = HEADING_THETA_RAD[theta_reset_heading];
+    odometry.theta_rad = heading_theta_rad((uint8_t)theta_reset_heading);
     theta_reset_heading = -1;
   }
 }
