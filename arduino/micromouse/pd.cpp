@@ -3,14 +3,12 @@
 
 void PdController::reset() {
   error = 0.0f;
-  previous_error = 0.0f;
   primed = false;
 }
 
 /* out of line: forward and turn both call it (LTO would otherwise copy it into each) */
 __attribute__((noinline)) float PdController::update(float new_error, float kp, float kd) {
   float derivative = primed ? new_error - error : 0.0f;
-  previous_error = primed ? error : new_error;
   error = new_error;
   primed = true;
   return kp * new_error + kd * derivative;

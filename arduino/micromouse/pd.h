@@ -4,9 +4,9 @@
 #ifndef MICROMOUSE_PD_H
 #define MICROMOUSE_PD_H
 
+/* Python's previous_error is not kept: nothing reads it (4 B of SRAM). */
 struct PdController {
   float error;          /* the last input (TELEMETRY.pd_error) */
-  float previous_error;
   bool primed;          /* the first update after reset() has no derivative term */
 
   void reset();

@@ -18,7 +18,6 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
   accel_pwm = accel;
   decel_pwm = decel;
   decel_counts = decel_at_counts;
-  brake_lead_counts = 0.0f;
   pwm = start_pwm;
   phase = total > 0.0f ? PROFILE_ACCEL : PROFILE_DONE;
   if (phase == PROFILE_DONE) pwm = 0.0f;
@@ -27,7 +26,6 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
 float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
   if (phase == PROFILE_DONE) return 0.0f;
   float remaining = total_counts - travelled_counts;
-  brake_lead_counts = brake_lead;
   if (remaining <= brake_lead) {
     phase = PROFILE_DONE;
     pwm = 0.0f;

@@ -25,7 +25,8 @@ struct TrapezoidProfile {
   float accel_pwm;
   float decel_pwm;
   float decel_counts;
-  float brake_lead_counts;
+  /* Python's brake_lead_counts (the last update's brake_lead) is not kept: nothing reads it (4 B
+   * of SRAM). */
   float pwm;
   unsigned char phase;
 
