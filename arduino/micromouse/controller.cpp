@@ -49,7 +49,7 @@ void Controller::init() {
   memset(this, 0, sizeof *this);
   width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
   height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
-  default_goal_cells = goal_cells = goal_cells_from_params(width, height);
+  GoalArea goal_cells = goal_cells_from_params(width, height);
   geometry.load();
   odometry.init();
   walls.reset();
@@ -334,13 +334,10 @@ uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t ta
     if (target_y >= height) { *detail = 3; return RESULT_OUT_OF_RANGE; }
   }
   if (run_active()) return RESULT_BUSY;
-  default_goal_cells = goal_cells_from_params(width, height); /* the goal parameters now */
-  if (has_target) {
-    GoalArea target = {target_x, target_y, 1, 1};
-    goal_cells = target;
-  } else {
-    if (default_goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
-    goal_cells = default_goal_cells;
+  GoalArea goal_cells = {target_x, target_y, 1, 1};
+  if (!has_target) {
+    goal_cells = goal_cells_from_params(width, height); /* default_goal_cells: the parameters now */
+    if (goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
   }
   bool explore = param_value(PARAM_EXPLORE_UNTIL_PROVEN) >= 0.5f;
   navigator.begin_strategy(algorithm, goal_cells, explore);

@@ -41,7 +41,8 @@ struct QueuedEvent {
 class Controller {
  public:
   uint8_t width, height;
-  GoalArea default_goal_cells, goal_cells;
+  /* Python's default_goal_cells and goal_cells are locals of init() and start_explore(): the
+   * navigator keeps the goal of the run, and start_explore takes the goal parameters anew. */
   RobotGeometry geometry;
   Odometry odometry;
   WallSensor walls;
