@@ -17,8 +17,13 @@ static float heading_theta_rad(uint8_t h) {
 }
 
 GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
-  GoalArea goal = {(uint8_t)param_value(PARAM_GOAL_X), (uint8_t)param_value(PARAM_GOAL_Y),
-                   (uint8_t)param_value(PARAM_GOAL_WIDTH), (uint8_t)param_value(PARAM_GOAL_HEIGHT)};
+  /* goal_x, goal_y, goal_width, goal_height are consecutive parameters, in GoalArea's order: one
+   * float -> integer conversion in a loop instead of four */
+  static_assert(PARAM_GOAL_Y == PARAM_GOAL_X + 1 && PARAM_GOAL_WIDTH == PARAM_GOAL_X + 2 &&
+                PARAM_GOAL_HEIGHT == PARAM_GOAL_X + 3, "the goal parameters are not consecutive");
+  uint8_t fields[4];
+  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_value((uint8_t)(PARAM_GOAL_X + i));
+  GoalArea goal = {fields[0], fields[1], fields[2], fields[3]};
   if (goal.x >= maze_width || goal.y >= maze_height) {
     goal.width = goal.height = 0;
     return goal;
