@@ -9,7 +9,7 @@
 
 /* Python's HEADING_THETA_RAD (N, E, S, W), as branches: their constants live in flash, where a
  * const float table would take 16 B of SRAM on the AVR. */
-static float heading_theta_rad(uint8_t h) {
+static __attribute__((noinline)) float heading_theta_rad(uint8_t h) {
   if (h == 0) return 1.5707963f;
   if (h == 1) return 0.0f;
   if (h == 2) return -1.5707963f;

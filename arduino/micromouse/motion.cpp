@@ -31,7 +31,8 @@ static __attribute__((noinline)) float magnitude_floor(float value, float floor,
   if (magnitude > limit) magnitude = limit;
   else if (0.0f < magnitude && magnitude < floor) magnitude = floor;
   else return value;
-  return value < 0.0f ? -magnitude : magnitude;
+  /* value is a non-zero number here: value < 0 is its sign bit */
+  return float_bits(value) >> 31 ? -magnitude : magnitude;
 }
 
 /* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
