@@ -151,7 +151,9 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
   float error = (float)(encoder_left - encoder_right) - heading_reference_counts;
   float correction = pd.update(error, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
   float side_kp = param_value(PARAM_SIDE_KP);
-  if (side_kp > 0.0f) { /* _side_error_mm: both side walls seen */
+  /* side_kp > 0 from its bits: a parameter is never NaN (param_set and the EEPROM check refuse it),
+   * so a positive signed view of the bits is exactly a positive value */
+  if ((int32_t)float_bits(side_kp) > 0) { /* _side_error_mm: both side walls seen */
     float left = walls.distance_mm(IR_LEFT), right = walls.distance_mm(IR_RIGHT);
     float threshold = walls.side_threshold_mm();
     if (left < threshold && right < threshold) correction += side_kp * (0.5f * (left - right));
