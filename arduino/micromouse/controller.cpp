@@ -1,16 +1,29 @@
 /* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
  * the same name without the leading underscore). */
 #include "controller.h"
+#include <string.h>
 #include "params.h"
 #include "protocol_generated.h"
 
 #define ALL_SIDE_WALLS (WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT)
 
-static const float HEADING_THETA_RAD[4] = {1.5707963f, 0.0f, -1.5707963f, 3.1415927f}; /* N E S W */
+/* Python's HEADING_THETA_RAD (N, E, S, W), as branches: their constants live in flash, where a
+ * const float table would take 16 B of SRAM on the AVR. */
+static __attribute__((noinline)) float heading_theta_rad(uint8_t h) {
+  if (h == 0) return 1.5707963f;
+  if (h == 1) return 0.0f;
+  if (h == 2) return -1.5707963f;
+  return 3.1415927f;
+}
 
 GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
-  GoalArea goal = {(uint8_t)param_value(PARAM_GOAL_X), (uint8_t)param_value(PARAM_GOAL_Y),
-                   (uint8_t)param_value(PARAM_GOAL_WIDTH), (uint8_t)param_value(PARAM_GOAL_HEIGHT)};
+  /* goal_x, goal_y, goal_width, goal_height are consecutive parameters, in GoalArea's order: one
+   * float -> integer conversion in a loop instead of four */
+  static_assert(PARAM_GOAL_Y == PARAM_GOAL_X + 1 && PARAM_GOAL_WIDTH == PARAM_GOAL_X + 2 &&
+                PARAM_GOAL_HEIGHT == PARAM_GOAL_X + 3, "the goal parameters are not consecutive");
+  uint8_t fields[4];
+  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_value((uint8_t)(PARAM_GOAL_X + i));
+  GoalArea goal = {fields[0], fields[1], fields[2], fields[3]};
   if (goal.x >= maze_width || goal.y >= maze_height) {
     goal.width = goal.height = 0;
     return goal;
@@ -25,58 +38,46 @@ void Controller::mark_visited(uint8_t x, uint8_t y) {
   visited[index >> 3] |= (uint8_t)(1u << (index & 7));
 }
 
+/* (x + 0.5) * CELL_MM is (2x + 1) * CELL_MM / 2, an integer number of mm below 2^24 (exact in
+ * f32): one int -> float conversion instead of three float operations per coordinate. */
+static_assert(CELL_MM / 2 == (int16_t)(CELL_MM / 2), "cell_centre_mm needs an even CELL_MM in mm");
+static float cell_centre_mm(uint8_t index) { return (float)((2 * (int16_t)index + 1) * (int16_t)(CELL_MM / 2)); }
+
 void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
-  odometry.reset(((float)x + 0.5f) * CELL_MM, ((float)y + 0.5f) * CELL_MM, HEADING_THETA_RAD[h & 3]);
+  odometry.reset(cell_centre_mm(x), cell_centre_mm(y), heading_theta_rad(h & 3));
 }
 
 void Controller::init() {
+  /* Python builds a new controller: every field whose initial value there is 0, 0.0 or False is
+   * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
+   * the non-zero fields follow. */
+  memset(this, 0, sizeof *this);
   width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
   height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
-  default_goal_cells = goal_cells = goal_cells_from_params(width, height);
+  GoalArea goal_cells = goal_cells_from_params(width, height);
   geometry.load();
   odometry.init();
   walls.reset();
   motion.init();
   navigator.init(width, height, goal_cells);
-  state = STATE_IDLE;
-  phase = RUN_PHASE_NONE;
-  cell_x = NAV_START_X;
-  cell_y = NAV_START_Y;
-  heading = 0;
-  for (uint8_t i = 0; i < sizeof visited; i++) visited[i] = 0;
+  /* state IDLE, phase RUN_PHASE_NONE, the start cell (0, 0) facing North: all zero */
   mark_visited(cell_x, cell_y);
-  estop_latched = false;
-  time_ms = 0;
-  ticked = false;
   references_stale = true;
-  encoder_left = encoder_right = 0;
   pending_direction = DIRECTION_NONE;
-  pending_turn = 0;
-  pending_cells = cells_entered = 0;
-  finish_at_goal = return_requested = false;
-  run_start_ms = 0;
-  run_moves = run_turns = run_floods_start = 0;
-  plan_pending = pose_pending = false;
-  pose_dt_ms = 0;
   theta_reset_heading = -1;
-  event_head = event_count = 0;
-  events_dropped = 0;
   wall_update_cell = -1;
-  wall_update_mask = 0;
   cell_centre_pose(cell_x, cell_y, heading);
 }
 
 /* ---- the control tick ---- */
 
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
-  uint16_t period_ms = (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS);
-  int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : (int32_t)period_ms;
-  uint16_t dt_ms = dt <= 0 ? period_ms : (dt > 65535 ? 65535 : (uint16_t)dt);
+  int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
+  /* control_period_ms (a float to convert) only when it is the answer: the first tick, or dt <= 0 */
+  uint16_t dt_ms = dt <= 0 ? (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
   time_ms = sensors.time_ms;
   ticked = true;
-  int32_t left = sensors.encoder_left, right = sensors.encoder_right;
-  encoder_left = left;
-  encoder_right = right;
+  int32_t left = sensors.encoder_left, right = sensors.encoder_right; /* Python's encoder_left/right */
   if (references_stale) {
     motion.set_references(left, right);
     references_stale = false;
@@ -100,7 +101,7 @@ void Controller::after_tick() {
   pose_pending = false;
   odometry.update_pose(pose_dt_ms, pose_mm_per_count, pose_wheel_base_mm);
   if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
-    odometry.theta_rad = HEADING_THETA_RAD[theta_reset_heading];
+    odometry.theta_rad = heading_theta_rad((uint8_t)theta_reset_heading);
     theta_reset_heading = -1;
   }
 }
@@ -158,29 +159,17 @@ void Controller::sense_update() {
   if (sensed & WALL_FLAG_RIGHT) walls_mask |= wall_bit(turn_right(heading));
   uint8_t x = cell_x, y = cell_y;
   const KnownMap &map = nav.known_map();
-  uint8_t before[5];
+  uint8_t before[5]; /* _neighbourhood_bytes */
   for (uint8_t k = 0; k < 5; k++) {
-    uint8_t cx = x, cy = y;
-    if (k > 0) {
-      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
-      if (!map.in_bounds(nx, ny)) continue;
-      cx = (uint8_t)nx;
-      cy = (uint8_t)ny;
-    }
-    before[k] = map.cell(cx, cy);
+    int16_t coord = neighbourhood_coord(x, y, k);
+    if (coord >= 0) before[k] = map.cell_byte((uint8_t)coord);
   }
   uint8_t phase_before = phase;
   uint8_t direction = nav.step(x, y, heading, seen_mask, walls_mask);
   uint8_t changed = 0; /* _report_wall_updates */
   for (uint8_t k = 0; k < 5; k++) {
-    uint8_t cx = x, cy = y;
-    if (k > 0) {
-      int16_t nx = (int16_t)x + dir_dx((uint8_t)(k - 1)), ny = (int16_t)y + dir_dy((uint8_t)(k - 1));
-      if (!map.in_bounds(nx, ny)) continue;
-      cx = (uint8_t)nx;
-      cy = (uint8_t)ny;
-    }
-    if (map.cell(cx, cy) != before[k]) changed |= (uint8_t)(1u << k);
+    int16_t coord = neighbourhood_coord(x, y, k);
+    if (coord >= 0 && map.cell_byte((uint8_t)coord) != before[k]) changed |= (uint8_t)(1u << k);
   }
   if (changed) {
     wall_update_cell = (int16_t)((uint16_t)y * width + x);
@@ -215,6 +204,16 @@ void Controller::sense_update() {
   dispatch(direction, 1, sensed & WALL_FLAG_FRONT);
 }
 
+int16_t Controller::neighbourhood_coord(uint8_t x, uint8_t y, uint8_t k) const {
+  int16_t nx = x, ny = y;
+  if (k > 0) {
+    nx += dir_dx((uint8_t)(k - 1));
+    ny += dir_dy((uint8_t)(k - 1));
+    if (!navigator.known_map().in_bounds(nx, ny)) return -1;
+  }
+  return map_coord((uint8_t)nx, (uint8_t)ny);
+}
+
 void Controller::reached_goal() {
   if (finish_at_goal) {
     finish_at_goal = false;
@@ -233,7 +232,7 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
   }
   pending_turn = delta == 1 ? 1 : (delta == 3 ? -1 : 2);
   if (front_wall) {
-    motion.align_init(encoder_left, encoder_right);
+    motion.align_init(odometry.encoder_left, odometry.encoder_right);
     state = STATE_ALIGN_FRONT;
   } else {
     start_turn();
@@ -242,14 +241,14 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
 
 void Controller::start_turn() {
   geometry.load();
-  motion.turn_init(pending_turn, encoder_left, encoder_right, geometry);
+  motion.turn_init(pending_turn, odometry.encoder_left, odometry.encoder_right, geometry);
   state = STATE_EXECUTE_TURN;
 }
 
 void Controller::start_forward() {
   geometry.load();
   float max_pwm = param_value(navigator.mode == RUN_SPEED ? PARAM_SPEEDRUN_MAX_PWM : PARAM_PROFILE_MAX_PWM);
-  motion.forward_init(pending_cells, max_pwm, encoder_left, encoder_right, geometry);
+  motion.forward_init(pending_cells, max_pwm, odometry.encoder_left, odometry.encoder_right, geometry);
   cells_entered = 0;
   state = STATE_EXECUTE_FORWARD;
 }
@@ -340,13 +339,10 @@ uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t ta
     if (target_y >= height) { *detail = 3; return RESULT_OUT_OF_RANGE; }
   }
   if (run_active()) return RESULT_BUSY;
-  default_goal_cells = goal_cells_from_params(width, height); /* the goal parameters now */
-  if (has_target) {
-    GoalArea target = {target_x, target_y, 1, 1};
-    goal_cells = target;
-  } else {
-    if (default_goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
-    goal_cells = default_goal_cells;
+  GoalArea goal_cells = {target_x, target_y, 1, 1};
+  if (!has_target) {
+    goal_cells = goal_cells_from_params(width, height); /* default_goal_cells: the parameters now */
+    if (goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
   }
   bool explore = param_value(PARAM_EXPLORE_UNTIL_PROVEN) >= 0.5f;
   navigator.begin_strategy(algorithm, goal_cells, explore);
@@ -433,6 +429,9 @@ uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t 
 int16_t Controller::pd_error() const { return motion.is_active() ? round_to_i16(motion.pd.error) : 0; }
 int16_t Controller::profile_pwm() const { return motion.is_active() ? round_to_i16(motion.profile.pwm) : 0; }
 
+/* out of line: five emits pass it (each inline copy is a 32-bit subtraction of two fields) */
+__attribute__((noinline)) uint32_t Controller::run_duration_ms() const { return time_ms - run_start_ms; }
+
 void Controller::set_phase(uint8_t new_phase) {
   if (new_phase != phase) {
     phase = new_phase;
@@ -445,7 +444,9 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
     events_dropped++;
     return;
   }
-  QueuedEvent &e = events[(uint8_t)((event_head + event_count) % EVENT_QUEUE_LENGTH)];
+  uint8_t slot = (uint8_t)(event_head + event_count); /* < 2 x EVENT_QUEUE_LENGTH: no division */
+  if (slot >= EVENT_QUEUE_LENGTH) slot = (uint8_t)(slot - EVENT_QUEUE_LENGTH);
+  QueuedEvent &e = events[slot];
   int32_t floods = (int32_t)navigator.flood_count() - run_floods_start;
   e.kind = kind;
   e.phase = phase;
@@ -463,7 +464,7 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
 bool Controller::pop_event(QueuedEvent *out) {
   if (!event_count) return false;
   *out = events[event_head];
-  event_head = (uint8_t)((event_head + 1) % EVENT_QUEUE_LENGTH);
+  event_head = (uint8_t)(event_head + 1 == EVENT_QUEUE_LENGTH ? 0 : event_head + 1);
   event_count--;
   return true;
 }

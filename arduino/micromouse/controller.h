@@ -41,7 +41,8 @@ struct QueuedEvent {
 class Controller {
  public:
   uint8_t width, height;
-  GoalArea default_goal_cells, goal_cells;
+  /* Python's default_goal_cells and goal_cells are locals of init() and start_explore(): the
+   * navigator keeps the goal of the run, and start_explore takes the goal parameters anew. */
   RobotGeometry geometry;
   Odometry odometry;
   WallSensor walls;
@@ -55,7 +56,8 @@ class Controller {
   uint32_t time_ms;
   bool ticked;
   bool references_stale;
-  int32_t encoder_left, encoder_right;
+  /* Python's encoder_left/right (the last reading) are odometry.encoder_left/right: both are set
+   * from the same reading at every tick, before anything reads them; kept once for SRAM. */
   uint8_t pending_direction;
   int8_t pending_turn;
   uint8_t pending_cells;
@@ -106,6 +108,9 @@ class Controller {
  private:
   void run_state_machine(int32_t left, int32_t right, uint16_t dt_ms);
   void sense_update();
+  /* The map coordinate (known_map.h) of (x, y) (k = 0) or of its neighbour in direction k - 1, -1 outside the maze
+   * (the cells of Python's _neighbourhood_bytes and _report_wall_updates). */
+  int16_t neighbourhood_coord(uint8_t x, uint8_t y, uint8_t k) const;
   void reached_goal();
   void dispatch(uint8_t direction, uint8_t cells, bool front_wall);
   void start_turn();
@@ -117,7 +122,7 @@ class Controller {
   void finish_run();
   void fail_run(uint8_t reason);
   void end_run(uint8_t new_phase);
-  uint32_t run_duration_ms() const { return time_ms - run_start_ms; }
+  uint32_t run_duration_ms() const;
   void set_phase(uint8_t new_phase);
   void emit(uint8_t kind, int32_t count, uint32_t duration_ms);
   void mark_visited(uint8_t x, uint8_t y);

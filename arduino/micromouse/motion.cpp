@@ -1,55 +1,74 @@
 /* motion.cpp: see motion.h (each method is the Python method of the same name, without the
  * leading underscore). */
 #include "motion.h"
+#include <math.h>
+#include <string.h>
 #include "params.h"
 
-int16_t round_to_i16(float value) {
-  if (!(value < 32767.0f)) return value != value ? 0 : 32767; /* NaN: 0 */
-  if (value < -32767.0f) return -32767;
-  int16_t n = (int16_t)value; /* towards zero */
-  float fraction = value - (float)n;
-  if (fraction > 0.5f || (fraction == 0.5f && (n & 1))) n++;
-  else if (fraction < -0.5f || (fraction == -0.5f && (n & 1))) n--;
-  return n;
+static inline uint32_t float_bits(float value) {
+  uint32_t bits;
+  memcpy(&bits, &value, sizeof bits);
+  return bits;
 }
 
-int16_t clamp_pwm(float value) {
-  if (value > PWM_LIMIT) return PWM_LIMIT;
-  if (value < -PWM_LIMIT) return -PWM_LIMIT;
-  return round_to_i16(value);
+/* int(round(value)) with the result saturated to +-limit (an integer); NaN: 0. One magnitude
+ * test (fabsf is a bit operation) instead of two comparisons; lrint rounds half to even in the
+ * default rounding mode (avr-libc always), as Python's round(). */
+static __attribute__((noinline)) int16_t round_saturated(float value, float limit) {
+  if (fabsf(value) > limit) return (int16_t)(float_bits(value) >> 31 ? -limit : limit);
+  if ((float_bits(value) & 0x7FFFFFFFUL) > 0x7F800000UL) return 0; /* NaN */
+  return (int16_t)lrintf(value);
 }
 
-static float magnitude_floor(float value, float floor, float limit) {
-  if (value > limit) return limit;
-  if (value < -limit) return -limit;
-  if (0.0f < value && value < floor) return floor;
-  if (-floor < value && value < 0.0f) return -floor;
+int16_t round_to_i16(float value) { return round_saturated(value, 32767.0f); }
+
+int16_t clamp_pwm(float value) { return round_saturated(value, (float)PWM_LIMIT); }
+
+/* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
+ * _magnitude_floor; fabsf is a bit operation, so one magnitude test replaces two comparisons). */
+static __attribute__((noinline)) float magnitude_floor(float value, float floor, float limit) {
+  float magnitude = fabsf(value);
+  if (magnitude > limit) magnitude = limit;
+  else if (0.0f < magnitude && magnitude < floor) magnitude = floor;
+  else return value;
+  /* value is a non-zero number here: value < 0 is its sign bit */
+  return float_bits(value) >> 31 ? -magnitude : magnitude;
+}
+
+/* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
+static __attribute__((noinline)) float smoothed(float average, float sample) {
+  return average + ALIGN_FILTER * (sample - average);
+}
+
+__attribute__((noinline)) float counts_halved(int32_t counts, uint8_t halvings) {
+  float value = (float)counts;
+  if (counts == 0) return value;
+  /* |value| >= 1: lowering the exponent field by <= 2 stays far from the denormals (two constant
+   * steps: a variable 32-bit shift would be a loop on the AVR) */
+  uint32_t bits = float_bits(value) - (halvings == 2 ? 2UL << 23 : 1UL << 23);
+  memcpy(&value, &bits, sizeof value);
   return value;
 }
 
+static_assert(BRAKE_LEAD_TICKS == 0.5f, "forward() and turn() form speed * BRAKE_LEAD_TICKS as a halving");
+
 void Motion::init() {
+  /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
+  memset(this, 0, sizeof *this);
   kind = MOTION_NONE;
   stage = STAGE_DONE;
-  profile.init(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
-  pd.reset();
-  heading_reference_counts = distance_reference_counts = 0.0f;
-  start_left = start_right = 0;
-  target_counts = progress_counts = 0.0f;
+  profile.phase = PROFILE_DONE; /* TrapezoidProfile(): zeros, phase DONE */
   turn_sign = 1;
-  brake_ticks = still_ticks = settled_ticks = align_measure_ticks = 0;
-  stall_ms = 0;
-  elapsed_ms = 0;
-  stalled = align_squaring = false;
-  align_distance_error_mm = align_rotation_error_mm = align_target_mm = 0.0f;
   output_brake();
 }
 
 void Motion::set_references(int32_t encoder_left, int32_t encoder_right) {
   heading_reference_counts = (float)(encoder_left - encoder_right);
-  distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
+  distance_reference_counts = half_counts(encoder_left + encoder_right);
 }
 
-void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
+/* out of line: the three *_init start with it (LTO would copy it into each) */
+__attribute__((noinline)) void Motion::begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right) {
   kind = new_kind;
   stage = STAGE_RUN;
   start_left = encoder_left;
@@ -67,7 +86,11 @@ void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, in
                           const RobotGeometry &geometry) {
   begin(MOTION_FORWARD, encoder_left, encoder_right);
   distance_reference_counts += (float)cells * geometry.cell_counts;
-  target_counts = distance_reference_counts - 0.5f * (float)(encoder_left + encoder_right);
+  target_counts = distance_reference_counts - half_counts(encoder_left + encoder_right);
+  init_profile(max_pwm);
+}
+
+void Motion::init_profile(float max_pwm) {
   profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), max_pwm,
                param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
                param_value(PARAM_PROFILE_DECEL_COUNTS));
@@ -76,13 +99,12 @@ void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, in
 void Motion::turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
                        const RobotGeometry &geometry) {
   begin(MOTION_TURN, encoder_left, encoder_right);
-  heading_reference_counts += 2.0f * (float)quarter_turns * geometry.quarter_turn_counts;
+  /* 2.0 * quarter_turns and 0.5 * turn_sign are exact small numbers: formed without float ops */
+  heading_reference_counts += (float)(2 * quarter_turns) * geometry.quarter_turn_counts;
   turn_sign = quarter_turns > 0 ? 1 : -1;
   float difference_now = (float)(encoder_left - encoder_right);
-  target_counts = 0.5f * (float)turn_sign * (heading_reference_counts - difference_now);
-  profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), param_value(PARAM_TURN_MAX_PWM),
-               param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
-               param_value(PARAM_PROFILE_DECEL_COUNTS));
+  target_counts = (turn_sign > 0 ? 0.5f : -0.5f) * (heading_reference_counts - difference_now);
+  init_profile(param_value(PARAM_TURN_MAX_PWM));
 }
 
 void Motion::align_init(int32_t encoder_left, int32_t encoder_right) {
@@ -116,10 +138,12 @@ void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_l
 
 void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                      const WallSensor &walls) {
-  progress_counts = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
-  float speed = 0.5f * (float)(delta_left + delta_right);
-  if (speed < 0.0f) speed = 0.0f;
-  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  progress_counts = half_counts((encoder_left - start_left) + (encoder_right - start_right));
+  int32_t speed_sum = delta_left + delta_right; /* speed < 0.0 exactly when the sum is < 0 */
+  if (speed_sum < 0) speed_sum = 0;
+  float speed = half_counts(speed_sum);
+  /* speed * BRAKE_LEAD_TICKS = speed_sum / 4, exact */
+  float pwm = profile.update(progress_counts, speed, counts_halved(speed_sum, 2));
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
     return;
@@ -127,7 +151,9 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
   float error = (float)(encoder_left - encoder_right) - heading_reference_counts;
   float correction = pd.update(error, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
   float side_kp = param_value(PARAM_SIDE_KP);
-  if (side_kp > 0.0f) { /* _side_error_mm: both side walls seen */
+  /* side_kp > 0 from its bits: a parameter is never NaN (param_set and the EEPROM check refuse it),
+   * so a positive signed view of the bits is exactly a positive value */
+  if ((int32_t)float_bits(side_kp) > 0) { /* _side_error_mm: both side walls seen */
     float left = walls.distance_mm(IR_LEFT), right = walls.distance_mm(IR_RIGHT);
     float threshold = walls.side_threshold_mm();
     if (left < threshold && right < threshold) correction += side_kp * (0.5f * (left - right));
@@ -136,16 +162,23 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
 }
 
 void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
-  int32_t turned = (encoder_left - start_left) - (encoder_right - start_right);
-  progress_counts = 0.5f * (float)(turn_sign * turned);
-  float speed = 0.5f * (float)(turn_sign * (delta_left - delta_right));
-  if (speed < 0.0f) speed = 0.0f;
-  float pwm = profile.update(progress_counts, speed, speed * BRAKE_LEAD_TICKS);
+  int32_t left_counts = encoder_left - start_left, right_counts = encoder_right - start_right;
+  int32_t turned = left_counts - right_counts;
+  int32_t drift_counts = left_counts + right_counts;
+  int32_t speed_difference = delta_left - delta_right;
+  if (turn_sign < 0) { /* sign * x without a multiplication */
+    turned = -turned;
+    speed_difference = -speed_difference;
+  }
+  progress_counts = half_counts(turned);
+  if (speed_difference < 0) speed_difference = 0;
+  float speed = half_counts(speed_difference);
+  float pwm = profile.update(progress_counts, speed, counts_halved(speed_difference, 2)); /* as forward */
   if (profile.phase == PROFILE_DONE) {
     enter_brake();
     return;
   }
-  float drift = 0.5f * (float)((encoder_left - start_left) + (encoder_right - start_right));
+  float drift = half_counts(drift_counts);
   float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
   float signed_pwm = turn_sign > 0 ? pwm : -pwm;
   output_drive(signed_pwm - correction, -signed_pwm - correction);
@@ -168,17 +201,17 @@ void Motion::align(const WallSensor &walls) {
         return;
       }
       float rotation_mm = align_rotation_error_mm;
-      align_squaring = rotation_mm > ALIGN_SQUARE_MIN_MM || rotation_mm < -ALIGN_SQUARE_MIN_MM;
+      align_squaring = fabsf(rotation_mm) > ALIGN_SQUARE_MIN_MM; /* > 5 or < -5 */
     }
     return;
   }
-  align_distance_error_mm += ALIGN_FILTER * (distance_error - align_distance_error_mm);
-  align_rotation_error_mm += ALIGN_FILTER * (rotation_error - align_rotation_error_mm);
+  align_distance_error_mm = smoothed(align_distance_error_mm, distance_error);
+  align_rotation_error_mm = smoothed(align_rotation_error_mm, rotation_error);
   float distance_f = align_distance_error_mm;
   float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
   pd.error = rotation_f;
-  bool distance_ok = -ALIGN_TOLERANCE_MM <= distance_f && distance_f <= ALIGN_TOLERANCE_MM;
-  bool rotation_ok = -ALIGN_TOLERANCE_MM <= rotation_f && rotation_f <= ALIGN_TOLERANCE_MM;
+  bool distance_ok = fabsf(distance_f) <= ALIGN_TOLERANCE_MM; /* -1.5 <= x <= 1.5 */
+  bool rotation_ok = fabsf(rotation_f) <= ALIGN_TOLERANCE_MM;
   if (distance_ok && rotation_ok) {
     settled_ticks++;
     if (settled_ticks >= ALIGN_SETTLE_TICKS) {
@@ -230,11 +263,9 @@ void Motion::brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_le
 
 void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
   stage = STAGE_DONE;
-  if (kind == MOTION_TURN) {
-    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
-  } else if (kind == MOTION_ALIGN) {
-    distance_reference_counts = 0.5f * (float)(encoder_left + encoder_right);
-    if (align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
+  if (kind == MOTION_TURN || kind == MOTION_ALIGN) {
+    distance_reference_counts = half_counts(encoder_left + encoder_right);
+    if (kind == MOTION_ALIGN && align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
   }
 }
 
@@ -244,7 +275,8 @@ void Motion::output_drive(float left, float right) {
   mode_left = mode_right = MOTOR_DRIVE;
 }
 
-void Motion::output_brake() {
+/* out of line: it is the outcome of most branches of the tick (LTO would copy it into each) */
+__attribute__((noinline)) void Motion::output_brake() {
   pwm_left = pwm_right = 0;
   mode_left = mode_right = MOTOR_SHORT_BRAKE;
 }

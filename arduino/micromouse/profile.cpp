@@ -2,11 +2,12 @@
 #include "profile.h"
 
 float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
-  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f)
-    return speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  /* the lag term of both returns, formed once (0 when the speed is not positive) */
+  float lag_counts = speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f) return lag_counts;
   float ticks = (pwm - floor_pwm) / decel_pwm;
-  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (2.0f * pwm);
-  return ticks * mean_speed + speed_counts_per_tick * PROFILE_LAG_TICKS;
+  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (pwm + pwm); /* 2 * pwm, exact */
+  return ticks * mean_speed + lag_counts;
 }
 
 void TrapezoidProfile::init(float total, float start, float max, float accel, float decel,
@@ -17,7 +18,6 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
   accel_pwm = accel;
   decel_pwm = decel;
   decel_counts = decel_at_counts;
-  brake_lead_counts = 0.0f;
   pwm = start_pwm;
   phase = total > 0.0f ? PROFILE_ACCEL : PROFILE_DONE;
   if (phase == PROFILE_DONE) pwm = 0.0f;
@@ -26,16 +26,16 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
 float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
   if (phase == PROFILE_DONE) return 0.0f;
   float remaining = total_counts - travelled_counts;
-  brake_lead_counts = brake_lead;
   if (remaining <= brake_lead) {
     phase = PROFILE_DONE;
     pwm = 0.0f;
     return 0.0f;
   }
-  if (phase != PROFILE_DECEL) {
-    float needed = stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick);
-    if (remaining <= decel_counts || remaining <= needed + brake_lead) phase = PROFILE_DECEL;
-  }
+  /* stopping_counts (two divisions) only when the paper's decel point has not decided it */
+  if (phase != PROFILE_DECEL &&
+      (remaining <= decel_counts ||
+       remaining <= stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick) + brake_lead))
+    phase = PROFILE_DECEL;
   if (phase == PROFILE_ACCEL) {
     pwm += accel_pwm;
     if (pwm >= max_pwm) {
