@@ -27,13 +27,15 @@ RAM_BUDGET_BYTES := 1280
 DEFINES := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_NANO -DARDUINO_ARCH_AVR \
 	-DDECIMAL_DIG=__DECIMAL_DIG__ $(if $(SERIAL_BAUD),-DSERIAL_BAUD=$(SERIAL_BAUD)UL) $(EXTRA_FLAGS)
 INCLUDES := -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(SKETCH_DIR)
-COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax
+# -fwrapv: signed arithmetic wraps (encoder counts and HIL values are int32 and may wrap; without
+# it their differences would be undefined behaviour, which the firmware fuzzer's UBSan reports).
+COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax -fwrapv
 CFLAGS := $(COMMON) -std=gnu11 -fno-fat-lto-objects
 CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
 	-Wno-error=narrowing
 # The core is not ours: compile it quietly.
 CORE_WARNINGS := -w
-LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -mmcu=$(MCU)
+LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv -mmcu=$(MCU)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
 SKETCH_HEADERS := $(wildcard $(SKETCH_DIR)/*.h)
@@ -94,7 +96,7 @@ size: all
 HOST_CXX ?= g++
 NATIVE_SOURCES := $(SKETCH_SOURCES) $(wildcard $(NATIVE_DIR)/*.cpp)
 NATIVE_LIB := $(BUILD_DIR)/native/libmicromouse.so
-NATIVE_FLAGS := -std=gnu++11 -O2 -g -Wall -Wextra -Werror -fPIC -shared -fno-exceptions \
+NATIVE_FLAGS := -std=gnu++11 -O2 -g -Wall -Wextra -Werror -fPIC -shared -fno-exceptions -fwrapv \
 	-Wno-stringop-truncation -I$(SKETCH_DIR) -I$(NATIVE_DIR) -DMICROMOUSE_NATIVE=1
 native: $(NATIVE_LIB)
 $(NATIVE_LIB): $(NATIVE_SOURCES) $(SKETCH_HEADERS) $(wildcard $(NATIVE_DIR)/*.h)
