@@ -1,7 +1,7 @@
 """gs report: PNG plots and a summary from a recording made over the real link.
 
 The recording is made the way a user makes one: `Link` to the in-process emulator
-(`emu://paper-4x4`, ten times real time) with a `Recorder` attached, a flood-fill exploration to
+(`emu://paper-4x4`, five times real time) with a `Recorder` attached, a flood-fill exploration to
 the goal and back, the maze size asked for, the link closed.
 """
 from __future__ import annotations
@@ -24,7 +24,9 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 def record_exploration(path, raw_bytes: bool) -> None:
-    link = Link("emu://paper-4x4?speed=10&seed=3", hello_timeout_s=5.0)
+    # five times real time: at ten, on a loaded 2-core machine, the reader thread fell behind the
+    # emulated UART once (1 frame of 1,176 dropped by the board side, as a real board would)
+    link = Link("emu://paper-4x4?speed=5&seed=3", hello_timeout_s=5.0)
     link.open()
     try:
         client = BoardClient(link)
