@@ -1,11 +1,16 @@
-/* board.cpp: board.h on the ATmega328P: millis/micros of the Arduino core (Timer0), our own
- * interrupt-driven USART0 driver (64-byte RX and TX rings; write() never blocks: the caller
- * checks the free space first), avr-libc EEPROM and watchdog. The reset cause is saved and the
- * free SRAM painted in .init3, before the C runtime initialises the static data and long before
- * the stack grows. */
+/* board.cpp: board.h on the ATmega328P: our own clock (Timer0 in CTC mode, one interrupt per
+ * millisecond), our own interrupt-driven USART0 driver (64-byte RX and TX rings; write() never
+ * blocks: the caller checks the free space first), avr-libc EEPROM and watchdog, and main().
+ * The reset cause is saved and the free SRAM painted in .init3, before the C runtime initialises
+ * the static data and long before the stack grows.
+ *
+ * main() is the sketch's own (it calls setup() and loop() as the Arduino core's does): the
+ * core's main() calls init(), which sets up all three timers and the ADC for analogWrite and
+ * analogRead (this sketch sets up the peripherals it uses itself) and brings in wiring.c's
+ * Timer0 overflow interrupt for millis()/micros(). With main() defined here the linker takes
+ * neither main.cpp nor wiring.c from the core, in the IDE, arduino-cli and PlatformIO alike. */
 #if defined(__AVR__)
 #include "board.h"
-#include <Arduino.h>
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/wdt.h>
@@ -53,7 +58,26 @@ ISR(USART_UDRE_vect) {
   tx_tail = (uint8_t)((tx_tail + 1) & RING_MASK);
 }
 
+/* ---- the clock: Timer0 counts clk/64 (4 us) from 0 to CLOCK_TOP and restarts: 1 ms ---- */
+#define CLOCK_TOP 249
+static volatile uint32_t clock_ms;
+
+ISR(TIMER0_COMPA_vect) { clock_ms++; }
+
+/* the sketch's (Arduino.h declares them so, and the .ino is compiled with it) */
+extern "C" void setup();
+extern "C" void loop();
+
+int main() {
+  setup(); /* board_init() enables the interrupts */
+  for (;;) loop();
+}
+
 void board_init() {
+  TCCR0A = _BV(WGM01); /* CTC: TOP is OCR0A */
+  OCR0A = CLOCK_TOP;
+  TCCR0B = (uint8_t)(_BV(CS01) | _BV(CS00)); /* clk/64 */
+  TIMSK0 = _BV(OCIE0A);
   DDRB |= _BV(PB5); /* the debug pin (measure.h) */
   PORTB &= (uint8_t)~_BV(PB5);
   rx_head = rx_tail = tx_head = tx_tail = 0;
@@ -64,12 +88,31 @@ void board_init() {
   UCSR0A = _BV(U2X0);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00); /* 8N1 */
   UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
+  sei();
 }
 
-uint32_t board_millis() { return millis(); }
-uint32_t board_micros() { return micros(); }
-/* Out of line: LTO would otherwise copy micros() into each of its callers. */
-__attribute__((noinline)) uint32_t board_cycles() { return micros() * (F_CPU / 1000000UL); }
+uint32_t board_millis() {
+  uint8_t sreg = SREG;
+  cli();
+  uint32_t ms = clock_ms;
+  SREG = sreg;
+  return ms;
+}
+
+/* Out of line: LTO would otherwise copy it into each of its callers. */
+__attribute__((noinline)) uint32_t board_cycles() {
+  uint8_t sreg = SREG;
+  cli();
+  uint32_t ms = clock_ms;
+  uint8_t count = TCNT0;
+  /* the restart happened but its interrupt waits: count belongs to the next millisecond (a small
+   * count, as interrupts are held only briefly) */
+  if ((TIFR0 & _BV(OCF0A)) && count < CLOCK_TOP / 2) ms++;
+  SREG = sreg;
+  return (ms * (CLOCK_TOP + 1) + count) * 64; /* 64 cycles per count: mod 2^32, as differences */
+}
+
+uint32_t board_micros() { return board_cycles() / (F_CPU / 1000000UL); }
 
 int16_t board_serial_read() {
   if (rx_head == rx_tail) return -1;
