@@ -25,7 +25,9 @@ SensorFrame app_sensors;
 
 static uint8_t mode = BOARD_MODE_NORMAL;
 static uint32_t last_tick_ms;
-static uint32_t last_hil_ms;
+/* The low 16 bits of the clock at the last HIL_SENSOR frame (or mode change): compared with the
+ * clock at every loop until the failsafe acts (hil_timeout_ms <= 5000), never after. */
+static uint16_t last_hil_ms;
 static bool hil_failsafe_done;
 static bool acquiring; /* NORMAL mode: the IR acquisition of the due tick is running */
 
@@ -63,7 +65,7 @@ static void normal_tick() {
 }
 
 void app_hil_sensor(const HilSensorMsg &frame) {
-  last_hil_ms = board_millis();
+  last_hil_ms = (uint16_t)board_millis();
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
@@ -93,7 +95,8 @@ uint8_t app_set_mode(uint8_t new_mode) {
   mode = new_mode;
   motors_brake();
   controller.init(); /* a fresh controller in either direction, as the emulator */
-  last_hil_ms = last_tick_ms = board_millis();
+  last_tick_ms = board_millis();
+  last_hil_ms = (uint16_t)last_tick_ms;
   hil_failsafe_done = false;
   acquiring = false;
   return RESULT_OK;
@@ -133,7 +136,7 @@ void app_setup() {
   link_send_hello();
   if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
-  last_hil_ms = last_tick_ms;
+  last_hil_ms = (uint16_t)last_tick_ms;
   hil_failsafe_done = false;
   board_watchdog_enable();
 }
@@ -142,7 +145,7 @@ void app_loop() {
   uint32_t now = board_millis();
   if (mode == BOARD_MODE_NORMAL) {
     if (!acquiring) {
-      uint8_t period_ms = (uint8_t)param_value(PARAM_CONTROL_PERIOD_MS);
+      uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
       uint32_t since = now - last_tick_ms;
       if (since >= period_ms) {
         if (since >= 2u * period_ms) {
@@ -160,7 +163,7 @@ void app_loop() {
       normal_tick();
       after_tick();
     }
-  } else if (!hil_failsafe_done && now - last_hil_ms > (uint32_t)param_value(PARAM_HIL_TIMEOUT_MS)) {
+  } else if (!hil_failsafe_done && (uint16_t)((uint16_t)now - last_hil_ms) > param_whole(PARAM_HIL_TIMEOUT_MS)) { /* U16 */
     hil_failsafe_done = true;
     bool was_moving = controller.run_active();
     controller.failsafe();

@@ -13,15 +13,19 @@ ISR(INT0_vect) { /* left A (PD2) changed; B is PD4 */
   uint8_t pins = PIND;
   bool a = pins & _BV(PD2), b = pins & _BV(PD4);
   /* ++ or -- rather than adding +-1: no 32-bit constant and fewer registers saved */
-  if ((a != b) == (ENCODER_LEFT_SIGN > 0)) left_counts++;
-  else left_counts--;
+  int32_t counts = left_counts; /* one load and one store of the volatile counter */
+  if ((a != b) == (ENCODER_LEFT_SIGN > 0)) counts++;
+  else counts--;
+  left_counts = counts;
 }
 
 ISR(INT1_vect) { /* right A (PD3) changed; B is PD5 */
   uint8_t pins = PIND;
   bool a = pins & _BV(PD3), b = pins & _BV(PD5);
-  if ((a != b) == (ENCODER_RIGHT_SIGN > 0)) right_counts++;
-  else right_counts--;
+  int32_t counts = right_counts;
+  if ((a != b) == (ENCODER_RIGHT_SIGN > 0)) counts++;
+  else counts--;
+  right_counts = counts;
 }
 
 void encoders_init() {

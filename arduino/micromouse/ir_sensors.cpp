@@ -10,6 +10,7 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/pgmspace.h>
+#include <string.h>
 #include "config.h"
 
 #define EMITTER_SIDE _BV(PC4)
@@ -39,8 +40,11 @@ static const uint8_t STEPS[STEP_COUNT] PROGMEM = {
 
 static volatile uint8_t step; /* STEP_COUNT: idle, the results are complete */
 /* readings[0..3]: the off reading, then (after the sensor's on step) on - off; readings[4]: the
- * battery. Complete only when step == STEP_COUNT (ir_results is called after ir_done). */
-static volatile uint16_t readings[5];
+ * battery. Complete only when step == STEP_COUNT (ir_results is called after ir_done). Not
+ * volatile: only the ISR writes them, and only while step < STEP_COUNT; the ISR stores them
+ * before it stores step (a volatile access after them in its own function), and ir_results reads
+ * them behind a compiler barrier, so they can be copied as a block. */
+static uint16_t readings[5];
 
 /* Inlined: a call from the ISR would make it save every call-clobbered register. */
 static inline __attribute__((always_inline)) void convert(uint8_t channel) {
@@ -88,8 +92,11 @@ void ir_start() {
 bool ir_done() { return step >= STEP_COUNT; }
 
 void ir_results(uint16_t *ir_raw, uint16_t *battery_mv) {
-  for (uint8_t i = 0; i < 4; i++) ir_raw[i] = readings[i];
-  *battery_mv = (uint16_t)((uint32_t)readings[4] * (ADC_REFERENCE_MV * BATTERY_DIVIDER) / 1024UL);
+  __asm__ __volatile__("" ::: "memory"); /* read readings after ir_done() saw the sequence end */
+  memcpy(ir_raw, readings, 4 * sizeof readings[0]);
+  /* mV = raw * 5000 * 2 / 1024 = raw * 625 / 64 exactly: a 16 x 16 -> 32-bit product and a shift */
+  static_assert(ADC_REFERENCE_MV * BATTERY_DIVIDER * 64 == 625UL * 1024, "the battery scale is 625 / 64");
+  *battery_mv = (uint16_t)(((uint32_t)readings[4] * 625u) >> 6);
 }
 
 uint8_t ir_emitters_state() {

@@ -33,7 +33,10 @@ struct AnsweredRequest {
  * memset (all its initial values are zero). */
 static struct {
   uint8_t tx_seq;
-  uint32_t last_heartbeat_ms, last_hello_ms, next_telemetry_ms;
+  /* the low 16 bits of the clock: both are compared with it at every poll (and a frame of
+   * either goes out within a few ms of being due), so their differences never pass 65535 ms */
+  uint16_t last_heartbeat_ms, last_hello_ms;
+  uint32_t next_telemetry_ms;
   bool telemetry_pending;    /* due, sent by link_poll when it fits (app_sensors) */
   bool defaults_log_pending; /* the boot warning, waiting for TX space */
   bool failsafe_log_pending; /* the HIL link-loss warning, waiting for TX space */
@@ -367,7 +370,7 @@ void link_send_hil_actuator(uint32_t tick) {
  * while the host sends no frames (the failsafe's stopped motors are seen). Queued when due, sent
  * as soon as it fits; a newer one replaces it. */
 static void schedule_telemetry(uint32_t now) {
-  uint16_t rate_hz = (uint16_t)param_value(PARAM_TELEMETRY_RATE_HZ);
+  uint16_t rate_hz = param_whole(PARAM_TELEMETRY_RATE_HZ); /* U16 */
   if (!rate_hz || (int32_t)(now - link_state.next_telemetry_ms) < 0) return;
   if (link_state.telemetry_pending) link_stats.tx_frames_dropped++;
   link_state.telemetry_pending = true;
@@ -457,15 +460,19 @@ static void handle_param_set(const uint8_t *payload) {
   ParamSetMsg m;
   param_set_unpack(payload, &m);
   if (m.index >= PARAM_COUNT) { answer(RESULT_UNKNOWN_PARAM, m.index); return; }
-  bool shapes_maze = m.index == PARAM_MAZE_WIDTH || m.index == PARAM_MAZE_HEIGHT;
-  bool shapes_run = shapes_maze || m.index == PARAM_GOAL_X || m.index == PARAM_GOAL_Y ||
-                    m.index == PARAM_GOAL_WIDTH || m.index == PARAM_GOAL_HEIGHT ||
-                    m.index == PARAM_EXPLORE_UNTIL_PROVEN;
+  /* the parameters that shape a run are consecutive: maze width and height, then the goal */
+  static_assert(PARAM_MAZE_HEIGHT == PARAM_MAZE_WIDTH + 1 && PARAM_GOAL_X == PARAM_MAZE_WIDTH + 2 &&
+                    PARAM_GOAL_Y == PARAM_MAZE_WIDTH + 3 && PARAM_GOAL_WIDTH == PARAM_MAZE_WIDTH + 4 &&
+                    PARAM_GOAL_HEIGHT == PARAM_MAZE_WIDTH + 5 && PARAM_EXPLORE_UNTIL_PROVEN == PARAM_MAZE_WIDTH + 6,
+                "the run-shaping parameters in a row");
+  uint8_t from_maze = (uint8_t)(m.index - PARAM_MAZE_WIDTH);
+  bool shapes_maze = from_maze <= 1;
+  bool shapes_run = from_maze <= PARAM_EXPLORE_UNTIL_PROVEN - PARAM_MAZE_WIDTH;
   uint8_t result;
-  float before = param_value(m.index);
+  uint16_t before = param_whole(m.index); /* maze width and height are integers (U8) */
   if (shapes_run && controller.run_active()) result = RESULT_BUSY;
   else result = param_set(m.index, m.value);
-  if (result == RESULT_OK && shapes_maze && param_value(m.index) != before) app_maze_params_changed();
+  if (result == RESULT_OK && shapes_maze && param_whole(m.index) != before) app_maze_params_changed();
   remember_answer(result, m.index);
   /* PARAM_VALUE (the value now in force), then the ACK, paced by the TX space */
   if (!start_transfer(TRANSFER_PARAMS, m.index, (uint16_t)(m.index + 1), result, m.index)) reply(result, m.index);
@@ -606,7 +613,7 @@ static void handle_frame() {
   const uint8_t *payload = raw + 2;
   link_state.request.type = type;
   link_state.request.seq = raw[1];
-  link_state.request.crc = (uint16_t)(raw[decoder.length - 2] | (raw[decoder.length - 1] << 8));
+  link_state.request.crc = pg_get_u16(raw + decoder.length - 2); /* little-endian */
   link_stats.host_seen = true;
   uint8_t kind = request_kind(type);
   if (!kind) {
@@ -746,12 +753,14 @@ void link_poll() {
   }
   link_flush_events();
   uint32_t now = board_millis();
-  if (now - link_state.last_heartbeat_ms >= HEARTBEAT_PERIOD_MS && room_for(MSG_HEARTBEAT_PAYLOAD_BYTES)) {
-    link_state.last_heartbeat_ms = now; /* due: waits for TX space (a telemetry frame may just have gone) */
+  uint16_t now_low = (uint16_t)now;
+  if ((uint16_t)(now_low - link_state.last_heartbeat_ms) >= HEARTBEAT_PERIOD_MS &&
+      room_for(MSG_HEARTBEAT_PAYLOAD_BYTES)) {
+    link_state.last_heartbeat_ms = now_low; /* due: waits for TX space (a telemetry frame may just have gone) */
     send_heartbeat(now);
   }
-  if (!link_stats.host_seen && now - link_state.last_hello_ms >= HELLO_REPEAT_MS) {
-    link_state.last_hello_ms = now;
+  if (!link_stats.host_seen && (uint16_t)(now_low - link_state.last_hello_ms) >= HELLO_REPEAT_MS) {
+    link_state.last_hello_ms = now_low;
     link_send_hello();
   }
 }
