@@ -64,27 +64,28 @@ static void normal_tick() {
   record_tick_cycles(start);
 }
 
-void app_hil_sensor(const HilSensorMsg &frame) {
+void app_hil_sensor(const uint8_t *payload) {
   last_hil_ms = (uint16_t)board_millis();
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  /* the frame after its tick number is a SensorFrame field for field: one copy */
-  static_assert(offsetof(HilSensorMsg, ir_raw) - offsetof(HilSensorMsg, time_ms) == offsetof(SensorFrame, ir_raw) &&
-                    offsetof(HilSensorMsg, encoder_left) - offsetof(HilSensorMsg, time_ms) ==
-                        offsetof(SensorFrame, encoder_left) &&
-                    offsetof(HilSensorMsg, encoder_right) - offsetof(HilSensorMsg, time_ms) ==
+  /* the payload after its tick number is a SensorFrame field for field (little-endian, as every
+   * build of this sketch is: params.cpp checks it): one copy, no HilSensorMsg in between */
+  static_assert(HIL_SENSOR_OFFSET_IR_RAW - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, ir_raw) &&
+                    HIL_SENSOR_OFFSET_ENCODER_LEFT - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, encoder_left) &&
+                    HIL_SENSOR_OFFSET_ENCODER_RIGHT - HIL_SENSOR_OFFSET_TIME_MS ==
                         offsetof(SensorFrame, encoder_right) &&
-                    offsetof(HilSensorMsg, battery_mv) - offsetof(HilSensorMsg, time_ms) ==
-                        offsetof(SensorFrame, battery_mv),
+                    HIL_SENSOR_OFFSET_BATTERY_MV - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, battery_mv) &&
+                    MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS ==
+                        offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv,
                 "HIL_SENSOR from time_ms is laid out as SensorFrame");
-  memcpy(&app_sensors, &frame.time_ms, offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv);
+  memcpy(&app_sensors, payload + HIL_SENSOR_OFFSET_TIME_MS, MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS);
   controller.tick(app_sensors, app_actuators);
   link_tick(app_sensors);
   MEASURE_END();
   record_tick_cycles(start);
   after_tick();
-  link_send_hil_actuator(frame.tick); /* the lock-step answer first */
+  link_send_hil_actuator(pg_get_u32(payload + HIL_SENSOR_OFFSET_TICK)); /* the lock-step answer first */
   link_flush_events();
 }
 

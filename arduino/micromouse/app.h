@@ -26,8 +26,9 @@ void app_setup();
 void app_loop();
 uint8_t app_mode();                 /* BoardMode */
 uint8_t app_set_mode(uint8_t mode); /* a Result */
-/* HIL mode: one control tick on these readings, answered with HIL_ACTUATOR. */
-void app_hil_sensor(const HilSensorMsg &frame);
+/* HIL mode: one control tick on the readings of this HIL_SENSOR payload (checked: every
+ * ir_raw <= 1023), answered with HIL_ACTUATOR. */
+void app_hil_sensor(const uint8_t *payload);
 /* Emergency stop now: the motors brake at once, not at the next tick. */
 void app_estop();
 /* Parameters that shape the maze changed: a fresh controller (idle only). */

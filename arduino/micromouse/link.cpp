@@ -600,11 +600,10 @@ static uint8_t request_kind(uint8_t type) {
 
 static NOINLINE void handle_hil_sensor(const uint8_t *payload) {
   if (app_mode() != BOARD_MODE_HIL) { reply(RESULT_NOT_IN_HIL, -1); return; }
-  HilSensorMsg m;
-  hil_sensor_unpack(payload, &m);
+  /* a reading above 1023 has a high byte above 3 (little-endian u16 on the wire) */
   for (uint8_t i = 0; i < 4; i++)
-    if (m.ir_raw[i] > 1023) { reply(RESULT_OUT_OF_RANGE, 2); return; }
-  app_hil_sensor(m);
+    if (payload[HIL_SENSOR_OFFSET_IR_RAW + 2 * i + 1] > 3) { reply(RESULT_OUT_OF_RANGE, 2); return; }
+  app_hil_sensor(payload);
 }
 
 static void handle_frame() {

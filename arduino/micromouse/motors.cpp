@@ -18,26 +18,30 @@ void motors_init() {
   PORTB |= _BV(PB4); /* STBY high: driver enabled */
 }
 
-/* The IN1/IN2 pair of a mode and PWM sign: bit0 IN1, bit1 IN2. */
-static uint8_t inputs_of(uint8_t mode, int16_t pwm) {
-  if (mode == MOTOR_DRIVE) return pwm >= 0 ? 1 : 2;
+/* One driver channel: returns its IN1/IN2 pair (bit0 IN1, bit1 IN2) for the mode and the PWM
+ * sign, and its duty (|pwm| up to 255 when driving, else 0). Out of line: shared by both sides. */
+static __attribute__((noinline)) uint8_t channel(uint8_t mode, int16_t pwm, uint8_t *duty) {
+  *duty = 0;
   if (mode == MOTOR_SHORT_BRAKE) return 3;
-  return 0; /* STOP: both low, coast */
-}
-
-static uint8_t duty_of(uint8_t mode, int16_t pwm) {
-  if (mode != MOTOR_DRIVE) return 0;
-  if (pwm < 0) pwm = (int16_t)-pwm;
-  return pwm > 255 ? 255 : (uint8_t)pwm;
+  if (mode != MOTOR_DRIVE) return 0; /* STOP: both low, coast */
+  uint8_t inputs = 1;
+  if (pwm < 0) {
+    pwm = (int16_t)-pwm;
+    inputs = 2;
+  }
+  *duty = pwm > 255 ? 255 : (uint8_t)pwm;
+  return inputs;
 }
 
 void motors_apply(const ActuatorFrame &out) {
-  int16_t left = (int16_t)(MOTOR_LEFT_SIGN * out.pwm_left), right = (int16_t)(MOTOR_RIGHT_SIGN * out.pwm_right);
-  uint8_t in_left = inputs_of(out.mode_left, left), in_right = inputs_of(out.mode_right, right);
-  OCR1A = duty_of(out.mode_left, left);
-  OCR1B = duty_of(out.mode_right, right);
-  PORTD = (uint8_t)((PORTD & (uint8_t)~(_BV(PD6) | _BV(PD7))) | ((in_left & 1) ? _BV(PD6) : 0) |
-                    ((in_left & 2) ? _BV(PD7) : 0));
+  uint8_t duty;
+  uint8_t in_left = channel(out.mode_left, (int16_t)(MOTOR_LEFT_SIGN * out.pwm_left), &duty);
+  OCR1A = duty;
+  uint8_t in_right = channel(out.mode_right, (int16_t)(MOTOR_RIGHT_SIGN * out.pwm_right), &duty);
+  OCR1B = duty;
+  /* AIN1, AIN2 are PD6, PD7: the pair shifted into place */
+  static_assert(PD7 == PD6 + 1, "AIN1, AIN2 adjacent");
+  PORTD = (uint8_t)((PORTD & (uint8_t)~(_BV(PD6) | _BV(PD7))) | (uint8_t)(in_left << PD6));
   uint8_t sreg = SREG; /* PORTB also carries the debug pin: no interrupt between read and write */
   __asm__ __volatile__("cli" ::: "memory");
   PORTB = (uint8_t)((PORTB & (uint8_t)~(_BV(PB0) | _BV(PB3))) | ((in_right & 1) ? _BV(PB0) : 0) |
