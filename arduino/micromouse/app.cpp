@@ -147,7 +147,9 @@ void app_loop() {
   if (mode == BOARD_MODE_NORMAL) {
     if (!acquiring) {
       uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
-      uint32_t since = now - last_tick_ms;
+      /* 16 bits: the loop comes round well within the watchdog's 500 ms (and last_tick_ms is
+       * set when NORMAL mode begins), so the time since the last tick is far below 65536 ms */
+      uint16_t since = (uint16_t)((uint16_t)now - (uint16_t)last_tick_ms);
       if (since >= period_ms) {
         if (since >= 2u * period_ms) {
           app_stats.ticks_overrun++;

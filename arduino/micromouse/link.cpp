@@ -371,12 +371,15 @@ void link_send_hil_actuator(uint32_t tick) {
  * as soon as it fits; a newer one replaces it. */
 static void schedule_telemetry(uint32_t now) {
   uint16_t rate_hz = param_whole(PARAM_TELEMETRY_RATE_HZ); /* U16 */
-  if (!rate_hz || (int32_t)(now - link_state.next_telemetry_ms) < 0) return;
+  int32_t late_ms = (int32_t)(now - link_state.next_telemetry_ms);
+  if (!rate_hz || late_ms < 0) return;
   if (link_state.telemetry_pending) link_stats.tx_frames_dropped++;
   link_state.telemetry_pending = true;
   uint16_t interval_ms = (uint16_t)(1000u / rate_hz); /* 16-bit: the same quotient, a shorter division */
-  link_state.next_telemetry_ms += interval_ms;
-  if ((int32_t)(now - link_state.next_telemetry_ms) >= 0) link_state.next_telemetry_ms = now + interval_ms;
+  /* the next one an interval on, or an interval from now when that is already past too
+   * (late_ms >= interval_ms: now - (next + interval) >= 0, no overflow as 0 <= late_ms) */
+  uint32_t base_ms = late_ms >= (int32_t)interval_ms ? now : link_state.next_telemetry_ms;
+  link_state.next_telemetry_ms = base_ms + interval_ms;
 }
 
 /* ---- transfers ---- */
