@@ -29,12 +29,6 @@ static float value_from_bytes(const uint8_t *bytes, uint8_t offset) {
   return word;
 }
 
-/* Bytes of the value stored at `offset`. */
-static uint8_t value_bytes(uint8_t offset) {
-  if (offset < PARAM_STORAGE_I16_START) return 4;
-  return offset < PARAM_STORAGE_U8_START ? 2 : 1;
-}
-
 float param_value(uint8_t index) {
   uint8_t offset = storage_offset(index);
   return value_from_bytes(param_storage + offset, offset);
@@ -125,7 +119,7 @@ static uint16_t stored_crc() {
 }
 
 #define RECORD_WRITE 0        /* write the bytes the RAM makes, then their CRC */
-#define RECORD_CHECK 1        /* read: the header must be ours */
+#define RECORD_LOAD 1         /* read: the header must be ours; the values go into RAM */
 #define RECORD_MATCHES_RAM 2  /* read: header and values must be those in RAM (save's read-back) */
 
 /* One walk over the record's header and values with their CRC (one loop for writing and
@@ -143,6 +137,7 @@ static bool record_walk(uint8_t mode) {
     } else {
       uint8_t stored = board_eeprom_read(address);
       if ((i < EEPROM_SETTINGS_HEADER_BYTES || mode == RECORD_MATCHES_RAM) && stored != byte) return false;
+      if (mode == RECORD_LOAD && i >= EEPROM_SETTINGS_HEADER_BYTES) param_storage[i - EEPROM_SETTINGS_HEADER_BYTES] = stored;
       byte = stored;
     }
     crc = crc16_update(crc, byte);
@@ -159,21 +154,12 @@ uint8_t params_save() {
   return record_walk(RECORD_MATCHES_RAM) ? RESULT_OK : RESULT_EEPROM_ERROR;
 }
 
-/* The value of parameter `index` in the EEPROM record. */
-static float stored_value(uint8_t index) {
-  uint8_t offset = storage_offset(index);
-  uint8_t bytes[4];
-  for (uint8_t k = 0; k < value_bytes(offset); k++)
-    bytes[k] = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + EEPROM_SETTINGS_HEADER_BYTES + offset + k));
-  return value_from_bytes(bytes, offset);
-}
-
 bool params_load() {
-  if (!record_walk(RECORD_CHECK)) return false;
+  /* the header is checked before any value is stored; a bad CRC or value leaves RAM changed, and
+   * params_init then restores the defaults */
+  if (!record_walk(RECORD_LOAD)) return false;
   for (uint8_t i = 0; i < PARAM_COUNT; i++) /* every value in range: the record can be used as it is */
-    if (value_check(i, stored_value(i)) != RESULT_OK) return false;
-  for (uint8_t i = 0; i < PARAM_STORAGE_BYTES; i++)
-    param_storage[i] = board_eeprom_read((uint16_t)(EEPROM_SETTINGS_ADDRESS + EEPROM_SETTINGS_HEADER_BYTES + i));
+    if (value_check(i, param_value(i)) != RESULT_OK) return false;
   return true;
 }
 

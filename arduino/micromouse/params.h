@@ -36,7 +36,8 @@ void params_reset_defaults();
 uint8_t param_set(uint8_t index, float value);
 /* Write all values (RESULT_OK, or RESULT_EEPROM_ERROR when the read-back differs). */
 uint8_t params_save();
-/* Read and check the EEPROM record into RAM; false (and RAM untouched) when it is invalid. */
+/* Read the EEPROM record into RAM and check it; false when it is invalid (RAM then holds part
+ * of it or all of it: params_init restores the defaults). */
 bool params_load();
 /* Increment the boot counter in EEPROM; returns the new count. */
 uint16_t boot_count_increment();
