@@ -269,8 +269,7 @@ void link_send_hello() {
 }
 
 void link_log(uint8_t severity, const char *text_P) {
-  LogMsg m;
-  memset(&m, 0, sizeof m);
+  LogMsg m; /* every field set: strncpy_P pads the text with zeros */
   m.severity = severity;
   strncpy_P(m.text, text_P, sizeof m.text);
   send_message(MSG_LOG, m, log_pack);
@@ -387,8 +386,7 @@ static void schedule_telemetry(uint32_t now) {
 static NOINLINE bool send_param_value(uint8_t index) {
   ParamInfo info;
   param_info(index, &info);
-  ParamValueMsg m;
-  memset(&m, 0, sizeof m);
+  ParamValueMsg m; /* every field set below: strncpy_P pads unit and name with zeros */
   m.index = index;
   m.count = PARAM_COUNT;
   m.type = info.type;
