@@ -25,7 +25,9 @@ SensorFrame app_sensors;
 
 static uint8_t mode = BOARD_MODE_NORMAL;
 static uint32_t last_tick_ms;
-static uint32_t last_hil_ms;
+/* The low 16 bits of the clock at the last HIL_SENSOR frame (or mode change): compared with the
+ * clock at every loop until the failsafe acts (hil_timeout_ms <= 5000), never after. */
+static uint16_t last_hil_ms;
 static bool hil_failsafe_done;
 static bool acquiring; /* NORMAL mode: the IR acquisition of the due tick is running */
 
@@ -62,27 +64,28 @@ static void normal_tick() {
   record_tick_cycles(start);
 }
 
-void app_hil_sensor(const HilSensorMsg &frame) {
-  last_hil_ms = board_millis();
+void app_hil_sensor(const uint8_t *payload) {
+  last_hil_ms = (uint16_t)board_millis();
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  /* the frame after its tick number is a SensorFrame field for field: one copy */
-  static_assert(offsetof(HilSensorMsg, ir_raw) - offsetof(HilSensorMsg, time_ms) == offsetof(SensorFrame, ir_raw) &&
-                    offsetof(HilSensorMsg, encoder_left) - offsetof(HilSensorMsg, time_ms) ==
-                        offsetof(SensorFrame, encoder_left) &&
-                    offsetof(HilSensorMsg, encoder_right) - offsetof(HilSensorMsg, time_ms) ==
+  /* the payload after its tick number is a SensorFrame field for field (little-endian, as every
+   * build of this sketch is: params.cpp checks it): one copy, no HilSensorMsg in between */
+  static_assert(HIL_SENSOR_OFFSET_IR_RAW - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, ir_raw) &&
+                    HIL_SENSOR_OFFSET_ENCODER_LEFT - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, encoder_left) &&
+                    HIL_SENSOR_OFFSET_ENCODER_RIGHT - HIL_SENSOR_OFFSET_TIME_MS ==
                         offsetof(SensorFrame, encoder_right) &&
-                    offsetof(HilSensorMsg, battery_mv) - offsetof(HilSensorMsg, time_ms) ==
-                        offsetof(SensorFrame, battery_mv),
+                    HIL_SENSOR_OFFSET_BATTERY_MV - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, battery_mv) &&
+                    MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS ==
+                        offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv,
                 "HIL_SENSOR from time_ms is laid out as SensorFrame");
-  memcpy(&app_sensors, &frame.time_ms, offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv);
+  memcpy(&app_sensors, payload + HIL_SENSOR_OFFSET_TIME_MS, MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS);
   controller.tick(app_sensors, app_actuators);
   link_tick(app_sensors);
   MEASURE_END();
   record_tick_cycles(start);
   after_tick();
-  link_send_hil_actuator(frame.tick); /* the lock-step answer first */
+  link_send_hil_actuator(pg_get_u32(payload + HIL_SENSOR_OFFSET_TICK)); /* the lock-step answer first */
   link_flush_events();
 }
 
@@ -93,7 +96,8 @@ uint8_t app_set_mode(uint8_t new_mode) {
   mode = new_mode;
   motors_brake();
   controller.init(); /* a fresh controller in either direction, as the emulator */
-  last_hil_ms = last_tick_ms = board_millis();
+  last_tick_ms = board_millis();
+  last_hil_ms = (uint16_t)last_tick_ms;
   hil_failsafe_done = false;
   acquiring = false;
   return RESULT_OK;
@@ -133,7 +137,7 @@ void app_setup() {
   link_send_hello();
   if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
-  last_hil_ms = last_tick_ms;
+  last_hil_ms = (uint16_t)last_tick_ms;
   hil_failsafe_done = false;
   board_watchdog_enable();
 }
@@ -142,8 +146,10 @@ void app_loop() {
   uint32_t now = board_millis();
   if (mode == BOARD_MODE_NORMAL) {
     if (!acquiring) {
-      uint8_t period_ms = (uint8_t)param_value(PARAM_CONTROL_PERIOD_MS);
-      uint32_t since = now - last_tick_ms;
+      uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
+      /* 16 bits: the loop comes round well within the watchdog's 500 ms (and last_tick_ms is
+       * set when NORMAL mode begins), so the time since the last tick is far below 65536 ms */
+      uint16_t since = (uint16_t)((uint16_t)now - (uint16_t)last_tick_ms);
       if (since >= period_ms) {
         if (since >= 2u * period_ms) {
           app_stats.ticks_overrun++;
@@ -160,7 +166,7 @@ void app_loop() {
       normal_tick();
       after_tick();
     }
-  } else if (!hil_failsafe_done && now - last_hil_ms > (uint32_t)param_value(PARAM_HIL_TIMEOUT_MS)) {
+  } else if (!hil_failsafe_done && (uint16_t)((uint16_t)now - last_hil_ms) > param_whole(PARAM_HIL_TIMEOUT_MS)) { /* U16 */
     hil_failsafe_done = true;
     bool was_moving = controller.run_active();
     controller.failsafe();
