@@ -15,14 +15,17 @@ void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_by
   state = DFS_INIT;
 }
 
+/* The visited bits are indexed by map coordinate (y * 16 + x, known_map.h), not Python's
+ * y * width + x: 256 bits hold any maze up to 16x16 and the index needs no multiplication.
+ * Which cell has which bit is invisible outside (only is_visited reads them). */
 bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const {
-  uint16_t index = (uint16_t)y * width + x;
-  return visited()[index >> 3] & (1u << (index & 7));
+  uint8_t coord = map_coord(x, y);
+  return visited()[coord >> 3] & (uint8_t)(1u << (coord & 7));
 }
 
 void DfsExplorer::mark_visited(uint8_t x, uint8_t y) {
-  uint16_t index = (uint16_t)y * width + x;
-  visited()[index >> 3] |= (uint8_t)(1u << (index & 7));
+  uint8_t coord = map_coord(x, y);
+  visited()[coord >> 3] |= (uint8_t)(1u << (coord & 7));
 }
 
 void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
@@ -78,9 +81,8 @@ uint8_t DfsExplorer::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
 
 uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) const {
   uint8_t byte = known_map->cell(x, y);
-  const uint8_t order[3] = {turn_left(heading), heading, turn_right(heading)};
-  for (uint8_t i = 0; i < 3; i++) {
-    uint8_t d = order[i];
+  uint8_t d = turn_left(heading);
+  for (uint8_t i = 0; i < 3; i++, d = turn_right(d)) { /* left, forward, right */
     if (!(byte & known_bit(d)) || (byte & wall_bit(d))) continue;
     if (!is_visited((uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)))) return d;
   }

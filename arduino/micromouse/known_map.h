@@ -60,7 +60,10 @@ struct GoalArea {
 #define SIDES_OF_EVEN 0x33
 
 /* Map coordinate of (x, y): its row stride is MAZE_MAX_WIDTH (16) whatever the maze's width. */
-static inline uint8_t map_coord(uint8_t x, uint8_t y) { return (uint8_t)((y << 4) | x); }
+static inline uint8_t map_coord(uint8_t x, uint8_t y) {
+  uint8_t row = (uint8_t)(y << 4); /* narrowed before the OR: avr-gcc then swaps a nibble, no 16-bit shift */
+  return (uint8_t)(row | x);
+}
 #define MAP_COORD_NORTH 16 /* coordinate step to the neighbour on side N (S: minus) */
 #define MAP_COORD_EAST 1   /* ... on side E (W: minus) */
 
