@@ -29,9 +29,20 @@ void ContestStrategy::init(uint8_t width_cells, uint8_t height_cells, uint8_t st
   speed_run_length = 0;
 }
 
-GoalArea ContestStrategy::single_cell(uint16_t index) const {
-  GoalArea area = {(uint8_t)(index % width), (uint8_t)(index / width), 1, 1};
+GoalArea ContestStrategy::single_cell(uint8_t coord) const {
+  GoalArea area = {(uint8_t)(coord & 15), (uint8_t)(coord >> 4), 1, 1}; /* map_coord's inverse */
   return area;
+}
+
+uint8_t ContestStrategy::follow_flood(const GoalArea &targets, uint8_t x, uint8_t y, uint8_t heading,
+                                      uint8_t phase_if_stuck) {
+  if (flood_stale) {
+    flood_to(targets, false);
+    flood_stale = false;
+  }
+  uint8_t direction = choose_next_direction(known_map, flood.dist, x, y, heading, false);
+  if (direction == DIRECTION_NONE) enter(phase_if_stuck);
+  return direction;
 }
 
 uint8_t ContestStrategy::step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask) {
@@ -84,20 +95,14 @@ uint8_t ContestStrategy::search(uint8_t x, uint8_t y, uint8_t heading) {
     after_goal();
     return DIRECTION_NONE;
   }
-  if (flood_stale) {
-    flood_to(goal_cells, false);
-    flood_stale = false;
-  }
-  uint8_t direction = choose_next_direction(known_map, flood.dist, x, y, heading, false);
-  if (direction == DIRECTION_NONE) enter(PHASE_RETURN); /* known walls cut every way to the goal */
-  return direction;
+  return follow_flood(goal_cells, x, y, heading, PHASE_RETURN); /* stuck: known walls cut every way to the goal */
 }
 
 int16_t ContestStrategy::find_explore_target() {
   flood_to(goal_cells, false);
   uint8_t x = start_x, y = start_y, heading = start_heading;
   for (uint16_t i = 0; i < flood.cell_count; i++) {
-    if (!known_map.is_cell_known(x, y)) return (int16_t)((uint16_t)y * width + x);
+    if (!known_map.is_cell_known(x, y)) return map_coord(x, y);
     if (dist_at(flood.dist, x, y) == 0) return -1;
     heading = choose_next_direction(known_map, flood.dist, x, y, heading, false);
     if (heading == DIRECTION_NONE) return -1;
@@ -125,17 +130,12 @@ uint8_t ContestStrategy::explore_step(uint8_t x, uint8_t y, uint8_t heading) {
     }
     flood_stale = true;
   }
-  if (explore_target == (int16_t)((uint16_t)y * width + x)) {
+  if (explore_target == map_coord(x, y)) {
     explore_target = -1; /* arrived (the cell is now known): choose the next target */
     return DIRECTION_NONE;
   }
-  if (flood_stale) {
-    flood_to(single_cell((uint16_t)explore_target), false);
-    flood_stale = false;
-  }
-  uint8_t direction = choose_next_direction(known_map, flood.dist, x, y, heading, false);
-  if (direction == DIRECTION_NONE) enter(PHASE_RETURN); /* cannot happen on a consistent map */
-  return direction;
+  /* stuck: cannot happen on a consistent map */
+  return follow_flood(single_cell((uint8_t)explore_target), x, y, heading, PHASE_RETURN);
 }
 
 uint8_t ContestStrategy::return_step(uint8_t x, uint8_t y, uint8_t heading) {
@@ -145,14 +145,8 @@ uint8_t ContestStrategy::return_step(uint8_t x, uint8_t y, uint8_t heading) {
   }
   if (algorithm == ALGORITHM_DFS && !explore && dfs.state != DFS_DONE)
     return dfs.next_direction(x, y, heading);
-  if (flood_stale) {
-    GoalArea start = {start_x, start_y, 1, 1};
-    flood_to(start, false);
-    flood_stale = false;
-  }
-  uint8_t direction = choose_next_direction(known_map, flood.dist, x, y, heading, false);
-  if (direction == DIRECTION_NONE) enter(PHASE_DONE);
-  return direction;
+  GoalArea start = {start_x, start_y, 1, 1};
+  return follow_flood(start, x, y, heading, PHASE_DONE);
 }
 
 void ContestStrategy::begin_speed_run() {

@@ -36,7 +36,9 @@ class ContestStrategy {
   uint8_t closed_cost; /* is_proven(): the start's distance with unknown sides closed */
   uint16_t flood_counts[4]; /* per phase SEARCH..SPEED_RUN */
   bool flood_stale;         /* the flood must be redone before it is used */
-  int16_t explore_target;   /* cell index, -1 = none chosen */
+  /* Python: a cell index (y * width + x); here the map coordinate (y * 16 + x, known_map.h), which
+   * needs no multiplication or division and is only compared and turned back into a cell. */
+  int16_t explore_target;   /* -1 = none chosen */
   /* Python keeps speed_run_directions (a list); the firmware keeps its length only and
    * recomputes the directions with speed_run_path() when it needs them. */
   uint16_t speed_run_length;
@@ -58,7 +60,7 @@ class ContestStrategy {
   /* A flood is about to overwrite flood_dist: the DFS's storage is given up. */
   void flood_dist_taken() { dfs_in_flood_dist = false; }
   /* The first cell on the optimistic shortest path from the start that is not fully known
-   * (cell index), or -1 when the path is known end to end. */
+   * (its map coordinate; Python: cell index), or -1 when the path is known end to end. */
   int16_t find_explore_target();
   /* Cost with unknown sides closed equals cost with them open (leaves the closed flood). */
   bool is_proven();
@@ -74,7 +76,10 @@ class ContestStrategy {
   uint8_t explore_step(uint8_t x, uint8_t y, uint8_t heading);
   uint8_t return_step(uint8_t x, uint8_t y, uint8_t heading);
   uint8_t speed_run_step(uint8_t x, uint8_t y, uint8_t heading);
-  GoalArea single_cell(uint16_t index) const;
+  GoalArea single_cell(uint8_t coord) const;
+  /* The common tail of search, explore and return (Python repeats it in each): flood to
+   * `targets` when stale, then the lowest open neighbour; none: enter phase_if_stuck. */
+  uint8_t follow_flood(const GoalArea &targets, uint8_t x, uint8_t y, uint8_t heading, uint8_t phase_if_stuck);
 };
 
 #endif /* MICROMOUSE_STRATEGY_H */
