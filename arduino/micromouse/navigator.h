@@ -7,9 +7,12 @@
  * reset_map().
  *
  * Differences from Python, for SRAM (docs/FIRMWARE.md): the three floods (strategy, home, speed)
- * share the strategy's distance array (Python: three arrays; only one is in use at a time, and
- * shortest_known_path_cells, run right after the strategy's own closed flood, writes the same
- * values); the speed run's moves are not stored (Python: two arrays of width x height):
+ * are the strategy's one FloodFill (Python: three FloodFill objects with their arrays; only one
+ * is in use at a time, and shortest_known_path_cells, run right after the strategy's own closed
+ * flood, writes the same values): home_flood and speed_flood are that flood, and flood_count()
+ * is its count (Python sums three counts; only the sum is read); width, height and goal_indices
+ * are the strategy's (always equal; Python keeps copies); phase_changed_now (written, never
+ * read) is not kept; the speed run's moves are not stored (Python: two arrays of width x height):
  * next_speed_move() walks the speed flood from the robot's cell, which gives the same straights
  * because the robot is where the path says. */
 #ifndef MICROMOUSE_NAVIGATOR_H
@@ -40,18 +43,13 @@
 
 class Navigator {
  public:
-  uint8_t width, height;
-  GoalArea goal_indices; /* Python: a list of cell indices; always a rectangle */
-  ContestStrategy strategy;
-  FloodFill home_flood;  /* dist = strategy.flood_dist */
-  FloodFill speed_flood; /* dist = strategy.flood_dist */
+  ContestStrategy strategy; /* its goal_cells: Python's goal_indices */
   uint8_t mode;
   bool explored;
-  GoalArea explored_goal_indices;
+  GoalArea explored_goal_indices; /* Python: a list of cell indices; always a rectangle */
   bool home_flood_stale;
-  uint8_t last_flood;    /* which flood the shared array holds: 0 strategy, 1 home, 2 speed */
   /* flags of the last step */
-  bool goal_reached_now, phase_changed_now, backtracked_now;
+  bool goal_reached_now, backtracked_now;
   int16_t proven_length;
   uint8_t outcome, fail_reason;
 
@@ -69,13 +67,14 @@ class Navigator {
   int16_t shortest_known_path_cells();
   /* The distance of `cell` in the flood the shared array holds (Python: flood_distances()[cell]). */
   uint8_t flood_distance(uint16_t cell) const { return strategy.flood_distance(cell); }
-  uint16_t flood_count() const {
-    return (uint16_t)(strategy.flood.flood_count + home_flood.flood_count + speed_flood.flood_count);
-  }
+  uint16_t flood_count() const { return strategy.flood.flood_count; }
   KnownMap &known_map() { return strategy.known_map; }
   const KnownMap &known_map() const { return strategy.known_map; }
 
  private:
+  /* Python's home_flood and speed_flood (see above). */
+  FloodFill &home_flood() { return strategy.flood; }
+  FloodFill &speed_flood() { return strategy.flood; }
   void clear_flags();
   uint8_t strategy_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t return_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
