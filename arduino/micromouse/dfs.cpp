@@ -4,13 +4,10 @@
 
 void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes) {
   known_map = map;
-  width = map->width;
-  capacity = (uint16_t)map->width * map->height;
   goal_cells = goals;
   storage = storage_bytes;
   if (storage) memset(storage, 0, DFS_STORAGE_BYTES); /* none: a flood-fill strategy's unused DFS */
   depth = 0;
-  max_depth = 0;
   reached_target = false;
   state = DFS_INIT;
 }
@@ -31,12 +28,11 @@ void DfsExplorer::mark_visited(uint8_t x, uint8_t y) {
 void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
   (void)x; /* the cell is implied by the start and the directions (dfs.h) */
   (void)y;
-  if (depth >= capacity) return; /* cannot happen: each push enters an unvisited cell */
+  if (depth >= DFS_STACK_BYTES * 4) return; /* the storage is full: cannot happen, each push enters an unvisited cell */
   uint8_t shift = (uint8_t)((depth & 3) * 2);
   uint8_t *slot = &stack_heading()[depth >> 2];
   *slot = (uint8_t)((*slot & ~(3u << shift)) | ((heading & 3u) << shift));
   depth++;
-  if (depth > max_depth) max_depth = depth;
 }
 
 uint8_t DfsExplorer::heading_at(uint16_t entry) const {

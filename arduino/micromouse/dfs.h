@@ -36,14 +36,13 @@ enum DfsState {
 
 class DfsExplorer {
  public:
+  /* Python's width and capacity are not kept (the visited bits go by map coordinate, the stack
+   * by its storage), nor max_depth (written, never read). */
   KnownMap *known_map;
-  uint8_t width;
-  uint16_t capacity;
   GoalArea goal_cells;
   /* DFS_STORAGE_BYTES: stack_heading (2 bits per entry), then the visited bits */
   uint8_t *storage;
   uint16_t depth;
-  uint16_t max_depth;
   bool reached_target;
   uint8_t state; /* DfsState */
 

@@ -6,11 +6,8 @@
 #include <string.h>
 #include "measure.h"
 
-void FloodFill::init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage) {
+void FloodFill::init(uint8_t *storage) {
   dist = storage;
-  width = width_cells;
-  height = height_cells;
-  cell_count = (uint16_t)width_cells * height_cells;
   flood_count = 0;
   queue_overflows = 0;
   memset(dist, UNREACHABLE_U8, MAZE_MAX_CELLS);
@@ -83,7 +80,7 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
     }
     if (repairing) {
       bool queued = false;
-      while (!queued && repair_y < height) { /* the next reached cell of this pass */
+      while (!queued && repair_y < known_map.height) { /* the next reached cell of this pass */
         uint8_t c = map_coord(repair_x, repair_y);
         if (d[c] != UNREACHABLE_U8) {
           queue[tail] = c;
@@ -91,7 +88,7 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
           count++;
           queued = true;
         }
-        if (++repair_x == width) {
+        if (++repair_x == known_map.width) {
           repair_x = 0;
           repair_y++;
         }

@@ -23,11 +23,9 @@
 #define FLOOD_QUEUE_CAPACITY 64 /* a power of two */
 #endif
 
+/* Python's width, height and cell_count are not kept: the map passed to flood() has them. */
 class FloodFill {
  public:
-  uint8_t width;
-  uint8_t height;
-  uint16_t cell_count;
   uint16_t flood_count;     /* how many times flood() ran */
   uint16_t queue_overflows; /* floods that needed the repair pass */
   /* The distances live in the owner's storage (MAZE_MAX_CELLS bytes): the navigator's three
@@ -35,7 +33,7 @@ class FloodFill {
    * (docs/FIRMWARE.md). The BFS queue is a local array of flood() (on the stack). */
   uint8_t *dist;
 
-  void init(uint8_t width_cells, uint8_t height_cells, uint8_t *storage);
+  void init(uint8_t *storage);
   /* BFS from every cell of `goals` through sides that are not blocked: known walls, and with
    * unknown_is_wall also unknown sides. Marked as measured region 2 (measure.h). */
   void flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall);

@@ -8,8 +8,7 @@ void ContestStrategy::init(uint8_t width_cells, uint8_t height_cells, uint8_t st
                            uint8_t start_y_cell, const GoalArea &goals, uint8_t algorithm_id,
                            bool explore_until_proven, uint8_t start_heading_dir, bool keep_map) {
   if (!keep_map) known_map.init(width_cells, height_cells);
-  flood.init(width_cells, height_cells, flood_dist);
-  width = width_cells;
+  flood.init(flood_dist);
   start_x = start_x_cell;
   start_y = start_y_cell;
   start_heading = start_heading_dir;
@@ -101,7 +100,8 @@ uint8_t ContestStrategy::search(uint8_t x, uint8_t y, uint8_t heading) {
 int16_t ContestStrategy::find_explore_target() {
   flood_to(goal_cells, false);
   uint8_t x = start_x, y = start_y, heading = start_heading;
-  for (uint16_t i = 0; i < flood.cell_count; i++) {
+  uint16_t cell_count = (uint16_t)known_map.width * known_map.height; /* Python: flood.cell_count */
+  for (uint16_t i = 0; i < cell_count; i++) {
     if (!known_map.is_cell_known(x, y)) return map_coord(x, y);
     if (dist_at(flood.dist, x, y) == 0) return -1;
     heading = choose_next_direction(known_map, flood.dist, x, y, heading, false);

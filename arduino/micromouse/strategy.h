@@ -25,7 +25,6 @@ class ContestStrategy {
   uint8_t flood_dist[MAZE_MAX_CELLS];
   DfsExplorer dfs; /* used when algorithm == ALGORITHM_DFS (Python: dfs is None otherwise) */
   bool dfs_in_flood_dist; /* flood_dist holds the DFS's storage: the distances read as 255 */
-  uint8_t width;
   uint8_t start_x, start_y, start_heading;
   GoalArea goal_cells;
   uint8_t algorithm;
@@ -55,6 +54,7 @@ class ContestStrategy {
    * not run since the strategy began, as in Python). */
   uint8_t flood_distance(uint16_t cell) const {
     if (dfs_in_flood_dist) return UNREACHABLE_U8;
+    uint8_t width = known_map.width; /* Python's width (not kept twice) */
     return dist_at(flood_dist, (uint8_t)(cell % width), (uint8_t)(cell / width)); /* cell: y * width + x */
   }
   /* A flood is about to overwrite flood_dist: the DFS's storage is given up. */

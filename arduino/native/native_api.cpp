@@ -92,7 +92,7 @@ API int mm_queue_capacity() { return FLOOD_QUEUE_CAPACITY; }
 API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int goal_y, int goal_width,
                  int goal_height, int unknown_is_wall, uint8_t *dist_out) {
   load_map(cells, width, height);
-  pure_flood.init((uint8_t)width, (uint8_t)height, pure_flood_dist);
+  pure_flood.init(pure_flood_dist);
   GoalArea goals = {(uint8_t)goal_x, (uint8_t)goal_y, (uint8_t)goal_width, (uint8_t)goal_height};
   pure_flood.flood(pure_map, goals, unknown_is_wall != 0);
   for (int y = 0; y < height; y++) /* the firmware's dist is indexed by map coordinate (floodfill.h) */
@@ -134,7 +134,8 @@ API void mm_strategy_cells(uint8_t *out) {
   for (uint16_t i = 0; i < (uint16_t)(map.width * map.height); i++) out[i] = map.cell_at_index(i);
 }
 API void mm_strategy_dist(uint8_t *out) {
-  for (uint16_t i = 0; i < pure_strategy.flood.cell_count; i++) out[i] = pure_strategy.flood_distance(i);
+  const KnownMap &map = pure_strategy.known_map;
+  for (uint16_t i = 0; i < (uint16_t)(map.width * map.height); i++) out[i] = pure_strategy.flood_distance(i);
 }
 
 API void mm_dfs_init(int width, int height, int goal_x, int goal_y, int goal_width, int goal_height) {
