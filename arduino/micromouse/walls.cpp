@@ -44,9 +44,10 @@ float ir_power(uint16_t raw, float b) {
   uint32_t y_q16 = (uint32_t)(b * (float)log2_q16 + 0.5f);
   int16_t n = (int16_t)(y_q16 >> 16);
   uint16_t f = (uint16_t)y_q16;
-  if (f == 0) return ldexpf(1.0f, -n);
   uint16_t u = (uint16_t)(0u - f); /* 65536 - f: 2^-(n + f) = 2^-(n + 1) * 2^u */
-  uint32_t mantissa = 65536UL + table_q16(IR_EXP2_DEV_Q18, u);
+  /* f = 0 (u would be 65536, outside the table): 2^-n = 2^17 * 2^-(n + 17), exact like the rest
+   * (powers of two), so one ldexpf serves both */
+  uint32_t mantissa = f == 0 ? 131072UL : 65536UL + table_q16(IR_EXP2_DEV_Q18, u);
   return ldexpf((float)mantissa, -(n + 17));
 }
 
@@ -100,14 +101,10 @@ float WallSensor::mean_distance_mm(uint8_t sensor) const {
 float WallSensor::side_threshold_mm() const { return param_value(PARAM_WALL_SIDE_THRESHOLD_MM); }
 float WallSensor::front_threshold_mm() const { return param_value(PARAM_WALL_FRONT_THRESHOLD_MM); }
 
-uint8_t WallSensor::flags() const {
-  if (history_count == 0) return 0; /* Python: thresholds 0 before the first update */
-  return wall_flags_from_distances(distance_mm(0), distance_mm(1), distance_mm(2), distance_mm(3),
+uint8_t WallSensor::verdict(bool averaged) const {
+  if (history_count == 0) return 0; /* Python: distances and thresholds 0 before the first update */
+  float distances_mm[4];
+  for (uint8_t i = 0; i < 4; i++) distances_mm[i] = averaged ? mean_distance_mm(i) : distance_mm(i);
+  return wall_flags_from_distances(distances_mm[0], distances_mm[1], distances_mm[2], distances_mm[3],
                                    side_threshold_mm(), front_threshold_mm());
-}
-
-uint8_t WallSensor::sensed_walls() const {
-  if (history_count == 0) return 0;
-  return wall_flags_from_distances(mean_distance_mm(0), mean_distance_mm(1), mean_distance_mm(2),
-                                   mean_distance_mm(3), side_threshold_mm(), front_threshold_mm());
 }

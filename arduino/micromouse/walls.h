@@ -41,11 +41,16 @@ struct WallSensor {
   void update(const uint16_t *ir_raw);
   float distance_mm(uint8_t sensor) const;      /* this tick */
   float mean_distance_mm(uint8_t sensor) const; /* mean of the ring's distances */
-  uint8_t flags() const;                        /* this tick's readings */
-  uint8_t sensed_walls() const;                 /* the averaged readings (SENSE_UPDATE) */
+  uint8_t flags() const { return verdict(false); }       /* this tick's readings */
+  uint8_t sensed_walls() const { return verdict(true); } /* the averaged readings (SENSE_UPDATE) */
   bool front_wall_seen() const { return sensed_walls() & WALL_FLAG_FRONT; }
   float side_threshold_mm() const;
   float front_threshold_mm() const;
+
+ private:
+  /* flags() (this tick's distances) or sensed_walls() (the ring's means): one copy of the
+   * conversions and comparisons for both. */
+  uint8_t verdict(bool averaged) const;
 };
 
 #endif /* MICROMOUSE_WALLS_H */
