@@ -15,22 +15,25 @@ void FloodFill::init(uint8_t *storage) {
 
 #define QUEUE_MASK (FLOOD_QUEUE_CAPACITY - 1)
 
+/* Queue map coordinate `cell`, or, when the queue is full, leave it for the repair pass. head
+ * and tail run freely modulo 256 (a multiple of the capacity): tail - head is the count. */
+#define ENQUEUE(cell)                                                       \
+  if ((uint8_t)(tail - head) < FLOOD_QUEUE_CAPACITY) {                      \
+    queue[tail & QUEUE_MASK] = (cell);                                      \
+    tail++;                                                                 \
+  } else {                                                                  \
+    overflowed = true;                                                      \
+  }
+
 /* Relax one side of the cell at map coordinate c: a neighbour whose value exceeds current + 1
- * gets it and is queued (or, when the queue is full, left for the repair pass). The border
- * walls keep every open neighbour inside the maze, so it is c +- 16 or c +- 1 (known_map.h), in
- * the map and in dist alike. */
+ * gets it and is queued. The border walls keep every open neighbour inside the maze, so it is
+ * c +- 16 or c +- 1 (known_map.h), in the map and in dist alike. */
 #define RELAX(side_bit, neighbour_expression)                               \
   if (!(byte & (side_bit))) {                                               \
     uint8_t neighbour = (uint8_t)(neighbour_expression);                    \
     if (d[neighbour] > next_value) {                                        \
       d[neighbour] = next_value;                                            \
-      if (count < FLOOD_QUEUE_CAPACITY) {                                   \
-        queue[tail] = neighbour;                                            \
-        tail = (uint8_t)((tail + 1) & QUEUE_MASK);                          \
-        count++;                                                            \
-      } else {                                                              \
-        overflowed = true;                                                  \
-      }                                                                     \
+      ENQUEUE(neighbour)                                                    \
     }                                                                       \
   }
 
@@ -40,22 +43,15 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
   uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular, map coordinates */
   uint8_t *d = dist;
   memset(d, UNREACHABLE_U8, MAZE_MAX_CELLS);
-  uint8_t head = 0, tail = 0, count = 0;
+  uint8_t head = 0, tail = 0;
   bool overflowed = false;
   const uint8_t unknown_mask = unknown_is_wall ? 0x0F : 0x00;
-  for (uint8_t gy = goals.y; gy < goals.y + goals.height; gy++) {
-    for (uint8_t gx = goals.x; gx < goals.x + goals.width; gx++) {
+  uint8_t x_end = (uint8_t)(goals.x + goals.width), y_end = (uint8_t)(goals.y + goals.height);
+  for (uint8_t gy = goals.y; gy < y_end; gy++) {
+    for (uint8_t gx = goals.x; gx < x_end; gx++) { /* a rectangle: each cell once, none yet at 0 */
       uint8_t goal = map_coord(gx, gy);
-      if (d[goal] != 0) {
-        d[goal] = 0;
-        if (count < FLOOD_QUEUE_CAPACITY) {
-          queue[tail] = goal;
-          tail = (uint8_t)((tail + 1) & QUEUE_MASK);
-          count++;
-        } else {
-          overflowed = true;
-        }
-      }
+      d[goal] = 0;
+      ENQUEUE(goal)
     }
   }
   /* After an overflow, repair passes: each reached cell in turn is queued again (into the then
@@ -66,10 +62,9 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
   bool repairing = false;
   uint8_t repair_x = 0, repair_y = 0;
   for (;;) {
-    while (count) {
-      uint8_t c = queue[head];
-      head = (uint8_t)((head + 1) & QUEUE_MASK);
-      count--;
+    while (head != tail) {
+      uint8_t c = queue[head & QUEUE_MASK];
+      head++;
       uint8_t byte = known_map.cell_byte(c);
       byte |= (uint8_t)(~(byte >> 4)) & unknown_mask; /* unknown sides become walls */
       uint8_t next_value = (uint8_t)(d[c] + 1);
@@ -83,9 +78,8 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
       while (!queued && repair_y < known_map.height) { /* the next reached cell of this pass */
         uint8_t c = map_coord(repair_x, repair_y);
         if (d[c] != UNREACHABLE_U8) {
-          queue[tail] = c;
-          tail = (uint8_t)((tail + 1) & QUEUE_MASK);
-          count++;
+          queue[tail & QUEUE_MASK] = c; /* the queue is empty here */
+          tail++;
           queued = true;
         }
         if (++repair_x == known_map.width) {
