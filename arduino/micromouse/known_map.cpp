@@ -34,24 +34,27 @@ bool KnownMap::write_side_bits(uint8_t c, uint8_t mask, uint8_t value) {
 }
 
 bool KnownMap::set_wall(uint8_t x, uint8_t y, uint8_t d, bool present) {
-  int16_t nx = (int16_t)x + dir_dx(d), ny = (int16_t)y + dir_dy(d);
-  if (!in_bounds(nx, ny)) return false;
+  /* 8-bit neighbour: a step off the low edge wraps to 255, outside like any x >= width */
+  uint8_t nx = (uint8_t)(x + dir_dx(d)), ny = (uint8_t)(y + dir_dy(d));
+  if (nx >= width || ny >= height) return false;
   /* The side is stored once, as the north or east side of one of the two cells (known_map.h);
    * Python writes both twins, which change together: the same "changed". */
-  uint8_t owner = d == DIR_N || d == DIR_E ? map_coord(x, y) : map_coord((uint8_t)nx, (uint8_t)ny);
+  uint8_t owner = d == DIR_N || d == DIR_E ? map_coord(x, y) : map_coord(nx, ny);
   uint8_t mask = d == DIR_N || d == DIR_S ? (uint8_t)(SIDE_WALL_N | SIDE_KNOWN_N) : (uint8_t)(SIDE_WALL_E | SIDE_KNOWN_E);
   return write_side_bits(owner, mask, present ? mask : (uint8_t)(mask & (SIDE_KNOWN_N | SIDE_KNOWN_E)));
 }
 
 uint8_t KnownMap::record_walls(uint8_t x, uint8_t y, uint8_t seen_mask, uint8_t walls_mask) {
   uint8_t result = 0;
+  /* The walls before: writing one side never changes another, so one read serves all four. */
+  uint8_t before = cell(x, y);
   for (uint8_t d = 0; d < 4; d++) {
-    if (!(seen_mask & wall_bit(d))) continue;
-    bool present = walls_mask & wall_bit(d);
-    bool was_wall = has_wall(x, y, d);
+    uint8_t side = wall_bit(d);
+    if (!(seen_mask & side)) continue;
+    bool present = walls_mask & side;
     if (set_wall(x, y, d, present)) {
       result |= RECORD_CHANGED;
-      if (present && !was_wall) result |= RECORD_NEW_WALL;
+      if (present && !(before & side)) result |= RECORD_NEW_WALL;
     }
   }
   return result;
