@@ -15,8 +15,9 @@ void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_by
 /* The visited bits are indexed by map coordinate (y * 16 + x, known_map.h), not Python's
  * y * width + x: 256 bits hold any maze up to 16x16 and the index needs no multiplication.
  * Which cell has which bit is invisible outside (only is_visited reads them). */
-bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const {
-  uint8_t coord = map_coord(x, y);
+bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const { return visited_at(map_coord(x, y)); }
+
+bool DfsExplorer::visited_at(uint8_t coord) const {
   return visited()[coord >> 3] & (uint8_t)(1u << (coord & 7));
 }
 
@@ -76,11 +77,12 @@ uint8_t DfsExplorer::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
 }
 
 uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) const {
-  uint8_t byte = known_map->cell(x, y);
+  uint8_t c = map_coord(x, y);
+  uint8_t byte = known_map->cell_byte(c);
   uint8_t d = turn_left(heading);
   for (uint8_t i = 0; i < 3; i++, d = turn_right(d)) { /* left, forward, right */
     if (!(byte & known_bit(d)) || (byte & wall_bit(d))) continue;
-    if (!is_visited((uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)))) return d;
+    if (!visited_at((uint8_t)(c + coord_step(d)))) return d; /* a known open side leads inside */
   }
   return DIRECTION_NONE;
 }

@@ -62,6 +62,7 @@ class DfsExplorer {
  private:
   uint8_t *stack_heading() const { return storage; }
   uint8_t *visited() const { return storage + DFS_STACK_BYTES; }
+  bool visited_at(uint8_t coord) const; /* by map coordinate (dfs.cpp) */
   uint8_t return_step();
 };
 

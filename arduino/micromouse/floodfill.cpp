@@ -102,14 +102,15 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
 
 uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,
                               uint8_t heading, bool unknown_is_wall) {
-  uint8_t byte = known_map.cell(x, y);
+  uint8_t c = map_coord(x, y);
+  uint8_t byte = known_map.cell_byte(c);
   uint8_t best_direction = DIRECTION_NONE;
-  uint8_t best_value = dist_at(dist, x, y);
-  const uint8_t order[4] = {heading, turn_right(heading), turn_left(heading), opposite(heading)};
+  uint8_t best_value = dist[c];
   for (uint8_t i = 0; i < 4; i++) {
-    uint8_t d = order[i];
+    /* forward, right, left, back: heading + 0, 1, 3, 2 (i's Gray code) */
+    uint8_t d = (uint8_t)((heading + (i ^ (i >> 1))) & 3);
     if (side_is_blocked(byte, d, unknown_is_wall)) continue;
-    uint8_t value = dist_at(dist, (uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)));
+    uint8_t value = dist[(uint8_t)(c + coord_step(d))]; /* an open side leads inside the maze */
     if (value < best_value) {
       best_value = value;
       best_direction = d;

@@ -1,6 +1,9 @@
 /* known_map.cpp: the robot's wall map (see known_map.h). */
 #include "known_map.h"
 
+int8_t dir_dx(uint8_t d) { return (d & 1) ? (int8_t)(2 - d) : (int8_t)0; }
+int8_t dir_dy(uint8_t d) { return (d & 1) ? (int8_t)0 : (int8_t)(1 - d); }
+
 void KnownMap::init(uint8_t width_cells, uint8_t height_cells) {
   width = width_cells;
   height = height_cells;

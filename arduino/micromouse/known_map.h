@@ -31,8 +31,11 @@ static inline uint8_t known_bit(uint8_t d) { return (uint8_t)(16u << d); }
 static inline uint8_t turn_right(uint8_t d) { return (uint8_t)((d + 1) & 3); }
 static inline uint8_t turn_left(uint8_t d) { return (uint8_t)((d + 3) & 3); }
 static inline uint8_t opposite(uint8_t d) { return (uint8_t)((d + 2) & 3); }
-static inline int8_t dir_dx(uint8_t d) { return d == DIR_E ? 1 : (d == DIR_W ? -1 : 0); }
-static inline int8_t dir_dy(uint8_t d) { return d == DIR_N ? 1 : (d == DIR_S ? -1 : 0); }
+/* E (1) and W (3) move in x by 2 - d, N (0) and S (2) in y by 1 - d: a bit test and a
+ * subtraction (d in 0..3). */
+/* Out of line, one copy (known_map.cpp): as static inlines LTO kept a copy per file. */
+__attribute__((noinline)) int8_t dir_dx(uint8_t d);
+__attribute__((noinline)) int8_t dir_dy(uint8_t d);
 
 /* The absolute sides a robot facing `heading` sees in one cell: left, front and right. */
 static inline uint8_t sensed_sides_mask(uint8_t heading) {
@@ -66,6 +69,11 @@ static inline uint8_t map_coord(uint8_t x, uint8_t y) {
 }
 #define MAP_COORD_NORTH 16 /* coordinate step to the neighbour on side N (S: minus) */
 #define MAP_COORD_EAST 1   /* ... on side E (W: minus) */
+/* The coordinate step to the neighbour on side d, modulo 256 (add it as uint8_t). */
+static inline uint8_t coord_step(uint8_t d) {
+  uint8_t step = (d & 1) ? MAP_COORD_EAST : MAP_COORD_NORTH;
+  return (d & 2) ? (uint8_t)(0u - step) : step;
+}
 
 class KnownMap {
  public:
