@@ -52,7 +52,7 @@ class DfsExplorer {
   void push(uint8_t x, uint8_t y, uint8_t heading);
   uint8_t heading_at(uint16_t entry) const;
   /* Pop the top entry; the direction that leads back into its cell. */
-  uint8_t pop_direction();
+  __attribute__((noinline)) uint8_t pop_direction(); /* one copy: LTO inlined it into each caller */
   /* Record the walls sensed in (x, y), then decide: a direction or DIRECTION_NONE. */
   uint8_t step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);

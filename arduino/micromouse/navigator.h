@@ -75,7 +75,7 @@ class Navigator {
   /* Python's home_flood and speed_flood (see above). */
   FloodFill &home_flood() { return strategy.flood; }
   FloodFill &speed_flood() { return strategy.flood; }
-  void clear_flags();
+  __attribute__((noinline)) void clear_flags(); /* one copy: LTO inlined it into each caller */
   uint8_t strategy_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t return_step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
 };

@@ -67,7 +67,7 @@ class ContestStrategy {
   /* Python _begin_speed_run; public so the firmware's SPEED_RUN command can start one. */
   void begin_speed_run();
   /* Python _enter. */
-  void enter(uint8_t new_phase);
+  __attribute__((noinline)) void enter(uint8_t new_phase); /* one copy: LTO inlined it into each caller */
 
  private:
   void flood_to(const GoalArea &targets, bool unknown_is_wall);
