@@ -46,8 +46,10 @@ static inline uint8_t sensed_sides_mask(uint8_t heading) {
  * take a list of cell indices; the goal area is always such a rectangle. */
 struct GoalArea {
   uint8_t x, y, width, height;
+  /* x <= cx < x + width as one unsigned comparison (cx - x wraps above width when cx < x; the
+   * rectangle lies inside the 16x16 maze, so x + width <= 256) */
   bool contains(uint8_t cx, uint8_t cy) const {
-    return cx >= x && cx < x + width && cy >= y && cy < y + height;
+    return (uint8_t)(cx - x) < width && (uint8_t)(cy - y) < height;
   }
 };
 
