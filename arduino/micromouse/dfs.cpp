@@ -4,36 +4,36 @@
 
 void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes) {
   known_map = map;
-  width = map->width;
-  capacity = (uint16_t)map->width * map->height;
   goal_cells = goals;
   storage = storage_bytes;
   if (storage) memset(storage, 0, DFS_STORAGE_BYTES); /* none: a flood-fill strategy's unused DFS */
   depth = 0;
-  max_depth = 0;
   reached_target = false;
   state = DFS_INIT;
 }
 
-bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const {
-  uint16_t index = (uint16_t)y * width + x;
-  return visited()[index >> 3] & (1u << (index & 7));
+/* The visited bits are indexed by map coordinate (y * 16 + x, known_map.h), not Python's
+ * y * width + x: 256 bits hold any maze up to 16x16 and the index needs no multiplication.
+ * Which cell has which bit is invisible outside (only is_visited reads them). */
+bool DfsExplorer::is_visited(uint8_t x, uint8_t y) const { return visited_at(map_coord(x, y)); }
+
+bool DfsExplorer::visited_at(uint8_t coord) const {
+  return visited()[coord >> 3] & (uint8_t)(1u << (coord & 7));
 }
 
 void DfsExplorer::mark_visited(uint8_t x, uint8_t y) {
-  uint16_t index = (uint16_t)y * width + x;
-  visited()[index >> 3] |= (uint8_t)(1u << (index & 7));
+  uint8_t coord = map_coord(x, y);
+  visited()[coord >> 3] |= (uint8_t)(1u << (coord & 7));
 }
 
 void DfsExplorer::push(uint8_t x, uint8_t y, uint8_t heading) {
   (void)x; /* the cell is implied by the start and the directions (dfs.h) */
   (void)y;
-  if (depth >= capacity) return; /* cannot happen: each push enters an unvisited cell */
+  if (depth >= DFS_STACK_BYTES * 4) return; /* the storage is full: cannot happen, each push enters an unvisited cell */
   uint8_t shift = (uint8_t)((depth & 3) * 2);
   uint8_t *slot = &stack_heading()[depth >> 2];
   *slot = (uint8_t)((*slot & ~(3u << shift)) | ((heading & 3u) << shift));
   depth++;
-  if (depth > max_depth) max_depth = depth;
 }
 
 uint8_t DfsExplorer::heading_at(uint16_t entry) const {
@@ -77,12 +77,12 @@ uint8_t DfsExplorer::next_direction(uint8_t x, uint8_t y, uint8_t heading) {
 }
 
 uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) const {
-  uint8_t byte = known_map->cell(x, y);
-  const uint8_t order[3] = {turn_left(heading), heading, turn_right(heading)};
-  for (uint8_t i = 0; i < 3; i++) {
-    uint8_t d = order[i];
+  uint8_t c = map_coord(x, y);
+  uint8_t byte = known_map->cell_byte(c);
+  uint8_t d = turn_left(heading);
+  for (uint8_t i = 0; i < 3; i++, d = turn_right(d)) { /* left, forward, right */
     if (!(byte & known_bit(d)) || (byte & wall_bit(d))) continue;
-    if (!is_visited((uint8_t)(x + dir_dx(d)), (uint8_t)(y + dir_dy(d)))) return d;
+    if (!visited_at((uint8_t)(c + coord_step(d)))) return d; /* a known open side leads inside */
   }
   return DIRECTION_NONE;
 }

@@ -36,14 +36,13 @@ enum DfsState {
 
 class DfsExplorer {
  public:
+  /* Python's width and capacity are not kept (the visited bits go by map coordinate, the stack
+   * by its storage), nor max_depth (written, never read). */
   KnownMap *known_map;
-  uint8_t width;
-  uint16_t capacity;
   GoalArea goal_cells;
   /* DFS_STORAGE_BYTES: stack_heading (2 bits per entry), then the visited bits */
   uint8_t *storage;
   uint16_t depth;
-  uint16_t max_depth;
   bool reached_target;
   uint8_t state; /* DfsState */
 
@@ -53,7 +52,7 @@ class DfsExplorer {
   void push(uint8_t x, uint8_t y, uint8_t heading);
   uint8_t heading_at(uint16_t entry) const;
   /* Pop the top entry; the direction that leads back into its cell. */
-  uint8_t pop_direction();
+  __attribute__((noinline)) uint8_t pop_direction(); /* one copy: LTO inlined it into each caller */
   /* Record the walls sensed in (x, y), then decide: a direction or DIRECTION_NONE. */
   uint8_t step(uint8_t x, uint8_t y, uint8_t heading, uint8_t seen_mask, uint8_t walls_mask);
   uint8_t next_direction(uint8_t x, uint8_t y, uint8_t heading);
@@ -63,6 +62,7 @@ class DfsExplorer {
  private:
   uint8_t *stack_heading() const { return storage; }
   uint8_t *visited() const { return storage + DFS_STACK_BYTES; }
+  bool visited_at(uint8_t coord) const; /* by map coordinate (dfs.cpp) */
   uint8_t return_step();
 };
 
