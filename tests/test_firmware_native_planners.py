@@ -94,12 +94,12 @@ def test_flood_repair_path_gives_bfs_distances(fw):
     assert fw.queue_capacity() < 16 * 16
 
 
-def run_both(fw, maze, algorithm: int, explore: bool, target=None):
+def run_both(fw, maze, algorithm: int, explore: bool, target=None, start_heading=None):
     """Drive the Python and the C++ strategy with the same sensed walls; compare each move."""
     width, height = maze.width, maze.height
     goal_cells = [target[1] * width + target[0]] if target else maze.goal_indices()
     x, y = maze.start
-    heading = int(maze.start_heading)
+    heading = int(maze.start_heading) if start_heading is None else start_heading
     python = ContestStrategy(width, height, x, y, goal_cells, algorithm, explore, heading)
     fw.strategy_init(width, height, (x, y), goal_rect_of(goal_cells, width), algorithm, explore, heading)
     seen = 0x0F
@@ -143,6 +143,15 @@ def test_strategy_moves_equal_python_on_paper_targets(fw, target, algorithm):
     maze = load_maze("paper-4x4")
     run_both(fw, maze, algorithm, explore=False, target=target)
     run_both(fw, maze, algorithm, explore=True, target=target)
+
+
+@pytest.mark.parametrize("algorithm", [0, 1])
+def test_strategy_moves_equal_python_when_the_start_faces_a_dead_end(fw, algorithm):
+    """paper-4x4's start cell is open only to the north: facing south, the DFS's only way out is
+    back, which it may take only while its stack is empty (Python's select_direction)."""
+    maze = load_maze("paper-4x4")
+    moves = run_both(fw, maze, algorithm, explore=True, start_heading=2)
+    assert moves and moves[0] == 0, "the first move leaves the dead end northwards"
 
 
 def shared_classic_mazes(count: int):

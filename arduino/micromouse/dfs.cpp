@@ -80,7 +80,8 @@ uint8_t DfsExplorer::select_direction(uint8_t x, uint8_t y, uint8_t heading) con
   uint8_t c = map_coord(x, y);
   uint8_t byte = known_map->cell_byte(c);
   uint8_t d = turn_left(heading);
-  for (uint8_t i = 0; i < 3; i++, d = turn_right(d)) { /* left, forward, right */
+  uint8_t sides = depth == 0 ? 4 : 3; /* left, forward, right; back only while the stack is empty */
+  for (uint8_t i = 0; i < sides; i++, d = turn_right(d)) {
     if (!(byte & known_bit(d)) || (byte & wall_bit(d))) continue;
     if (!visited_at((uint8_t)(c + coord_step(d)))) return d; /* a known open side leads inside */
   }

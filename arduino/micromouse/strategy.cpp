@@ -128,6 +128,10 @@ uint8_t ContestStrategy::explore_step(uint8_t x, uint8_t y, uint8_t heading) {
       enter(PHASE_RETURN);
       return DIRECTION_NONE;
     }
+    if (explore_target == map_coord(x, y)) { /* the caller did not report every side */
+      enter(PHASE_RETURN);
+      return DIRECTION_NONE;
+    }
     flood_stale = true;
   }
   if (explore_target == map_coord(x, y)) {
