@@ -7,7 +7,7 @@ import shutil
 import pytest
 
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
-FIRMWARE_PACKAGES = "gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev"
+FIRMWARE_PACKAGES = "gcc-avr avr-libc arduino-core-avr arduino-builder simavr libsimavr-dev"
 
 
 def require_tools(*tools: str) -> None:

@@ -1,14 +1,20 @@
 """The sketch builds with Debian's avr-gcc and Arduino core, fits the Nano's budgets (flash
-<= 24,576 B, static RAM <= 1,280 B with the 16x16 maze), and `gs firmware` reports clearly."""
+<= 24,576 B, static RAM <= 1,280 B with the 16x16 maze), and `gs firmware` reports clearly; it
+also builds as the Arduino IDE builds it (arduino-builder) and that ELF boots in simavr."""
 from __future__ import annotations
 
 import subprocess
+import time
 
 import pytest
 
-from groundstation.commands import firmware
+import protocol
 from groundstation import cli
+from groundstation.commands import firmware
+from groundstation.link import BoardClient, Link
+from groundstation.sim import SimAvr
 from tests.conftest import require_tools
+from tests.sim_support import require_sim_tools
 
 pytestmark = pytest.mark.timeout(600)
 
@@ -66,3 +72,53 @@ def test_sketch_opens_in_the_arduino_layout():
                               capture_output=True, text=True).stdout.split("\n")
     for line in filter(None, includes):
         assert (sketch / line.split('"')[1]).exists(), line
+
+
+ARDUINO_BUILDER_BUDGET_BYTES = 30_720  # a Nano with the old bootloader: the IDE's upload limit
+
+
+@pytest.fixture(scope="module")
+def ide_elf(tmp_path_factory):
+    """The sketch built the way the Arduino IDE 1.8 builds it: arduino-builder (the IDE's
+    build engine) with the board arduino:avr:nano (old bootloader), the IDE's own flags and the
+    core; nothing of our Makefile. Debian's core needs DECIMAL_DIG defined for avr-gcc 5.4
+    (docs/FIRMWARE.md), the one preference given."""
+    require_tools("arduino-builder", "avr-g++")
+    build = tmp_path_factory.mktemp("arduino-builder")
+    result = subprocess.run(
+        ["arduino-builder", "-compile", "-hardware", "/usr/share/arduino/hardware",
+         "-tools", "/usr/share/arduino/tools", "-fqbn", "arduino:avr:nano:cpu=atmega328old",
+         "-prefs", "compiler.cpp.extra_flags=-DDECIMAL_DIG=__DECIMAL_DIG__",
+         "-build-path", str(build), str(firmware.ARDUINO_DIR / "micromouse" / "micromouse.ino")],
+        capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert "Sketch uses" in result.stdout, result.stdout[-2000:]
+    return build / "micromouse.ino.elf"
+
+
+def test_sketch_builds_in_the_arduino_ide_builder_and_fits_the_nano(ide_elf):
+    sizes = subprocess.run(["avr-size", str(ide_elf)], capture_output=True, text=True,
+                           check=True).stdout.split("\n")[1].split()
+    text, data = int(sizes[0]), int(sizes[1])
+    assert text + data <= ARDUINO_BUILDER_BUDGET_BYTES, (text, data)
+
+
+def test_the_ide_built_firmware_boots_and_answers_in_simavr(ide_elf):
+    """The IDE's ELF runs: HELLO of this protocol, a PING answered (simavr, over its pty)."""
+    require_sim_tools()
+    sim = SimAvr(ide_elf, reset_on_open=True)
+    link = None
+    try:
+        sim.start()
+        link = Link(sim.pty_path)
+        link.open()
+        deadline = time.monotonic() + 20
+        while link.hello is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert link.hello is not None, "no HELLO from the IDE-built firmware"
+        assert link.hello.protocol_version == protocol.PROTOCOL_VERSION
+        assert BoardClient(link).ping() >= 0
+    finally:
+        if link is not None:
+            link.close()
+        sim.stop()
