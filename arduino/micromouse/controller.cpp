@@ -1,6 +1,7 @@
 /* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
  * the same name without the leading underscore). */
 #include "controller.h"
+#include <stddef.h>
 #include <string.h>
 #include "params.h"
 #include "protocol_generated.h"
@@ -71,6 +72,13 @@ void Controller::init() {
 
 /* ---- the control tick ---- */
 
+static_assert(offsetof(Motion, pwm_right) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, pwm_right) &&
+              offsetof(Motion, mode_left) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_left) &&
+              offsetof(Motion, mode_right) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_right) &&
+              sizeof(ActuatorFrame) == 6, "Motion's outputs are not laid out as an ActuatorFrame");
+static_assert(offsetof(RobotGeometry, mm_per_count) == 0 && offsetof(RobotGeometry, wheel_base_mm) == 4,
+              "the pose geometry is not RobotGeometry's first two fields");
+
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
   /* control_period_ms (a float to convert) only when it is the answer: the first tick, or dt <= 0 */
@@ -85,21 +93,18 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   odometry.update_counts(left, right); /* the pose: after_tick() */
   pose_pending = true;
   pose_dt_ms = dt_ms;
-  pose_mm_per_count = geometry.mm_per_count;
-  pose_wheel_base_mm = geometry.wheel_base_mm;
+  memcpy(&pose_geometry, &geometry.mm_per_count, sizeof pose_geometry);
   walls.update(sensors.ir_raw);
   if (estop_latched) motion.output_brake();
   else run_state_machine(left, right, dt_ms);
-  out.pwm_left = motion.pwm_left;
-  out.pwm_right = motion.pwm_right;
-  out.mode_left = motion.mode_left;
-  out.mode_right = motion.mode_right;
+  /* motion's outputs are an ActuatorFrame's fields in its order: one 6-byte copy */
+  memcpy(&out, &motion.pwm_left, sizeof out);
 }
 
 void Controller::after_tick() {
   if (!pose_pending) return;
   pose_pending = false;
-  odometry.update_pose(pose_dt_ms, pose_mm_per_count, pose_wheel_base_mm);
+  odometry.update_pose(pose_dt_ms, pose_geometry.mm_per_count, pose_geometry.wheel_base_mm);
   if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
     odometry.theta_rad = heading_theta_rad((uint8_t)theta_reset_heading);
     theta_reset_heading = -1;
@@ -182,7 +187,7 @@ void Controller::sense_update() {
   if (nav.goal_reached_now) emit(EVENT_KIND_GOAL_REACHED, run_moves, run_duration_ms());
   uint8_t new_phase = nav.phase();
   if (nav.outcome == OUTCOME_CONTINUE && new_phase != phase) set_phase(new_phase);
-  if (nav.proven_length >= 0) emit(EVENT_KIND_PATH_PROVEN, nav.proven_length, 0);
+  if (nav.proven_length >= 0) emit(EVENT_KIND_PATH_PROVEN, (uint16_t)nav.proven_length, 0);
   if (nav.outcome == OUTCOME_FINISHED) {
     emit(EVENT_KIND_START_REACHED, run_moves, run_duration_ms());
     finish_run();
@@ -439,7 +444,10 @@ void Controller::set_phase(uint8_t new_phase) {
   }
 }
 
-void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
+/* count: every caller passes a value in 0..65535 (run_moves, a FailReason, a proven length >= 0,
+ * 0), so Python's min(max(count, 0), U16_MAX) is the value itself; flood_count() and
+ * run_floods_start are uint16_t, so max(floods, 0) is a 16-bit comparison. */
+void Controller::emit(uint8_t kind, uint16_t count, uint32_t duration_ms) {
   if (event_count >= EVENT_QUEUE_LENGTH) {
     events_dropped++;
     return;
@@ -447,16 +455,16 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
   uint8_t slot = (uint8_t)(event_head + event_count); /* < 2 x EVENT_QUEUE_LENGTH: no division */
   if (slot >= EVENT_QUEUE_LENGTH) slot = (uint8_t)(slot - EVENT_QUEUE_LENGTH);
   QueuedEvent &e = events[slot];
-  int32_t floods = (int32_t)navigator.flood_count() - run_floods_start;
+  uint16_t flood_count = navigator.flood_count();
   e.kind = kind;
   e.phase = phase;
   e.cell_x = cell_x;
   e.cell_y = cell_y;
   e.heading = heading;
   e.time_ms = time_ms;
-  e.count = (uint16_t)(count < 0 ? 0 : (count > 65535 ? 65535 : count));
+  e.count = count;
   e.turns = run_turns;
-  e.floods = (uint16_t)(floods < 0 ? 0 : floods);
+  e.floods = flood_count > run_floods_start ? (uint16_t)(flood_count - run_floods_start) : 0;
   e.duration_ms = duration_ms;
   event_count++;
 }

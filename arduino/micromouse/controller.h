@@ -124,10 +124,13 @@ class Controller {
   void end_run(uint8_t new_phase);
   uint32_t run_duration_ms() const;
   void set_phase(uint8_t new_phase);
-  void emit(uint8_t kind, int32_t count, uint32_t duration_ms);
+  void emit(uint8_t kind, uint16_t count, uint32_t duration_ms);
   void mark_visited(uint8_t x, uint8_t y);
   void cell_centre_pose(uint8_t x, uint8_t y, uint8_t h);
-  float pose_mm_per_count, pose_wheel_base_mm; /* the geometry of the pending pose update */
+  /* the geometry of the pending pose update (RobotGeometry's first two fields, copied as one run) */
+  struct PoseGeometry {
+    float mm_per_count, wheel_base_mm;
+  } pose_geometry;
 };
 
 /* The goal area of the parameters goal_x/y/width/height, clipped to the maze (width 0: empty). */

@@ -7,10 +7,12 @@
 #define CELL_MM 180.0f /* classic maze cell pitch (docs/CONVENTIONS.md) */
 
 struct RobotGeometry {
+  /* mm_per_count and wheel_base_mm first and adjacent: the controller copies the pair (the
+   * odometry's geometry) as one run */
   float mm_per_count;
+  float wheel_base_mm;
   float cell_counts;         /* encoder counts per cell */
   float quarter_turn_counts; /* counts each wheel travels in a 90-degree turn in place */
-  float wheel_base_mm;
 
   /* From the parameters wheel_diameter_mm, encoder_counts_per_rev, wheel_base_mm. */
   void load();

@@ -23,7 +23,7 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
   if (phase == PROFILE_DONE) pwm = 0.0f;
 }
 
-float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
+__attribute__((noinline, noclone)) float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
   if (phase == PROFILE_DONE) return 0.0f;
   float remaining = total_counts - travelled_counts;
   if (remaining <= brake_lead) {
