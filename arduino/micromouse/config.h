@@ -66,6 +66,17 @@
 
 /* ---- motion: the constants of emulator/controller/motion.py live in motion.h ---- */
 
+/* ---- code size ---- */
+/* Out of line and never cloned for a constant argument: LTO clones a method of one of the
+ * controller's members for its constant this, and the clone reaches each field with a 4-byte
+ * absolute lds/sts; through this a field is a 2-byte ldd/std (displacement up to 63). clang (the
+ * fuzz build) has no noclone. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define OUT_OF_LINE_THIS __attribute__((noinline, noclone))
+#else
+#define OUT_OF_LINE_THIS __attribute__((noinline))
+#endif
+
 /* ---- calibration sampling ---- */
 #define CALIBRATION_PROGRESS_EVERY 16  /* an IN_PROGRESS ACK every this many samples */
 

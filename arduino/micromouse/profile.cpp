@@ -1,5 +1,6 @@
 /* profile.cpp: see profile.h. */
 #include "profile.h"
+#include "config.h"
 
 float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
   /* the lag term of both returns, formed once (0 when the speed is not positive) */
@@ -23,7 +24,8 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
   if (phase == PROFILE_DONE) pwm = 0.0f;
 }
 
-__attribute__((noinline, noclone)) float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
+/* OUT_OF_LINE_THIS (config.h): its fields through this (-80 B) */
+OUT_OF_LINE_THIS float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
   if (phase == PROFILE_DONE) return 0.0f;
   float remaining = total_counts - travelled_counts;
   if (remaining <= brake_lead) {
