@@ -1,6 +1,7 @@
 /* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
  * the same name without the leading underscore). */
 #include "controller.h"
+#include "config.h"
 #include <stddef.h>
 #include <string.h>
 #include "params.h"
@@ -101,7 +102,9 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   memcpy(&out, &motion.pwm_left, sizeof out);
 }
 
-void Controller::after_tick() {
+/* OUT_OF_LINE_THIS here, in plan() and in start_turn(): the controller's fields through this
+ * (config.h; -150 B together, measured) */
+OUT_OF_LINE_THIS void Controller::after_tick() {
   if (!pose_pending) return;
   pose_pending = false;
   odometry.update_pose(pose_dt_ms, pose_geometry.mm_per_count, pose_geometry.wheel_base_mm);
@@ -124,7 +127,7 @@ void Controller::run_state_machine(int32_t left, int32_t right, uint16_t dt_ms) 
   }
 }
 
-void Controller::plan() {
+OUT_OF_LINE_THIS void Controller::plan() {
   plan_pending = false;
   after_tick(); /* the pose of this tick first, with the geometry it was measured with */
   if (state == STATE_SENSE_UPDATE) sense_update();
@@ -244,7 +247,7 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
   }
 }
 
-void Controller::start_turn() {
+OUT_OF_LINE_THIS void Controller::start_turn() {
   geometry.load();
   motion.turn_init(pending_turn, odometry.encoder_left, odometry.encoder_right, geometry);
   state = STATE_EXECUTE_TURN;

@@ -1,5 +1,6 @@
 /* odometry.cpp: see odometry.h. */
 #include "odometry.h"
+#include "config.h"
 #include <math.h>
 #include <string.h>
 
@@ -22,7 +23,8 @@ void Odometry::reset(float x, float y, float theta) {
   theta_rad = theta;
 }
 
-void Odometry::update_counts(int32_t left, int32_t right) {
+/* OUT_OF_LINE_THIS (config.h): four int32 fields through this (-18 B) */
+OUT_OF_LINE_THIS void Odometry::update_counts(int32_t left, int32_t right) {
   if (!primed) {
     encoder_left = left;
     encoder_right = right;
