@@ -24,7 +24,7 @@ GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
   static_assert(PARAM_GOAL_Y == PARAM_GOAL_X + 1 && PARAM_GOAL_WIDTH == PARAM_GOAL_X + 2 &&
                 PARAM_GOAL_HEIGHT == PARAM_GOAL_X + 3, "the goal parameters are not consecutive");
   uint8_t fields[4];
-  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_value((uint8_t)(PARAM_GOAL_X + i));
+  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_whole((uint8_t)(PARAM_GOAL_X + i)); /* U8 */
   GoalArea goal = {fields[0], fields[1], fields[2], fields[3]};
   if (goal.x >= maze_width || goal.y >= maze_height) {
     goal.width = goal.height = 0;
@@ -54,8 +54,10 @@ void Controller::init() {
    * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
    * the non-zero fields follow. */
   memset(this, 0, sizeof *this);
-  width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
-  height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
+  /* maze_width, maze_height, goal_*, control_period_ms and explore_until_proven are U8
+   * parameters: param_whole is their value without two float conversions */
+  width = (uint8_t)param_whole(PARAM_MAZE_WIDTH);
+  height = (uint8_t)param_whole(PARAM_MAZE_HEIGHT);
   GoalArea goal_cells = goal_cells_from_params(width, height);
   geometry.load();
   odometry.init();
@@ -82,8 +84,8 @@ static_assert(offsetof(RobotGeometry, mm_per_count) == 0 && offsetof(RobotGeomet
 
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
-  /* control_period_ms (a float to convert) only when it is the answer: the first tick, or dt <= 0 */
-  uint16_t dt_ms = dt <= 0 ? (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
+  /* control_period_ms only when it is the answer: the first tick, or dt <= 0 */
+  uint16_t dt_ms = dt <= 0 ? param_whole(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
   time_ms = sensors.time_ms;
   ticked = true;
   int32_t left = sensors.encoder_left, right = sensors.encoder_right; /* Python's encoder_left/right */
@@ -352,7 +354,7 @@ uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t ta
     goal_cells = goal_cells_from_params(width, height); /* default_goal_cells: the parameters now */
     if (goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
   }
-  bool explore = param_value(PARAM_EXPLORE_UNTIL_PROVEN) >= 0.5f;
+  bool explore = param_whole(PARAM_EXPLORE_UNTIL_PROVEN) != 0; /* a whole number: >= 0.5 is != 0 */
   navigator.begin_strategy(algorithm, goal_cells, explore);
   begin_run(RUN_PHASE_SEARCH);
   return RESULT_OK;

@@ -1,38 +1,40 @@
 /* motion.cpp: see motion.h (each method is the Python method of the same name, without the
  * leading underscore). */
 #include "motion.h"
+#include "config.h"
 #include <math.h>
 #include <string.h>
 #include "params.h"
 
-static inline uint32_t float_bits(float value) {
-  uint32_t bits;
-  memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-/* int(round(value)) with the result saturated to +-limit (an integer); NaN: 0. One magnitude
- * test (fabsf is a bit operation) instead of two comparisons; lrint rounds half to even in the
- * default rounding mode (avr-libc always), as Python's round(). */
-static __attribute__((noinline)) int16_t round_saturated(float value, float limit) {
-  if (fabsf(value) > limit) return (int16_t)(float_bits(value) >> 31 ? -limit : limit);
-  if ((float_bits(value) & 0x7FFFFFFFUL) > 0x7F800000UL) return 0; /* NaN */
+/* int(round(value)) with the result saturated to +-limit (limit_bits: the bits of (float)limit);
+ * NaN: 0. One integer magnitude test (profile.h: float_bits) instead of two soft-float
+ * comparisons; lrint rounds half to even in the default rounding mode (avr-libc always), as
+ * Python's round(). */
+static __attribute__((noinline)) int16_t round_saturated(float value, int16_t limit, uint32_t limit_bits) {
+  uint32_t magnitude = magnitude_bits(value);
+  if (magnitude > limit_bits) { /* |value| > limit, or NaN */
+    if (magnitude > NAN_MAGNITUDE_BITS_ABOVE) return 0;
+    return float_bits(value) >> 31 ? (int16_t)-limit : limit;
+  }
   return (int16_t)lrintf(value);
 }
 
-int16_t round_to_i16(float value) { return round_saturated(value, 32767.0f); }
+int16_t round_to_i16(float value) { return round_saturated(value, 32767, float_bits(32767.0f)); }
 
-int16_t clamp_pwm(float value) { return round_saturated(value, (float)PWM_LIMIT); }
+int16_t clamp_pwm(float value) { return round_saturated(value, PWM_LIMIT, float_bits((float)PWM_LIMIT)); }
 
 /* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
- * _magnitude_floor; fabsf is a bit operation, so one magnitude test replaces two comparisons). */
+ * _magnitude_floor; limit and floor are positive). The magnitude tests compare bits (profile.h:
+ * float_bits): 0 < m < floor as one unsigned test of m - 1 (m = 0 wraps to the largest). */
 static __attribute__((noinline)) float magnitude_floor(float value, float floor, float limit) {
-  float magnitude = fabsf(value);
-  if (magnitude > limit) magnitude = limit;
-  else if (0.0f < magnitude && magnitude < floor) magnitude = floor;
+  uint32_t magnitude = magnitude_bits(value);
+  float result;
+  if (magnitude > NAN_MAGNITUDE_BITS_ABOVE) return value; /* NaN: every comparison is false */
+  if (magnitude > float_bits(limit)) result = limit;
+  else if (magnitude - 1 < float_bits(floor) - 1) result = floor;
   else return value;
   /* value is a non-zero number here: value < 0 is its sign bit */
-  return float_bits(value) >> 31 ? -magnitude : magnitude;
+  return float_bits(value) >> 31 ? -result : result;
 }
 
 /* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
@@ -138,16 +140,8 @@ void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_l
 
 void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                      const WallSensor &walls) {
-  progress_counts = half_counts((encoder_left - start_left) + (encoder_right - start_right));
-  int32_t speed_sum = delta_left + delta_right; /* speed < 0.0 exactly when the sum is < 0 */
-  if (speed_sum < 0) speed_sum = 0;
-  float speed = half_counts(speed_sum);
-  /* speed * BRAKE_LEAD_TICKS = speed_sum / 4, exact */
-  float pwm = profile.update(progress_counts, speed, counts_halved(speed_sum, 2));
-  if (profile.phase == PROFILE_DONE) {
-    enter_brake();
-    return;
-  }
+  if (profile_done((encoder_left - start_left) + (encoder_right - start_right), delta_left + delta_right)) return;
+  float pwm = profile.pwm;
   float error = (float)(encoder_left - encoder_right) - heading_reference_counts;
   float correction = pd.update(error, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
   float side_kp = param_value(PARAM_SIDE_KP);
@@ -161,6 +155,19 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
   output_drive(pwm - correction, pwm + correction);
 }
 
+/* The profile step that starts forward and turn: progress_counts = 0.5 * travelled_sum, the speed
+ * 0.5 * speed_sum clipped at 0 (speed < 0.0 exactly when the sum is < 0), the brake lead
+ * speed * BRAKE_LEAD_TICKS = speed_sum / 4 (exact). True (and the brake entered) when the profile
+ * is done; otherwise the profile's pwm is what update returned. */
+OUT_OF_LINE_THIS bool Motion::profile_done(int32_t travelled_sum, int32_t speed_sum) {
+  progress_counts = half_counts(travelled_sum);
+  if (speed_sum < 0) speed_sum = 0;
+  profile.update(progress_counts, half_counts(speed_sum), counts_halved(speed_sum, 2));
+  if (profile.phase != PROFILE_DONE) return false;
+  enter_brake();
+  return true;
+}
+
 void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
   int32_t left_counts = encoder_left - start_left, right_counts = encoder_right - start_right;
   int32_t turned = left_counts - right_counts;
@@ -170,14 +177,8 @@ void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_lef
     turned = -turned;
     speed_difference = -speed_difference;
   }
-  progress_counts = half_counts(turned);
-  if (speed_difference < 0) speed_difference = 0;
-  float speed = half_counts(speed_difference);
-  float pwm = profile.update(progress_counts, speed, counts_halved(speed_difference, 2)); /* as forward */
-  if (profile.phase == PROFILE_DONE) {
-    enter_brake();
-    return;
-  }
+  if (profile_done(turned, speed_difference)) return;
+  float pwm = profile.pwm;
   float drift = half_counts(drift_counts);
   float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
   float signed_pwm = turn_sign > 0 ? pwm : -pwm;
@@ -201,7 +202,8 @@ void Motion::align(const WallSensor &walls) {
         return;
       }
       float rotation_mm = align_rotation_error_mm;
-      align_squaring = fabsf(rotation_mm) > ALIGN_SQUARE_MIN_MM; /* > 5 or < -5 */
+      /* > 5 or < -5, from the bits (profile.h): the distances are clamped to 0..1000 mm, never NaN */
+      align_squaring = magnitude_bits(rotation_mm) > float_bits(ALIGN_SQUARE_MIN_MM);
     }
     return;
   }
@@ -210,8 +212,9 @@ void Motion::align(const WallSensor &walls) {
   float distance_f = align_distance_error_mm;
   float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
   pd.error = rotation_f;
-  bool distance_ok = fabsf(distance_f) <= ALIGN_TOLERANCE_MM; /* -1.5 <= x <= 1.5 */
-  bool rotation_ok = fabsf(rotation_f) <= ALIGN_TOLERANCE_MM;
+  /* -1.5 <= x <= 1.5, from the bits (profile.h; NaN would be false either way) */
+  bool distance_ok = magnitude_bits(distance_f) <= float_bits(ALIGN_TOLERANCE_MM);
+  bool rotation_ok = magnitude_bits(rotation_f) <= float_bits(ALIGN_TOLERANCE_MM);
   if (distance_ok && rotation_ok) {
     settled_ticks++;
     if (settled_ticks >= ALIGN_SETTLE_TICKS) {

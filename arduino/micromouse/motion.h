@@ -95,6 +95,7 @@ struct Motion {
   void init_profile(float max_pwm);
   void forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                const WallSensor &walls);
+  bool profile_done(int32_t travelled_sum, int32_t speed_sum);
   void turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right);
   void align(const WallSensor &walls);
   void watch_stall(int32_t delta_left, int32_t delta_right, uint16_t dt_ms);

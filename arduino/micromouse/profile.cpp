@@ -3,9 +3,11 @@
 #include "config.h"
 
 float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
-  /* the lag term of both returns, formed once (0 when the speed is not positive) */
-  float lag_counts = speed_counts_per_tick > 0.0f ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
-  if (pwm <= floor_pwm || speed_counts_per_tick <= 0.0f) return lag_counts;
+  /* speed > 0.0 from its bits (a speed is never NaN: a positive signed view of the bits is a
+   * positive number); the lag term of both returns formed once (0 when the speed is not positive) */
+  bool moving = (int32_t)float_bits(speed_counts_per_tick) > 0;
+  float lag_counts = moving ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
+  if (pwm <= floor_pwm || !moving) return lag_counts;
   float ticks = (pwm - floor_pwm) / decel_pwm;
   float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (pwm + pwm); /* 2 * pwm, exact */
   return ticks * mean_speed + lag_counts;
@@ -20,7 +22,7 @@ void TrapezoidProfile::init(float total, float start, float max, float accel, fl
   decel_pwm = decel;
   decel_counts = decel_at_counts;
   pwm = start_pwm;
-  phase = total > 0.0f ? PROFILE_ACCEL : PROFILE_DONE;
+  phase = (int32_t)float_bits(total) > 0 ? PROFILE_ACCEL : PROFILE_DONE; /* total > 0.0 (never NaN) */
   if (phase == PROFILE_DONE) pwm = 0.0f;
 }
 

@@ -6,6 +6,21 @@
 #ifndef MICROMOUSE_PROFILE_H
 #define MICROMOUSE_PROFILE_H
 
+#include <stdint.h>
+#include <string.h>
+
+/* The IEEE-754 bits of a float (a copy, no conversion). For numbers that are not NaN, the sign
+ * is the top bit, and magnitudes compare as the unsigned integers of their bits (|x| <= |y|
+ * exactly when bits(|x|) <= bits(|y|)): a 32-bit integer comparison instead of a soft-float call.
+ * NaN's magnitude bits are above 0x7F800000 (infinity). */
+static inline uint32_t float_bits(float value) {
+  uint32_t bits;
+  memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+static inline uint32_t magnitude_bits(float value) { return float_bits(value) & 0x7FFFFFFFUL; }
+#define NAN_MAGNITUDE_BITS_ABOVE 0x7F800000UL
+
 #define PROFILE_ACCEL 0
 #define PROFILE_CRUISE 1
 #define PROFILE_DECEL 2
