@@ -150,7 +150,8 @@ void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_
   if ((int32_t)float_bits(side_kp) > 0) { /* _side_error_mm: both side walls seen */
     float left = walls.distance_mm(IR_LEFT), right = walls.distance_mm(IR_RIGHT);
     float threshold = walls.side_threshold_mm();
-    if (left < threshold && right < threshold) correction += side_kp * (0.5f * (left - right));
+    /* the threshold parameter is >= 10 mm (> 0) and distances are never NaN: below() is exact */
+    if (below(left, threshold) && below(right, threshold)) correction += side_kp * (0.5f * (left - right));
   }
   output_drive(pwm - correction, pwm + correction);
 }
@@ -197,7 +198,7 @@ void Motion::align(const WallSensor &walls) {
     output_brake();
     if (align_measure_ticks == ALIGN_MEASURE_TICKS) {
       float mean_distance_mm = align_distance_error_mm + align_target_mm;
-      if (mean_distance_mm >= walls.front_threshold_mm()) {
+      if (at_most(walls.front_threshold_mm(), mean_distance_mm)) { /* >=; the threshold is >= 10 mm */
         enter_brake(); /* no wall in front: nothing to align on */
         return;
       }

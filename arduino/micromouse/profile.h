@@ -20,6 +20,16 @@ static inline uint32_t float_bits(float value) {
 }
 static inline uint32_t magnitude_bits(float value) { return float_bits(value) & 0x7FFFFFFFUL; }
 #define NAN_MAGNITUDE_BITS_ABOVE 0x7F800000UL
+/* value <= bound, for a bound >= +0.0 (sign bit clear) and neither NaN: the signed views of the
+ * bits order every non-negative float as the float, and put every negative one (-0.0 included)
+ * below them. value < bound the same way when value is not -0.0 or the bound is > 0. Both are
+ * also exact for any value (not NaN) when the other operand is the one known > 0. */
+static inline bool at_most(float value, float nonnegative_bound) {
+  return (int32_t)float_bits(value) <= (int32_t)float_bits(nonnegative_bound);
+}
+static inline bool below(float value, float nonnegative_bound) {
+  return (int32_t)float_bits(value) < (int32_t)float_bits(nonnegative_bound);
+}
 
 #define PROFILE_ACCEL 0
 #define PROFILE_CRUISE 1
@@ -28,6 +38,11 @@ static inline uint32_t magnitude_bits(float value) { return float_bits(value) & 
 
 /* Motor lag margin: the wheels keep the old speed for about this many ticks. */
 #define PROFILE_LAG_TICKS 2.0f
+
+/* The profile's comparisons are at_most/below: every bound they test against is >= +0.0 (the
+ * PWM parameters, decel_counts and the brake lead are, the speed is >= 0, the PWM stays >= 0
+ * but after a decel step, where it is compared with the start PWM and is never -0.0 because
+ * decel_pwm > 0), and nothing is NaN. */
 
 /* Counts travelled while the speed falls from pwm to floor_pwm at decel_pwm per tick, assuming
  * speed proportional to PWM, plus the motor lag. */
