@@ -273,15 +273,18 @@ void Controller::track_cells() {
   }
 }
 
+/* min(max(index + step, 0), size - 1): one out-of-line copy for both coordinates */
+static __attribute__((noinline)) uint8_t clamped_step(uint8_t index, int8_t step, uint8_t size) {
+  int16_t moved = (int16_t)index + step;
+  if (moved < 0) return 0;
+  if (moved >= size) return (uint8_t)(size - 1);
+  return (uint8_t)moved;
+}
+
 void Controller::enter_next_cell() {
   cells_entered++;
-  int16_t x = (int16_t)cell_x + dir_dx(heading), y = (int16_t)cell_y + dir_dy(heading);
-  if (x < 0) x = 0;
-  if (x >= width) x = (int16_t)(width - 1);
-  if (y < 0) y = 0;
-  if (y >= height) y = (int16_t)(height - 1);
-  cell_x = (uint8_t)x;
-  cell_y = (uint8_t)y;
+  cell_x = clamped_step(cell_x, dir_dx(heading), width);
+  cell_y = clamped_step(cell_y, dir_dy(heading), height);
   mark_visited(cell_x, cell_y);
   run_moves++;
   emit(EVENT_KIND_CELL_ENTERED, run_moves, 0);
