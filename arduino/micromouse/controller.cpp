@@ -1,6 +1,8 @@
 /* controller.cpp: the six-state machine (see controller.h; each method is the Python method of
  * the same name without the leading underscore). */
 #include "controller.h"
+#include "config.h"
+#include <stddef.h>
 #include <string.h>
 #include "params.h"
 #include "protocol_generated.h"
@@ -22,7 +24,7 @@ GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
   static_assert(PARAM_GOAL_Y == PARAM_GOAL_X + 1 && PARAM_GOAL_WIDTH == PARAM_GOAL_X + 2 &&
                 PARAM_GOAL_HEIGHT == PARAM_GOAL_X + 3, "the goal parameters are not consecutive");
   uint8_t fields[4];
-  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_value((uint8_t)(PARAM_GOAL_X + i));
+  for (uint8_t i = 0; i < 4; i++) fields[i] = (uint8_t)param_whole((uint8_t)(PARAM_GOAL_X + i)); /* U8 */
   GoalArea goal = {fields[0], fields[1], fields[2], fields[3]};
   if (goal.x >= maze_width || goal.y >= maze_height) {
     goal.width = goal.height = 0;
@@ -52,8 +54,10 @@ void Controller::init() {
    * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
    * the non-zero fields follow. */
   memset(this, 0, sizeof *this);
-  width = (uint8_t)param_value(PARAM_MAZE_WIDTH);
-  height = (uint8_t)param_value(PARAM_MAZE_HEIGHT);
+  /* maze_width, maze_height, goal_*, control_period_ms and explore_until_proven are U8
+   * parameters: param_whole is their value without two float conversions */
+  width = (uint8_t)param_whole(PARAM_MAZE_WIDTH);
+  height = (uint8_t)param_whole(PARAM_MAZE_HEIGHT);
   GoalArea goal_cells = goal_cells_from_params(width, height);
   geometry.load();
   odometry.init();
@@ -71,10 +75,17 @@ void Controller::init() {
 
 /* ---- the control tick ---- */
 
+static_assert(offsetof(Motion, pwm_right) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, pwm_right) &&
+              offsetof(Motion, mode_left) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_left) &&
+              offsetof(Motion, mode_right) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_right) &&
+              sizeof(ActuatorFrame) == 6, "Motion's outputs are not laid out as an ActuatorFrame");
+static_assert(offsetof(RobotGeometry, mm_per_count) == 0 && offsetof(RobotGeometry, wheel_base_mm) == 4,
+              "the pose geometry is not RobotGeometry's first two fields");
+
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
-  /* control_period_ms (a float to convert) only when it is the answer: the first tick, or dt <= 0 */
-  uint16_t dt_ms = dt <= 0 ? (uint16_t)param_value(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
+  /* control_period_ms only when it is the answer: the first tick, or dt <= 0 */
+  uint16_t dt_ms = dt <= 0 ? param_whole(PARAM_CONTROL_PERIOD_MS) : (dt > 65535 ? 65535 : (uint16_t)dt);
   time_ms = sensors.time_ms;
   ticked = true;
   int32_t left = sensors.encoder_left, right = sensors.encoder_right; /* Python's encoder_left/right */
@@ -85,21 +96,20 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   odometry.update_counts(left, right); /* the pose: after_tick() */
   pose_pending = true;
   pose_dt_ms = dt_ms;
-  pose_mm_per_count = geometry.mm_per_count;
-  pose_wheel_base_mm = geometry.wheel_base_mm;
+  memcpy(&pose_geometry, &geometry.mm_per_count, sizeof pose_geometry);
   walls.update(sensors.ir_raw);
   if (estop_latched) motion.output_brake();
   else run_state_machine(left, right, dt_ms);
-  out.pwm_left = motion.pwm_left;
-  out.pwm_right = motion.pwm_right;
-  out.mode_left = motion.mode_left;
-  out.mode_right = motion.mode_right;
+  /* motion's outputs are an ActuatorFrame's fields in its order: one 6-byte copy */
+  memcpy(&out, &motion.pwm_left, sizeof out);
 }
 
-void Controller::after_tick() {
+/* OUT_OF_LINE_THIS here, in plan() and in start_turn(): the controller's fields through this
+ * (config.h; -150 B together, measured) */
+OUT_OF_LINE_THIS void Controller::after_tick() {
   if (!pose_pending) return;
   pose_pending = false;
-  odometry.update_pose(pose_dt_ms, pose_mm_per_count, pose_wheel_base_mm);
+  odometry.update_pose(pose_dt_ms, pose_geometry.mm_per_count, pose_geometry.wheel_base_mm);
   if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
     odometry.theta_rad = heading_theta_rad((uint8_t)theta_reset_heading);
     theta_reset_heading = -1;
@@ -119,7 +129,7 @@ void Controller::run_state_machine(int32_t left, int32_t right, uint16_t dt_ms) 
   }
 }
 
-void Controller::plan() {
+OUT_OF_LINE_THIS void Controller::plan() {
   plan_pending = false;
   after_tick(); /* the pose of this tick first, with the geometry it was measured with */
   if (state == STATE_SENSE_UPDATE) sense_update();
@@ -182,7 +192,7 @@ void Controller::sense_update() {
   if (nav.goal_reached_now) emit(EVENT_KIND_GOAL_REACHED, run_moves, run_duration_ms());
   uint8_t new_phase = nav.phase();
   if (nav.outcome == OUTCOME_CONTINUE && new_phase != phase) set_phase(new_phase);
-  if (nav.proven_length >= 0) emit(EVENT_KIND_PATH_PROVEN, nav.proven_length, 0);
+  if (nav.proven_length >= 0) emit(EVENT_KIND_PATH_PROVEN, (uint16_t)nav.proven_length, 0);
   if (nav.outcome == OUTCOME_FINISHED) {
     emit(EVENT_KIND_START_REACHED, run_moves, run_duration_ms());
     finish_run();
@@ -239,7 +249,7 @@ void Controller::dispatch(uint8_t direction, uint8_t cells, bool front_wall) {
   }
 }
 
-void Controller::start_turn() {
+OUT_OF_LINE_THIS void Controller::start_turn() {
   geometry.load();
   motion.turn_init(pending_turn, odometry.encoder_left, odometry.encoder_right, geometry);
   state = STATE_EXECUTE_TURN;
@@ -263,15 +273,18 @@ void Controller::track_cells() {
   }
 }
 
+/* min(max(index + step, 0), size - 1): one out-of-line copy for both coordinates */
+static __attribute__((noinline)) uint8_t clamped_step(uint8_t index, int8_t step, uint8_t size) {
+  int16_t moved = (int16_t)index + step;
+  if (moved < 0) return 0;
+  if (moved >= size) return (uint8_t)(size - 1);
+  return (uint8_t)moved;
+}
+
 void Controller::enter_next_cell() {
   cells_entered++;
-  int16_t x = (int16_t)cell_x + dir_dx(heading), y = (int16_t)cell_y + dir_dy(heading);
-  if (x < 0) x = 0;
-  if (x >= width) x = (int16_t)(width - 1);
-  if (y < 0) y = 0;
-  if (y >= height) y = (int16_t)(height - 1);
-  cell_x = (uint8_t)x;
-  cell_y = (uint8_t)y;
+  cell_x = clamped_step(cell_x, dir_dx(heading), width);
+  cell_y = clamped_step(cell_y, dir_dy(heading), height);
   mark_visited(cell_x, cell_y);
   run_moves++;
   emit(EVENT_KIND_CELL_ENTERED, run_moves, 0);
@@ -344,7 +357,7 @@ uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t ta
     goal_cells = goal_cells_from_params(width, height); /* default_goal_cells: the parameters now */
     if (goal_cells.width == 0) { *detail = 2; return RESULT_OUT_OF_RANGE; } /* Python: ValueError */
   }
-  bool explore = param_value(PARAM_EXPLORE_UNTIL_PROVEN) >= 0.5f;
+  bool explore = param_whole(PARAM_EXPLORE_UNTIL_PROVEN) != 0; /* a whole number: >= 0.5 is != 0 */
   navigator.begin_strategy(algorithm, goal_cells, explore);
   begin_run(RUN_PHASE_SEARCH);
   return RESULT_OK;
@@ -439,7 +452,10 @@ void Controller::set_phase(uint8_t new_phase) {
   }
 }
 
-void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
+/* count: every caller passes a value in 0..65535 (run_moves, a FailReason, a proven length >= 0,
+ * 0), so Python's min(max(count, 0), U16_MAX) is the value itself; flood_count() and
+ * run_floods_start are uint16_t, so max(floods, 0) is a 16-bit comparison. */
+void Controller::emit(uint8_t kind, uint16_t count, uint32_t duration_ms) {
   if (event_count >= EVENT_QUEUE_LENGTH) {
     events_dropped++;
     return;
@@ -447,16 +463,16 @@ void Controller::emit(uint8_t kind, int32_t count, uint32_t duration_ms) {
   uint8_t slot = (uint8_t)(event_head + event_count); /* < 2 x EVENT_QUEUE_LENGTH: no division */
   if (slot >= EVENT_QUEUE_LENGTH) slot = (uint8_t)(slot - EVENT_QUEUE_LENGTH);
   QueuedEvent &e = events[slot];
-  int32_t floods = (int32_t)navigator.flood_count() - run_floods_start;
+  uint16_t flood_count = navigator.flood_count();
   e.kind = kind;
   e.phase = phase;
   e.cell_x = cell_x;
   e.cell_y = cell_y;
   e.heading = heading;
   e.time_ms = time_ms;
-  e.count = (uint16_t)(count < 0 ? 0 : (count > 65535 ? 65535 : count));
+  e.count = count;
   e.turns = run_turns;
-  e.floods = (uint16_t)(floods < 0 ? 0 : floods);
+  e.floods = flood_count > run_floods_start ? (uint16_t)(flood_count - run_floods_start) : 0;
   e.duration_ms = duration_ms;
   event_count++;
 }
