@@ -32,13 +32,12 @@ def test_sketch_builds_elf_and_hex(elf):
 
 # Issue 7's budgets are not met yet (docs/BENCHMARKS.md, "Firmware"): strict xfails, so the day
 # a budget holds the marker must go, and a regression in the measured figures stays visible there.
-@pytest.mark.xfail(strict=True, reason="flash is 30.7 KB against the 24,576 B budget (issue 7 open)")
+@pytest.mark.xfail(strict=True, reason="flash is 25.5 KB against the 24,576 B budget (issue 7 open)")
 def test_flash_budget(elf):
     report = firmware.budget_report(elf)
     assert report["flash_bytes"] <= firmware.FLASH_BUDGET_BYTES, report
 
 
-@pytest.mark.xfail(strict=True, reason="static RAM is 1,367 B against the 1,280 B budget (issue 7 open)")
 def test_static_ram_budget(elf):
     report = firmware.budget_report(elf)
     assert report["static_ram_bytes"] <= firmware.RAM_BUDGET_BYTES, report
