@@ -33,6 +33,8 @@ def register(subparsers) -> None:
     register_tui_bench(targets)
     from groundstation.commands.bench_link import register_target as register_link_bench
     register_link_bench(targets)   # gs bench link (issue 5)
+    from groundstation.commands.bench_hil import register_target as register_hil_bench
+    register_hil_bench(targets)    # gs bench hil (issue 8)
 
 
 def _chunks(stream: bytes) -> list[bytes]:
