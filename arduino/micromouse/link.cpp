@@ -670,8 +670,18 @@ static void handle_frame() {
 /* ---- events ---- */
 
 static bool send_event(const QueuedEvent &e) {
-  EventMsg m = {e.kind, e.phase, e.cell_x, e.cell_y, e.heading, e.time_ms, e.count, e.turns, e.floods,
-                e.duration_ms};
+  EventMsg m;
+  /* kind .. heading and count .. floods are runs of equal fields on both sides: one copy each
+   * (asserted) instead of a load and a store per byte */
+  static_assert(offsetof(QueuedEvent, heading) == 4 && offsetof(EventMsg, heading) == 4,
+                "kind .. heading in a row");
+  static_assert(offsetof(QueuedEvent, floods) == offsetof(QueuedEvent, count) + 4 &&
+                    offsetof(EventMsg, floods) == offsetof(EventMsg, count) + 4,
+                "count, turns, floods in a row");
+  memcpy(&m, &e, offsetof(QueuedEvent, heading) + 1);
+  m.time_ms = e.time_ms;
+  memcpy(&m.count, &e.count, 3 * sizeof(uint16_t));
+  m.duration_ms = e.duration_ms;
   /* FAILSAFE is the board's own event, noticed when no sensor frame came: stamped with the
    * board's clock (as the emulator does); the controller's events carry their tick's time */
   if (e.kind == EVENT_KIND_FAILSAFE) m.time_ms = board_millis();
