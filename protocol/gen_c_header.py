@@ -308,6 +308,65 @@ def _check_param(p: schema.Param) -> None:
     for text in (p.name, p.unit):
         if "\0" in text:
             raise ValueError(f"parameter {p.name!r}: NUL in its name or unit")
+    if not p.name.isascii():
+        raise ValueError(f"parameter {p.name!r}: not ASCII (bytes >= 0x80 are PARAM_NAMES' words)")
+
+
+NAME_WORD_CODE = 0x80  # PARAM_NAMES: a byte >= this stands for PARAM_NAME_WORDS[byte - 0x80]
+
+
+def name_dictionary(names: list[str]) -> tuple[list[str], list[list[int]]]:
+    """The parameter names as byte codes over a dictionary of repeated substrings (a name is
+    sent in full in PARAM_VALUE, but the flash holds each repeated piece once): greedily the
+    substring that saves the most bytes, until none saves any. Returns (the words, each name's
+    codes: a byte < 0x80 a character, NAME_WORD_CODE + k the word k)."""
+    seqs: list[list] = [list(n) for n in names]  # characters (str) and word numbers (int)
+    words: list[str] = []
+    while len(words) < 256 - NAME_WORD_CODE:
+        counts: dict[str, int] = {}  # substrings of the character runs (overlaps counted too)
+        for seq in seqs:
+            start = 0
+            for end in range(len(seq) + 1):
+                if end < len(seq) and isinstance(seq[end], str):
+                    continue
+                run = "".join(seq[start:end])
+                for i in range(len(run)):
+                    for j in range(i + 2, len(run) + 1):
+                        counts[run[i:j]] = counts.get(run[i:j], 0) + 1
+                start = end + 1
+
+        def saving(word: str) -> int:  # a code byte per use instead of the word; the word + NUL
+            return counts[word] * (len(word) - 1) - (len(word) + 1)
+
+        best = max(counts, key=lambda w: (saving(w), len(w), w), default=None)
+        if best is None or saving(best) <= 0:
+            break
+        number = len(words)
+        words.append(best)
+        for k, seq in enumerate(seqs):
+            out: list = []
+            i = 0
+            while i < len(seq):
+                piece = seq[i:i + len(best)]
+                if all(isinstance(c, str) for c in piece) and "".join(piece) == best:
+                    out.append(number)
+                    i += len(best)
+                else:
+                    out.append(seq[i])
+                    i += 1
+            seqs[k] = out
+    codes = [[NAME_WORD_CODE + c if isinstance(c, int) else ord(c) for c in seq] for seq in seqs]
+    for name, code in zip(names, codes):  # the decoder's result, checked here
+        if "".join(words[c - NAME_WORD_CODE] if c >= NAME_WORD_CODE else chr(c) for c in code) != name:
+            raise AssertionError(f"parameter name {name!r}: its codes do not decode to it")
+    return words, codes
+
+
+def c_codes(codes: list[int]) -> str:
+    """A C string literal of these bytes: printable ASCII as itself, others as 3-digit octal
+    escapes (an octal escape ends after 3 digits; a hex one would swallow a following digit)."""
+    return '"' + "".join(chr(c) if 0x20 <= c < 0x7F and chr(c) not in '"\\?' else f"\\{c:03o}"
+                         for c in codes) + '"'
 
 
 def _f32_bits(value: float) -> int:
@@ -323,10 +382,9 @@ def _params() -> list[str]:
     offsets, starts, total = _storage_layout()
     lines += [
         "",
-        "/* One parameter's metadata, as param_info() fills it in. name and unit point to flash",
-        " * strings. */",
+        "/* One parameter's metadata, as param_info() fills it in (the name: param_name()). unit",
+        " * points to a flash string. */",
         "typedef struct ParamInfo {",
-        "  const char *name;     /* <= 24 chars, NUL-terminated, PROGMEM (PARAM_VALUE.name) */",
         "  const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */",
         "  uint8_t type;         /* ParamType */",
         "  float min_value;",
@@ -350,6 +408,9 @@ def _params() -> list[str]:
         "",
         "/* Parameter `index`'s metadata (index < PARAM_COUNT), decoded from the flash tables. */",
         "void param_info(uint8_t index, ParamInfo *out);",
+        "/* Parameter `index`'s name into out[PARAM_NAME_BYTES] (PARAM_VALUE.name), zero-padded. */",
+        "#define PARAM_NAME_BYTES 24",
+        "void param_name(uint8_t index, char *out);",
         "",
     ]
     # The tables: names and units as NUL-separated strings (a unit by its byte offset, a name
@@ -379,13 +440,22 @@ def _params() -> list[str]:
         "static const uint8_t PARAM_STORAGE_OFFSETS[PARAM_COUNT] PROGMEM = {",
     ]
     lines += [f"  {offsets[i]},  /* {i} {p.name} ({p.type}) */" for i, p in enumerate(schema.PARAMS)]
+    words, codes = name_dictionary([p.name for p in schema.PARAMS])
     lines += [
         "};",
-        "/* Every name, in index order, each NUL-terminated. */",
+        f"/* The substrings the names share (the word of code {NAME_WORD_CODE:#x} + k is the k-th), each",
+        " * NUL-terminated. */",
+        "static const char PARAM_NAME_WORDS[] PROGMEM =",
+    ]
+    lines += [f"  {c_string(w)} \"\\0\"  /* {NAME_WORD_CODE + k:#x} */" for k, w in enumerate(words[:-1])]
+    lines.append(f"  {c_string(words[-1])};  /* {NAME_WORD_CODE + len(words) - 1:#x} */")
+    lines += [
+        "/* Every name, in index order, each NUL-terminated: a byte below 0x80 is a character, one",
+        " * above a PARAM_NAME_WORDS word. */",
         "static const char PARAM_NAMES[] PROGMEM =",
     ]
-    lines += [f"  {c_string(p.name)} \"\\0\"" for p in schema.PARAMS[:-1]]
-    lines.append(f"  {c_string(schema.PARAMS[-1].name)};")
+    lines += [f"  {c_codes(c)} \"\\0\"  /* {p.name} */" for c, p in zip(codes[:-1], schema.PARAMS)]
+    lines.append(f"  {c_codes(codes[-1])};  /* {schema.PARAMS[-1].name} */")
     lines += ["/* The distinct units, each NUL-terminated (PARAM_ROWS gives the offset). */",
               "static const char PARAM_UNITS[] PROGMEM ="]
     lines += [f"  {c_string(u)} \"\\0\"" for u in unit_text[:-1]]
@@ -417,10 +487,26 @@ def _params() -> list[str]:
         "  return value;",
         "}",
         "",
+        "/* The `index`-th of the NUL-terminated flash strings at `strings`. */",
+        "static __attribute__((noinline)) const char *nth_string(const char *strings, uint8_t index) {",
+        "  for (; index; index--) strings += strlen_P(strings) + 1;",
+        "  return strings;",
+        "}",
+        "",
+        "void param_name(uint8_t index, char *out) {",
+        "  memset(out, 0, PARAM_NAME_BYTES);",
+        "  const char *code = nth_string(PARAM_NAMES, index);",
+        "  for (uint8_t c; (c = pgm_read_byte(code)) != 0; code++) {",
+        f"    if (c < {NAME_WORD_CODE:#x}) {{",
+        "      *out++ = (char)c;",
+        "      continue;",
+        "    }",
+        f"    const char *word = nth_string(PARAM_NAME_WORDS, (uint8_t)(c - {NAME_WORD_CODE:#x}));",
+        "    for (uint8_t w; (w = pgm_read_byte(word)) != 0; word++) *out++ = (char)w;",
+        "  }",
+        "}",
+        "",
         "void param_info(uint8_t index, ParamInfo *out) {",
-        "  const char *name = PARAM_NAMES;",
-        "  for (uint8_t i = 0; i < index; i++) name += strlen_P(name) + 1;",
-        "  out->name = name;",
         "  out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);",
         "  out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));",
         "  out->min_value = param_number(index, PARAM_ROW_MIN);",

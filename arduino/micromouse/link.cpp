@@ -386,7 +386,8 @@ static void schedule_telemetry(uint32_t now) {
 static NOINLINE bool send_param_value(uint8_t index) {
   ParamInfo info;
   param_info(index, &info);
-  ParamValueMsg m; /* every field set below: strncpy_P pads unit and name with zeros */
+  ParamValueMsg m; /* every field set below: strncpy_P and param_name pad unit and name with zeros */
+  static_assert(sizeof m.name == PARAM_NAME_BYTES, "PARAM_VALUE.name is param_name's buffer");
   m.index = index;
   m.count = PARAM_COUNT;
   m.type = info.type;
@@ -395,7 +396,7 @@ static NOINLINE bool send_param_value(uint8_t index) {
   m.max = info.max_value;
   m.default_ = info.default_value;
   strncpy_P(m.unit, info.unit, sizeof m.unit);
-  strncpy_P(m.name, info.name, sizeof m.name);
+  param_name(index, m.name);
   return send_message(MSG_PARAM_VALUE, m, param_value_pack);
 }
 

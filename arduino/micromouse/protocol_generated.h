@@ -1301,10 +1301,9 @@ static inline int16_t message_payload_bytes(uint8_t type_id) {
 #define PARAM_IR3_CAL_B 40  /* [] IR 3 model: exponent b */
 #define PARAM_IR3_CAL_C 41  /* [mm] IR 3 model: offset c */
 
-/* One parameter's metadata, as param_info() fills it in. name and unit point to flash
- * strings. */
+/* One parameter's metadata, as param_info() fills it in (the name: param_name()). unit
+ * points to a flash string. */
 typedef struct ParamInfo {
-  const char *name;     /* <= 24 chars, NUL-terminated, PROGMEM (PARAM_VALUE.name) */
   const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */
   uint8_t type;         /* ParamType */
   float min_value;
@@ -1328,6 +1327,9 @@ static inline uint8_t param_storage_type(uint8_t offset) {
 
 /* Parameter `index`'s metadata (index < PARAM_COUNT), decoded from the flash tables. */
 void param_info(uint8_t index, ParamInfo *out);
+/* Parameter `index`'s name into out[PARAM_NAME_BYTES] (PARAM_VALUE.name), zero-padded. */
+#define PARAM_NAME_BYTES 24
+void param_name(uint8_t index, char *out);
 
 /* The tables are defined in the one file that defines PROTOCOL_GENERATED_TABLES before
  * including this header (params.cpp), so they are in flash once. */
@@ -1377,50 +1379,75 @@ static const uint8_t PARAM_STORAGE_OFFSETS[PARAM_COUNT] PROGMEM = {
   92,  /* 40 ir3_cal_b (F32) */
   96,  /* 41 ir3_cal_c (F32) */
 };
-/* Every name, in index order, each NUL-terminated. */
+/* The substrings the names share (the word of code 0x80 + k is the k-th), each
+ * NUL-terminated. */
+static const char PARAM_NAME_WORDS[] PROGMEM =
+  "_cal_" "\0"  /* 0x80 */
+  "profile_" "\0"  /* 0x81 */
+  "_pwm" "\0"  /* 0x82 */
+  "_threshold_mm" "\0"  /* 0x83 */
+  "goal_" "\0"  /* 0x84 */
+  "ir" "\0"  /* 0x85 */
+  "ight" "\0"  /* 0x86 */
+  "_rotation" "\0"  /* 0x87 */
+  "l_" "\0"  /* 0x88 */
+  "_m" "\0"  /* 0x89 */
+  "counts" "\0"  /* 0x8a */
+  "align_" "\0"  /* 0x8b */
+  "width" "\0"  /* 0x8c */
+  "maze_" "\0"  /* 0x8d */
+  "front" "\0"  /* 0x8e */
+  "_stra" "\0"  /* 0x8f */
+  "er" "\0"  /* 0x90 */
+  "whee" "\0"  /* 0x91 */
+  "side" "\0"  /* 0x92 */
+  "dece" "\0"  /* 0x93 */
+  "kp";  /* 0x94 */
+/* Every name, in index order, each NUL-terminated: a byte below 0x80 is a character, one
+ * above a PARAM_NAME_WORDS word. */
 static const char PARAM_NAMES[] PROGMEM =
-  "control_period_ms" "\0"
-  "telemetry_rate_hz" "\0"
-  "kp_straight" "\0"
-  "kd_straight" "\0"
-  "kp_rotation" "\0"
-  "kd_rotation" "\0"
-  "profile_start_pwm" "\0"
-  "profile_max_pwm" "\0"
-  "profile_accel_pwm" "\0"
-  "profile_decel_pwm" "\0"
-  "profile_decel_counts" "\0"
-  "turn_max_pwm" "\0"
-  "speedrun_max_pwm" "\0"
-  "wheel_diameter_mm" "\0"
-  "wheel_base_mm" "\0"
-  "encoder_counts_per_rev" "\0"
-  "wall_side_threshold_mm" "\0"
-  "wall_front_threshold_mm" "\0"
-  "align_front_target_mm" "\0"
-  "align_kp" "\0"
-  "side_kp" "\0"
-  "maze_width" "\0"
-  "maze_height" "\0"
-  "goal_x" "\0"
-  "goal_y" "\0"
-  "goal_width" "\0"
-  "goal_height" "\0"
-  "explore_until_proven" "\0"
-  "hil_timeout_ms" "\0"
-  "battery_low_mv" "\0"
-  "ir0_cal_a" "\0"
-  "ir0_cal_b" "\0"
-  "ir0_cal_c" "\0"
-  "ir1_cal_a" "\0"
-  "ir1_cal_b" "\0"
-  "ir1_cal_c" "\0"
-  "ir2_cal_a" "\0"
-  "ir2_cal_b" "\0"
-  "ir2_cal_c" "\0"
-  "ir3_cal_a" "\0"
-  "ir3_cal_b" "\0"
-  "ir3_cal_c";
+  "contro\210p\220iod\211s" "\0"  /* control_period_ms */
+  "telemetry_rate_hz" "\0"  /* telemetry_rate_hz */
+  "\224\217\206" "\0"  /* kp_straight */
+  "kd\217\206" "\0"  /* kd_straight */
+  "\224\207" "\0"  /* kp_rotation */
+  "kd\207" "\0"  /* kd_rotation */
+  "\201start\202" "\0"  /* profile_start_pwm */
+  "\201max\202" "\0"  /* profile_max_pwm */
+  "\201accel\202" "\0"  /* profile_accel_pwm */
+  "\201\223l\202" "\0"  /* profile_decel_pwm */
+  "\201\223\210\212" "\0"  /* profile_decel_counts */
+  "turn\211ax\202" "\0"  /* turn_max_pwm */
+  "speedrun\211ax\202" "\0"  /* speedrun_max_pwm */
+  "\221\210diamet\220\211m" "\0"  /* wheel_diameter_mm */
+  "\221\210base\211m" "\0"  /* wheel_base_mm */
+  "encod\220_\212_p\220_rev" "\0"  /* encoder_counts_per_rev */
+  "wal\210\222\203" "\0"  /* wall_side_threshold_mm */
+  "wal\210\216\203" "\0"  /* wall_front_threshold_mm */
+  "\213\216_target\211m" "\0"  /* align_front_target_mm */
+  "\213\224" "\0"  /* align_kp */
+  "\222_\224" "\0"  /* side_kp */
+  "\215\214" "\0"  /* maze_width */
+  "\215he\206" "\0"  /* maze_height */
+  "\204x" "\0"  /* goal_x */
+  "\204y" "\0"  /* goal_y */
+  "\204\214" "\0"  /* goal_width */
+  "\204he\206" "\0"  /* goal_height */
+  "explore_unti\210proven" "\0"  /* explore_until_proven */
+  "hi\210timeout\211s" "\0"  /* hil_timeout_ms */
+  "batt\220y_low\211v" "\0"  /* battery_low_mv */
+  "\2050\200a" "\0"  /* ir0_cal_a */
+  "\2050\200b" "\0"  /* ir0_cal_b */
+  "\2050\200c" "\0"  /* ir0_cal_c */
+  "\2051\200a" "\0"  /* ir1_cal_a */
+  "\2051\200b" "\0"  /* ir1_cal_b */
+  "\2051\200c" "\0"  /* ir1_cal_c */
+  "\2052\200a" "\0"  /* ir2_cal_a */
+  "\2052\200b" "\0"  /* ir2_cal_b */
+  "\2052\200c" "\0"  /* ir2_cal_c */
+  "\2053\200a" "\0"  /* ir3_cal_a */
+  "\2053\200b" "\0"  /* ir3_cal_b */
+  "\2053\200c";  /* ir3_cal_c */
 /* The distinct units, each NUL-terminated (PARAM_ROWS gives the offset). */
 static const char PARAM_UNITS[] PROGMEM =
   "ms" "\0"
@@ -1499,10 +1526,26 @@ static float param_number(uint8_t index, uint8_t which) {
   return value;
 }
 
+/* The `index`-th of the NUL-terminated flash strings at `strings`. */
+static __attribute__((noinline)) const char *nth_string(const char *strings, uint8_t index) {
+  for (; index; index--) strings += strlen_P(strings) + 1;
+  return strings;
+}
+
+void param_name(uint8_t index, char *out) {
+  memset(out, 0, PARAM_NAME_BYTES);
+  const char *code = nth_string(PARAM_NAMES, index);
+  for (uint8_t c; (c = pgm_read_byte(code)) != 0; code++) {
+    if (c < 0x80) {
+      *out++ = (char)c;
+      continue;
+    }
+    const char *word = nth_string(PARAM_NAME_WORDS, (uint8_t)(c - 0x80));
+    for (uint8_t w; (w = pgm_read_byte(word)) != 0; word++) *out++ = (char)w;
+  }
+}
+
 void param_info(uint8_t index, ParamInfo *out) {
-  const char *name = PARAM_NAMES;
-  for (uint8_t i = 0; i < index; i++) name += strlen_P(name) + 1;
-  out->name = name;
   out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);
   out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));
   out->min_value = param_number(index, PARAM_ROW_MIN);
