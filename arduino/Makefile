@@ -29,19 +29,23 @@ DEFINES := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_NANO -DAR
 INCLUDES := -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(SKETCH_DIR)
 # -fwrapv: signed arithmetic wraps (encoder counts and HIL values are int32 and may wrap; without
 # it their differences would be undefined behaviour, which the firmware fuzzer's UBSan reports).
-# -fno-tree-loop-optimize -fno-move-loop-invariants: -Os still hoists loop invariants into
-# registers and rewrites loop counters, which on the AVR costs more pushes and moves than it saves
-# (-114 B; the flood and tick cycles measured in simavr stay within their budgets). They go to the
-# link too: with LTO the code is generated there.
-LOOP_FLAGS := -fno-tree-loop-optimize -fno-move-loop-invariants
+# Size flags for the AVR (measured on the whole sketch; the flood and tick cycles in simavr stay
+# within their budgets, within 1 % of the default -Os): -Os still hoists loop invariants into
+# registers, rewrites loop counters and moves common expressions out of branches (gcse), which on
+# the AVR costs more pushes, moves and stack slots than it saves: -fno-tree-loop-optimize
+# -fno-move-loop-invariants -114 B, then -fno-gcse -326 B, -fno-inline-small-functions -60 B,
+# -fno-tree-vrp and -fno-jump-tables -22 B. They go to the link too: with LTO the code is generated
+# there.
+SIZE_FLAGS := -fno-tree-loop-optimize -fno-move-loop-invariants -fno-gcse -fno-inline-small-functions \
+	-fno-tree-vrp -fno-jump-tables
 COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax -fwrapv \
-	$(LOOP_FLAGS)
+	$(SIZE_FLAGS)
 CFLAGS := $(COMMON) -std=gnu11 -fno-fat-lto-objects
 CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
 	-Wno-error=narrowing
 # The core is not ours: compile it quietly.
 CORE_WARNINGS := -w
-LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv $(LOOP_FLAGS) \
+LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv $(SIZE_FLAGS) \
 	-mmcu=$(MCU)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
