@@ -386,7 +386,8 @@ static void schedule_telemetry(uint32_t now) {
 static NOINLINE bool send_param_value(uint8_t index) {
   ParamInfo info;
   param_info(index, &info);
-  ParamValueMsg m; /* every field set below: strncpy_P pads unit and name with zeros */
+  ParamValueMsg m; /* every field set below: strncpy_P and param_name pad unit and name with zeros */
+  static_assert(sizeof m.name == PARAM_NAME_BYTES, "PARAM_VALUE.name is param_name's buffer");
   m.index = index;
   m.count = PARAM_COUNT;
   m.type = info.type;
@@ -395,7 +396,7 @@ static NOINLINE bool send_param_value(uint8_t index) {
   m.max = info.max_value;
   m.default_ = info.default_value;
   strncpy_P(m.unit, info.unit, sizeof m.unit);
-  strncpy_P(m.name, info.name, sizeof m.name);
+  param_name(index, m.name);
   return send_message(MSG_PARAM_VALUE, m, param_value_pack);
 }
 
@@ -670,8 +671,18 @@ static void handle_frame() {
 /* ---- events ---- */
 
 static bool send_event(const QueuedEvent &e) {
-  EventMsg m = {e.kind, e.phase, e.cell_x, e.cell_y, e.heading, e.time_ms, e.count, e.turns, e.floods,
-                e.duration_ms};
+  EventMsg m;
+  /* kind .. heading and count .. floods are runs of equal fields on both sides: one copy each
+   * (asserted) instead of a load and a store per byte */
+  static_assert(offsetof(QueuedEvent, heading) == 4 && offsetof(EventMsg, heading) == 4,
+                "kind .. heading in a row");
+  static_assert(offsetof(QueuedEvent, floods) == offsetof(QueuedEvent, count) + 4 &&
+                    offsetof(EventMsg, floods) == offsetof(EventMsg, count) + 4,
+                "count, turns, floods in a row");
+  memcpy(&m, &e, offsetof(QueuedEvent, heading) + 1);
+  m.time_ms = e.time_ms;
+  memcpy(&m.count, &e.count, 3 * sizeof(uint16_t));
+  m.duration_ms = e.duration_ms;
   /* FAILSAFE is the board's own event, noticed when no sensor frame came: stamped with the
    * board's clock (as the emulator does); the controller's events carry their tick's time */
   if (e.kind == EVENT_KIND_FAILSAFE) m.time_ms = board_millis();
