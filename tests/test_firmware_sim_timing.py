@@ -67,8 +67,11 @@ def test_full_flood_fill_within_48000_cycles(run, record_property):
     record_property("flood_cycles_max", flood.max_cycles)
     print(f"flood fill: {flood.count} floods, cycles min {flood.min_cycles} max {flood.max_cycles}; "
           f"DIAGNOSTICS.flood_cycles {diagnostics.flood_cycles}")
-    assert diagnostics.flood_cycles > 0
     assert flood.max_cycles <= FLOOD_BUDGET_CYCLES
+    # the firmware's own figure (its last flood, on the board clock's 64-cycle steps plus the two
+    # clock reads) is one of the harness's floods
+    clock_slack_cycles = 256
+    assert flood.min_cycles - clock_slack_cycles <= diagnostics.flood_cycles <= flood.max_cycles + clock_slack_cycles
 
 
 def test_control_tick_within_8000_cycles(run, record_property):

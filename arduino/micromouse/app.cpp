@@ -42,13 +42,10 @@ static void record_tick_cycles(uint32_t start_cycles) {
 
 static void after_tick() {
   controller.after_tick();
-  if (!controller.needs_plan()) return;
-  uint16_t floods_before = controller.navigator.flood_count();
-  uint32_t start = board_cycles();
-  controller.plan();
-  uint16_t floods = (uint16_t)(controller.navigator.flood_count() - floods_before);
-  if (floods) app_stats.flood_cycles = (board_cycles() - start) / floods; /* mean of this plan */
+  if (controller.needs_plan()) controller.plan();
 }
+
+void measure_flood_done(uint32_t start_cycles) { app_stats.flood_cycles = board_cycles() - start_cycles; }
 
 /* NORMAL mode: the real sensors (acquired in the background) and motors. */
 static void normal_tick() {

@@ -4,6 +4,7 @@
  * bounds checks. */
 #include "floodfill.h"
 #include <string.h>
+#include "board.h"
 #include "measure.h"
 
 void FloodFill::init(uint8_t *storage) {
@@ -39,6 +40,7 @@ void FloodFill::init(uint8_t *storage) {
 
 void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall) {
   MEASURE_BEGIN(MEASURE_REGION_FLOOD);
+  uint32_t start_cycles = board_cycles();
   flood_count++;
   uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular, map coordinates */
   uint8_t *d = dist;
@@ -97,6 +99,7 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
     repair_x = repair_y = 0; /* a (new) pass */
     overflowed = false;
   }
+  measure_flood_done(start_cycles);
   MEASURE_END();
 }
 
