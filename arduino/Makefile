@@ -35,7 +35,18 @@ CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-
 	-Wno-error=narrowing
 # The core is not ours: compile it quietly.
 CORE_WARNINGS := -w
-LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv -mmcu=$(MCU)
+# Function placement for -mrelax: the linker shortens a call or jump (4 B) to rcall/rjmp (2 B)
+# only when its target lies within +-4 KB, so text_order.ld puts the functions that call each
+# other most next to each other (the control tick beside the float library, which it calls about a
+# hundred times; saves ~500 B). The linker script is the installed binutils' own default one
+# (ld --verbose) with text_order.ld inserted after its *(.text); -ffunction-sections at the link
+# gives every function of the LTO output its own section (LTO does not keep the compile's). Only
+# this build uses it: the Arduino IDE links with its own flags and the default order.
+LD := $(shell $(CC) -print-prog-name=ld)
+LD_EMULATION := avr5
+LINKER_SCRIPT := $(BUILD_DIR)/micromouse.x
+LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv -mmcu=$(MCU) \
+	-ffunction-sections -Wl,-T,$(LINKER_SCRIPT)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
 SKETCH_HEADERS := $(wildcard $(SKETCH_DIR)/*.h)
@@ -77,7 +88,15 @@ $(BUILD_DIR)/sketch/micromouse.ino.o: $(SKETCH_DIR)/micromouse.ino
 	@mkdir -p $(dir $@)
 	$(CXX) -c $(CXXFLAGS) $(DEFINES) $(INCLUDES) -x c++ -include Arduino.h $< -o $@
 
-$(ELF): $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a
+# The default script with text_order.ld after its `*(.text)` line; fails when that line or the
+# fragment's marker is not found (another binutils' script), instead of linking in the old order.
+$(LINKER_SCRIPT): text_order.ld
+	@mkdir -p $(dir $@)
+	$(LD) -m$(LD_EMULATION) --verbose | sed -n '/^=====/,/^=====/{/^=====/!p}' \
+	  | sed '/^ *\*(\.text)$$/r text_order.ld' > $@.tmp
+	@grep -q 'micromouse text_order.ld' $@.tmp || { echo "$@: no '*(.text)' line in the default linker script of $(LD)" >&2; exit 1; }
+	mv $@.tmp $@
+$(ELF): $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a $(LINKER_SCRIPT)
 	$(CC) $(LDFLAGS) -o $@ $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a -lm
 $(HEX): $(ELF)
 	$(OBJCOPY) -O ihex -R .eeprom $< $@
