@@ -52,7 +52,8 @@ void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
 void Controller::init() {
   /* Python builds a new controller: every field whose initial value there is 0, 0.0 or False is
    * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
-   * the non-zero fields follow. */
+   * the non-zero fields follow. The odometry and the wall sensor are all zeros in Python's
+   * constructors too (Odometry.init and WallSensor.reset would store the same zeros again). */
   memset(this, 0, sizeof *this);
   /* maze_width, maze_height, goal_*, control_period_ms and explore_until_proven are U8
    * parameters: param_whole is their value without two float conversions */
@@ -60,8 +61,6 @@ void Controller::init() {
   height = (uint8_t)param_whole(PARAM_MAZE_HEIGHT);
   GoalArea goal_cells = goal_cells_from_params(width, height);
   geometry.load();
-  odometry.init();
-  walls.reset();
   motion.init();
   navigator.init(width, height, goal_cells);
   /* state IDLE, phase RUN_PHASE_NONE, the start cell (0, 0) facing North: all zero */
