@@ -38,11 +38,13 @@ CORE_WARNINGS := -w
 # Function placement for -mrelax: the linker shortens a call or jump (4 B) to rcall/rjmp (2 B)
 # only when its target lies within +-4 KB, so text_order.ld puts the functions that call each
 # other most next to each other (the control tick beside the float library, which it calls about a
-# hundred times; saves ~500 B). The linker script is the installed binutils' own default one
+# hundred times; ~570 B saved). The linker script is the installed binutils' own default one
 # (ld --verbose) with text_order.ld inserted after its *(.text); -ffunction-sections at the link
 # gives every function of the LTO output its own section (LTO does not keep the compile's). Only
 # this build uses it: the Arduino IDE links with its own flags and the default order.
-LD := $(shell $(CC) -print-prog-name=ld)
+# `=`, not `:=`: only the link asks avr-gcc for its ld (`make native` needs no avr-gcc); avr5 is
+# the ATmega328P's emulation.
+LD = $(shell $(CC) -print-prog-name=ld)
 LD_EMULATION := avr5
 LINKER_SCRIPT := $(BUILD_DIR)/micromouse.x
 LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv -mmcu=$(MCU) \
