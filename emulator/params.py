@@ -11,6 +11,7 @@ import math
 import os
 from pathlib import Path
 
+from protocol.codec import as_f32
 from protocol.schema import PARAM_BY_NAME, PARAMS
 
 INTEGER_TYPES = ("U8", "U16", "I16")
@@ -49,7 +50,9 @@ class ParamStore:
         value = float(value)
         if not math.isfinite(value):
             return "NOT_A_NUMBER", index
-        if not param.min <= value <= param.max:
+        # the range as PARAM_VALUE reports it and the firmware checks it: f32 ends (0.01 as f32
+        # is 0.0099999998, below the double 0.01, and is the documented minimum)
+        if not as_f32(param.min) <= value <= as_f32(param.max):
             return "OUT_OF_RANGE", index
         if param.type in INTEGER_TYPES:
             value = float(round(value))

@@ -274,7 +274,7 @@ PARAM_CHOICES = (("kp_straight", 0.0, 50.0, False), ("kd_straight", 0.0, 10.0, F
 def _workload(client, board, deadline: float, rng: random.Random, result: EmulatorResult,
               last_values: dict) -> None:
     from groundstation.link import ParamError, RequestTimeout
-    from groundstation.link.params import as_f32
+    from protocol import as_f32
 
     requests = Counter()
     step = 0

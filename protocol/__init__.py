@@ -5,7 +5,7 @@ Typed message classes are attributes of this package by their CamelCase names
 """
 from protocol.codec import (
     CLASS_BY_NAME, MESSAGE_CLASSES, DecodeError, EncodeError, Packet, StreamDecoder, class_name,
-    crc16, decode_frame, encode, encode_frame,
+    as_f32, crc16, decode_frame, encode, encode_frame,
 )
 from protocol.schema import (
     ENUM_BY_NAME, MESSAGE_BY_ID, MESSAGE_BY_NAME, PARAM_BY_NAME, PARAMS, PROTOCOL_VERSION,
@@ -22,7 +22,7 @@ def enum_value(enum_name: str, member: str) -> int:
 
 __all__ = [
     "CLASS_BY_NAME", "MESSAGE_CLASSES", "DecodeError", "EncodeError", "Packet", "StreamDecoder",
-    "class_name", "crc16", "decode_frame", "encode", "encode_frame", "ENUM_BY_NAME",
+    "as_f32", "class_name", "crc16", "decode_frame", "encode", "encode_frame", "ENUM_BY_NAME",
     "MESSAGE_BY_ID", "MESSAGE_BY_NAME", "PARAM_BY_NAME", "PARAMS", "PROTOCOL_VERSION",
     "SCHEMA_HASH", "enum_value",
 ] + [cls.__name__ for cls in MESSAGE_CLASSES.values()]

@@ -32,6 +32,11 @@ class EncodeError(ValueError):
 
 
 
+def as_f32(value: float) -> float:
+    """`value` as an f32 field carries it (round to nearest): what the other side receives."""
+    return struct.unpack("<f", struct.pack("<f", value))[0]
+
+
 def crc16(data: bytes) -> int:
     """CRC-16/CCITT-FALSE; crc16(b"123456789") == 0x29B1."""
     return crc_hqx(data, 0xFFFF)

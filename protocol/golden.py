@@ -11,7 +11,6 @@ tests and the firmware's native C++ build both check these frames byte for byte.
 from __future__ import annotations
 
 import json
-import struct
 from pathlib import Path
 
 from protocol import codec, schema
@@ -20,8 +19,6 @@ VECTORS_PATH = Path(__file__).resolve().parent / "golden_vectors.json"
 _GOLDEN_RATIO_32 = 0x9E3779B1
 
 
-def _f32(value: float) -> float:
-    return struct.unpack("<f", struct.pack("<f", value))[0]
 
 
 def _integer(msg: schema.Message, index: int, field: schema.Field, element: int) -> int:
@@ -41,7 +38,7 @@ def _float(msg: schema.Message, index: int, field: schema.Field, element: int) -
     low = -codec.F32_MAX if field.min is None else field.min
     high = codec.F32_MAX if field.max is None else field.max
     for candidate in (value, low, high, (low + high) / 2):
-        candidate = _f32(min(max(candidate, low), high))
+        candidate = codec.as_f32(min(max(candidate, low), high))
         if low <= candidate <= high:
             return candidate
     raise ValueError(f"{msg.name}.{field.name}: no f32 inside {low}..{high}")

@@ -738,8 +738,12 @@ static const char LOG_FAILSAFE[] PROGMEM = "HIL link lost: motors stopped";
 void link_poll() {
   /* Backpressure: a request is read only when its whole answer fits the TX buffer; until then
    * its bytes wait in the RX buffer. Bounded, so the loop comes round. */
+  bool tx_busy = false; /* too full to read: telemetry waits too, so requests come first */
   for (uint8_t budget = 0; budget < 64; budget++) {
-    if (board_serial_available_for_write() < FRAME_WIRE_BYTES) break;
+    if (board_serial_available_for_write() < FRAME_WIRE_BYTES) {
+      tx_busy = true;
+      break;
+    }
     int16_t byte = board_serial_read();
     if (byte < 0) break;
     if (decoder.feed((uint8_t)byte) == FRAME_OK) handle_frame();
@@ -750,7 +754,10 @@ void link_poll() {
     send_calibration_sample();
   }
   schedule_telemetry(board_millis());
-  if (link_state.telemetry_pending && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
+  /* telemetry only once the TX buffer had room to read requests: at a rate above what the UART
+   * carries (1,000 Hz of 63-byte frames against 11.5 kB/s), telemetry would otherwise take every
+   * freed byte and no request would ever be read */
+  if (link_state.telemetry_pending && !tx_busy && room_for(MSG_TELEMETRY_PAYLOAD_BYTES)) {
     send_telemetry();
     link_state.telemetry_pending = false;
   }

@@ -7,10 +7,9 @@ value the board reports back, and raises ParamError saying why a set failed.
 from __future__ import annotations
 
 import math
-import struct
 from dataclasses import dataclass
 
-from protocol import ParamGet, ParamList, ParamReset, ParamSave, ParamSet, ParamValue
+from protocol import ParamGet, ParamList, ParamReset, ParamSave, ParamSet, ParamValue, as_f32
 from protocol.schema import ENUM_BY_NAME
 from groundstation.link.errors import BoardRefused, ParamError
 
@@ -41,10 +40,6 @@ class ParamInfo:
     def range_text(self) -> str:
         unit = f" {self.unit}" if self.unit else ""
         return f"{self.format_value(self.min)}..{self.format_value(self.max)}{unit}"
-
-
-def as_f32(value: float) -> float:
-    return struct.unpack("<f", struct.pack("<f", value))[0]
 
 
 class Params:

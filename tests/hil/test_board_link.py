@@ -68,6 +68,19 @@ def test_parameter_round_trip_and_refusals(board):
     assert params.get("control_period_ms") == 16 and params.get("kp_straight") == 0.5
 
 
+def test_every_parameter_takes_the_range_ends_the_board_reports(board):
+    """PARAM_VALUE's min and max (f32 on the wire) are values the board accepts: 0.01 as f32 is
+    0.0099999998, below the schema's double 0.01, and must not be refused."""
+    params = board.client.params
+    try:
+        for param in PARAMS:
+            info = params.info(param.name)
+            for end in (info.min, info.max):
+                assert params.set(param.name, end) == end, (param.name, end)
+    finally:
+        params.reset()
+
+
 def test_saved_parameters_survive_a_reset_and_unsaved_ones_do_not(board):
     params = board.client.params
     boot_before = board.client.hello.boot_count
