@@ -4,7 +4,6 @@ also builds as the Arduino IDE builds it (arduino-builder) and that ELF boots in
 from __future__ import annotations
 
 import subprocess
-import time
 
 import pytest
 
@@ -103,19 +102,11 @@ def test_sketch_builds_in_the_arduino_ide_builder_and_fits_the_nano(ide_elf):
 def test_the_ide_built_firmware_boots_and_answers_in_simavr(ide_elf):
     """The IDE's ELF runs: HELLO of this protocol, a PING answered (simavr, over its pty)."""
     require_sim_tools()
-    sim = SimAvr(ide_elf, reset_on_open=True)
-    link = None
-    try:
-        sim.start()
-        link = Link(sim.pty_path)
-        link.open()
-        deadline = time.monotonic() + 20
-        while link.hello is None and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert link.hello is not None, "no HELLO from the IDE-built firmware"
-        assert link.hello.protocol_version == protocol.PROTOCOL_VERSION
-        assert BoardClient(link).ping() >= 0
-    finally:
-        if link is not None:
+    with SimAvr(ide_elf, reset_on_open=True) as sim:
+        link = Link(sim.pty_path, hello_timeout_s=20.0)
+        hello = link.open()  # waits for HELLO (NoHello, VersionMismatch say what is wrong)
+        try:
+            assert hello.protocol_version == protocol.PROTOCOL_VERSION
+            assert BoardClient(link).ping() >= 0
+        finally:
             link.close()
-        sim.stop()

@@ -38,13 +38,9 @@ def run():
     link = None
     try:
         sim.start()
-        link = Link(sim.pty_path)
-        link.open()
+        link = Link(sim.pty_path, hello_timeout_s=20.0)
+        link.open()  # waits for HELLO (NoHello says so)
         client = BoardClient(link)
-        deadline = time.monotonic() + 20
-        while link.hello is None and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert link.hello is not None, "no HELLO from the firmware in simavr"
         params = Params(client).list()
         assert len(params) == link.hello.param_count
         run_started = client.long_command("START_EXPLORE", 0, 255, 255)  # a run: IN_PROGRESS
