@@ -25,6 +25,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from fuzz.pty_emulator import pty_emulator
+from protocol import cobs
 
 PAGE_BYTES = resource.getpagesize()
 
@@ -59,6 +60,9 @@ class SoakResult:
     recorded_gaps: int = 0                  # gaps in the recording's board sequence numbers
     recorded_gap_frames: int = 0
     board_tx_skipped: int = 0               # skipped before numbering (explained, no gap)
+    board_frames_numbered: int = 0          # numbered by the board since the host opened the port
+    board_frames_unsent: int = 0            # numbered, still in the board's TX queue at the end
+    host_frames_received: int = 0           # what the link received since it opened (the HELLO on)
     reconnects: int = 0
     recording_bytes: int = 0
     damaged_bytes: int = 0
@@ -107,6 +111,9 @@ class SoakResult:
             f"{self.rss_slope_bytes_per_min / 1024:.1f} KiB/min" if rss else "  RSS -",
             f"  Python heap (tracemalloc) growth {self.heap_growth_bytes / 1024:.0f} KiB, slope "
             f"{self.heap_slope_bytes_per_min / 1024:.1f} KiB/min",
+            f"  accounted: board numbered {self.board_frames_numbered} frames since the port opened, "
+            f"{self.board_frames_unsent} still queued at the end, host received "
+            f"{self.host_frames_received}",
             f"  exceptions escaped: {len(self.exceptions)}",
         ]
 
@@ -165,6 +172,7 @@ def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: fl
                 client.stop()
             except LinkError:
                 pass
+            _account_for_every_frame(emulator, link, result)
             result.telemetry_received = counts["telemetry"]
             result.frames_received = link.stats.frames_rx - frames_before
             result.link_lost = link.stats.lost
@@ -186,9 +194,24 @@ def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: fl
     return result
 
 
-def _check_sequence(path: Path, result: SoakResult) -> None:
-    from cobs import cobs
+def _account_for_every_frame(emulator, link, result: SoakResult, drain_s: float = 5.0) -> None:
+    """Stop the board's loop, let the host read what is still on its way, and count both ends:
+    every frame the board numbered since the port opened was received, or is still in its queue."""
+    runner = emulator.runner
+    runner.stop()
+    result.board_frames_unsent = runner._tx.count(0) + len(runner._delayed)
+    deadline = time.monotonic() + drain_s
+    received, quiet_since = link.stats.frames_rx, time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - quiet_since < 0.5:
+        time.sleep(0.05)
+        if link.stats.frames_rx != received:
+            received, quiet_since = link.stats.frames_rx, time.monotonic()
+    board = emulator.board
+    result.board_frames_numbered = board.tx_frames - board.tx_frames_at_open
+    result.host_frames_received = link.stats.frames_rx
 
+
+def _check_sequence(path: Path, result: SoakResult) -> None:
     from groundstation.link.recording import RecordingReader, RecordKind
 
     reader = RecordingReader(path)

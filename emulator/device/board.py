@@ -125,7 +125,8 @@ class Board:
         self._rx_discarding = False
         self.rx_frames_ok = self.rx_frames_bad = self.rx_bytes_dropped = 0
         self.tx_frames_dropped = self.ticks_overrun = 0
-        self.tx_frames = 0
+        self.tx_frames = 0                  # frames numbered since boot
+        self.tx_frames_at_open = 0          # tx_frames when a host last opened the port
         self.tick_errors = 0
         self.tick_us_last = self.tick_us_max = self.flood_us_last = 0
         self.battery_warned = False
@@ -140,6 +141,7 @@ class Board:
     def port_opened(self) -> None:
         """A host opened the port: what was queued for nobody is dropped, and a HELLO goes out."""
         self._out.clear()
+        self.tx_frames_at_open = self.tx_frames
         self.send_hello()
 
     # =========================================================================================
