@@ -8,6 +8,7 @@ neither wall follower finds the shortest path. Deterministic for a given size an
 from __future__ import annotations
 
 import random
+from dataclasses import dataclass
 
 from emulator.maze.model import Direction, Maze, STEP, centre_goal
 from emulator.maze.validate import contest_problems
@@ -17,25 +18,54 @@ LOOP_OPENINGS_PER_CELL = 0.08  # extra walls removed after the tree, as a share 
 MAX_ATTEMPTS = 50  # trees tried before giving up on the wall-follower rule (tiny mazes)
 
 
-def generate_maze(size: int, seed: int) -> Maze:
-    """A valid contest maze; tries a few trees until no wall follower finds the shortest path."""
+def generate_maze(size: int, seed: int, loop_share: float = LOOP_OPENINGS_PER_CELL,
+                  straight_bias: float = 0.0, left_bias: float = 0.0) -> Maze:
+    """A valid contest maze; tries a few trees until no wall follower finds the shortest path.
+
+    Knobs (the defaults give the historical mazes, seed for seed): `loop_share` extra openings
+    after the tree as a share of the cells (loop density); `straight_bias` the chance that the
+    tree goes straight on when it can (long corridors); `left_bias` the chance that it turns
+    left when it can (winding, spiral-ish passages)."""
     if not MIN_SIDE_CELLS <= size <= 32:
         raise ValueError(f"maze size {size} is outside {MIN_SIDE_CELLS}..32")
+    for name, share in (("loop_share", loop_share), ("straight_bias", straight_bias),
+                        ("left_bias", left_bias)):
+        if not 0.0 <= share <= 1.0:
+            raise ValueError(f"{name} {share} is outside 0..1")
     maze = None
     for attempt in range(MAX_ATTEMPTS):
-        maze = _generate_once(size, random.Random(f"{size}-{seed}-{attempt}"))
+        rng = random.Random(f"{size}-{seed}-{attempt}")
+        maze = _generate_once(size, rng, loop_share, Bias(straight_bias, left_bias))
         if not contest_problems(maze):
             break
     maze.name = f"generated-{size}x{size}-seed{seed}"
     return maze
 
 
-def _generate_once(size: int, rng: random.Random) -> Maze:
+@dataclass(frozen=True)
+class Bias:
+    """How the tree picks its next step: straight on / left turn preferred with these chances."""
+    straight: float = 0.0
+    left: float = 0.0
+
+    def pick(self, rng: random.Random, heading: Direction | None, options):
+        """One of `options` ((direction, cell) pairs); no extra draw when both chances are 0,
+        so the unbiased tree is the historical one."""
+        for chance, wanted in ((self.straight, heading),
+                               (self.left, None if heading is None else heading.left())):
+            if chance and wanted is not None:
+                preferred = [option for option in options if option[0] == wanted]
+                if preferred and rng.random() < chance:
+                    return preferred[0]
+        return rng.choice(options)
+
+
+def _generate_once(size: int, rng: random.Random, loop_share: float, bias: Bias) -> Maze:
     maze = _all_walls(size)
     _open_goal_interior(maze)
-    _carve_tree(maze, rng)
+    _carve_tree(maze, rng, bias)
     maze.set_wall(0, 0, Direction.N, False)
-    _open_loops(maze, rng, max(2, int(size * size * LOOP_OPENINGS_PER_CELL)))
+    _open_loops(maze, rng, max(2, int(size * size * loop_share)))
     return maze
 
 
@@ -58,12 +88,13 @@ def _node(maze: Maze, cell):
     return "goal" if cell in maze.goal else cell
 
 
-def _carve_tree(maze: Maze, rng: random.Random) -> None:
+def _carve_tree(maze: Maze, rng: random.Random, bias: Bias) -> None:
     """Randomised depth-first spanning tree over every cell but the start; the goal area is a
     leaf, so the tree enters it exactly once."""
     first = (0, 1)
     visited = {first}
     stack = [first]
+    came_in = {first: Direction.N}  # the heading each tree cell was entered with
     while stack:
         x, y = stack[-1]
         options = []
@@ -74,7 +105,8 @@ def _carve_tree(maze: Maze, rng: random.Random) -> None:
         if not options:
             stack.pop()
             continue
-        d, cell = rng.choice(options)
+        d, cell = bias.pick(rng, came_in[(x, y)], options)
+        came_in[cell] = d
         maze.set_wall(x, y, d, False)
         visited.add(_node(maze, cell))
         if cell not in maze.goal:

@@ -4,6 +4,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+from emulator.maze.corpus import corpus_names, corpus_text
 from emulator.maze.errors import MazeFormatError, MazeNotFoundError
 from emulator.maze.maz_format import MAZ_SIZE_BYTES, format_maz, parse_maz
 from emulator.maze.model import Maze
@@ -25,6 +26,18 @@ def load_builtin(name: str) -> Maze:
     maze = parse_text(text, name)
     maze.name = name
     return maze
+
+
+def load_corpus(name: str) -> Maze:
+    """A maze of the project's test corpus by name (`corpus-01` ...; see corpus_names())."""
+    maze = parse_text(corpus_text(name), name)
+    maze.name = name
+    return maze
+
+
+def named_mazes() -> list[str]:
+    """Every name load_maze() takes without a file: the built-ins, then the corpus."""
+    return builtin_names() + corpus_names()
 
 
 def format_of(path: Path, data: bytes) -> str:
@@ -57,15 +70,20 @@ def read_maze_file(path: str | Path) -> Maze:
 
 
 def load_maze(name_or_path: str | Path) -> Maze:
-    """A built-in maze by name (see builtin_names()) or a maze file in any supported format."""
+    """A built-in maze by name (see builtin_names()), a corpus maze (corpus_names()) or a maze
+    file in any supported format."""
     text = str(name_or_path)
     if text in builtin_names():
         return load_builtin(text)
+    if text in corpus_names():
+        return load_corpus(text)
     path = Path(text)
     if path.is_file():
         return read_maze_file(path)
+    corpus = corpus_names()
     raise MazeNotFoundError(f"{text}: no such maze file and no built-in maze of that name "
-                            f"(built-in: {', '.join(builtin_names())})")
+                            f"(built-in: {', '.join(builtin_names())}; corpus: "
+                            f"{corpus[0]}..{corpus[-1]})")
 
 
 def maze_bytes(maze: Maze, kind: str = "text") -> bytes:

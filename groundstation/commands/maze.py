@@ -5,8 +5,9 @@ import sys
 from pathlib import Path
 
 from emulator.maze import (
-    FORMATS, MazeError, builtin_names, contest_problems, generate_maze, load_maze, maze_bytes,
+    FORMATS, MazeError, contest_problems, generate_maze, load_maze, maze_bytes,
 )
+from emulator.maze.library import named_mazes
 from emulator.maze.validate import shortest_path_cells
 
 
@@ -26,7 +27,7 @@ def register(subparsers) -> None:
     show.add_argument("--format", choices=FORMATS, default="text")
     show.set_defaults(func=run_show)
 
-    listing = actions.add_parser("list", help="list the built-in mazes")
+    listing = actions.add_parser("list", help="list the built-in and corpus mazes")
     listing.set_defaults(func=run_list)
 
     check = actions.add_parser("check", help="read mazes and report problems")
@@ -79,7 +80,7 @@ def run_show(args) -> int:
 
 
 def run_list(args) -> int:
-    for name in builtin_names():
+    for name in named_mazes():
         maze = load_maze(name)
         print(f"{name:24} {maze.width}x{maze.height}  shortest path {shortest_path_cells(maze)} "
               "cells")
