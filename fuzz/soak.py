@@ -62,7 +62,7 @@ class SoakResult:
     board_tx_skipped: int = 0               # skipped before numbering (explained, no gap)
     board_frames_numbered: int = 0          # numbered by the board since the host opened the port
     board_frames_unsent: int = 0            # numbered, still in the board's TX queue at the end
-    host_frames_received: int = 0           # what the link received since it opened (the HELLO on)
+    host_frames_received: int = 0           # what the link received from the board's HELLO on
     reconnects: int = 0
     recording_bytes: int = 0
     damaged_bytes: int = 0
@@ -121,7 +121,7 @@ class SoakResult:
 def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: float = 5.0,
              warmup_s: float | None = None, workdir=None, trace_heap: bool = True) -> SoakResult:
     from groundstation.link import BoardClient, Link, LinkError, Recorder
-    from protocol import Telemetry
+    from protocol import Hello, Telemetry
 
     result = SoakResult(seconds, telemetry_rate_hz)
     result.warmup_s = min(60.0, seconds / 5) if warmup_s is None else warmup_s
@@ -134,10 +134,14 @@ def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: fl
         emulator, path = pty_emulator(folder, telemetry_rate_hz=telemetry_rate_hz)
         recording = Path(folder) / "soak.mrec"
         link = recorder = None
-        counts = {"telemetry": 0}
+        counts = {"telemetry": 0, "rx_before_hello": 0}
         try:
             emulator.start()
             link = Link(str(path), hello_timeout_s=10.0)
+            # frames_rx after the last HELLO: the count of the board's numbering since it saw the
+            # port open (frames it sent before it noticed the open may arrive too: not counted)
+            link.subscribe(Hello, lambda message: counts.__setitem__(
+                "rx_before_hello", link.stats.frames_rx - 1))
             link.open()
             recorder = Recorder(recording).attach(link)
             link.subscribe(Telemetry, lambda message: counts.__setitem__(
@@ -173,6 +177,7 @@ def soak_run(seconds: float = 600.0, telemetry_rate_hz: int = 1000, sample_s: fl
             except LinkError:
                 pass
             _account_for_every_frame(emulator, link, result)
+            result.host_frames_received -= counts["rx_before_hello"]
             result.telemetry_received = counts["telemetry"]
             result.frames_received = link.stats.frames_rx - frames_before
             result.link_lost = link.stats.lost
