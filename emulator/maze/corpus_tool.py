@@ -43,12 +43,12 @@ class Category:
     count: int
     first_seed: int
     knobs: dict
-    score: Callable[[MazeFigures], float]  # larger is better
+    score: Callable[[MazeFigures], object]  # larger is better (a number or a tuple)
     eligible: Callable[[MazeFigures], bool] = lambda figures: True
 
 
 CATEGORIES = (
-    Category("quick", f"quick to explore (slow simulators): the shortest flood-fill "
+    Category("quick", "quick to explore (slow simulators): the shortest flood-fill "
              f"explorations among seeds whose optimal path is at least {QUICK_MIN_OPTIMAL} "
              f"moves with at least {QUICK_MIN_DEAD_ENDS} dead ends",
              QUICK_COUNT, 100, {}, lambda f: -f.explore_moves,
@@ -58,15 +58,16 @@ CATEGORIES = (
     Category("dead-ends", "dead ends (a near-perfect tree: the most one-sided cells)",
              4, 300, {"loop_share": 0.0}, lambda f: f.dead_ends),
     Category("loops", "loops (a quarter of the cells' walls opened after the tree)",
-             4, 400, {"loop_share": 0.25}, lambda f: f.loops),
+             4, 400, {"loop_share": 0.25}, lambda f: (f.loops, f.optimal)),
     Category("straight", "long straight corridors (the tree goes straight on when it can)",
-             4, 500, {"straight_bias": 0.85}, lambda f: f.longest_straight),
+             4, 500, {"straight_bias": 0.85}, lambda f: (f.longest_straight, f.optimal)),
     Category("detour", "goal reachable only by a long detour (the cells touching the goal are "
              "far from its one entrance)", 4, 600, {}, lambda f: f.ring_detour),
-    Category("equal-paths", "many equal shortest paths (open, loop-rich regions)",
-             4, 700, {"loop_share": 0.3, "straight_bias": 0.5}, lambda f: f.shortest_paths),
+    Category("equal-paths", "many equal shortest paths (loop-rich, yet a real maze: at least "
+             f"{QUICK_MIN_DEAD_ENDS} dead ends)", 4, 700, {"loop_share": 0.18},
+             lambda f: f.shortest_paths, lambda f: f.dead_ends >= QUICK_MIN_DEAD_ENDS),
     Category("spiral", "spiral-ish approach (the shortest path keeps turning one way)",
-             4, 800, {"left_bias": 0.9}, lambda f: f.winding),
+             4, 800, {"left_bias": 0.9, "loop_share": 0.02}, lambda f: f.winding),
     Category("trap", f"near-start traps (flood fill wastes the most moves before it is "
              f"{ESCAPE_RADIUS} cells from the start)", 4, 900, {}, lambda f: f.escape_waste),
 )
@@ -102,8 +103,8 @@ def build_corpus() -> list[Entry]:
     chosen: list[Entry] = []
     taken: set[str] = set()
     for category in CATEGORIES:
-        ranked = sorted(_candidates(category, taken),
-                        key=lambda entry: (-category.score(entry.figures), entry.seed))
+        ranked = sorted(_candidates(category, taken), reverse=True,
+                        key=lambda entry: (category.score(entry.figures), -entry.seed))
         for entry in ranked[:category.count]:
             chosen.append(entry)
             taken.add(entry.text)
