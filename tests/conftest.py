@@ -25,3 +25,65 @@ def pytest_addoption(parser):
     """--board for the HIL suite (its fixtures are in tests/hil/conftest.py)."""
     parser.addoption("--board", default="emu", metavar="emu|sim|PORT",
                      help="board for tests/hil: emu (default), sim (firmware in simavr) or a port")
+
+
+# -- Hypothesis: random in CI too, with the seed printed so that a failure can be replayed --------
+# Hypothesis's own `ci` profile (loaded when CI is set) is derandomized: every CI run would try the
+# same inputs. The project's profiles: `gs` (the default, and in CI) draws new inputs each run from
+# one seed that the header prints; `gs-long` tries many more (`bash scripts/test.sh --long-properties`
+# or HYPOTHESIS_PROFILE=gs-long). Replay a run's inputs with `pytest --hypothesis-seed=N`.
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+LONG_EXAMPLES_FACTOR = 20
+settings.register_profile("gs", derandomize=False, deadline=None, print_blob=True,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("gs-long", parent=settings.get_profile("gs"), max_examples=2000)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "gs"))
+SEED_VARIABLE = "GS_HYPOTHESIS_SEED"     # handed from the controller to the xdist workers
+
+
+def examples(count: int) -> int:
+    """A test's own number of examples, scaled up under the gs-long profile."""
+    long = settings.get_current_profile_name() == "gs-long"
+    return count * LONG_EXAMPLES_FACTOR if long else count
+
+
+def _hypothesis_seed(config) -> int:
+    import random
+
+    from hypothesis import core
+
+    given = config.getoption("--hypothesis-seed", None)
+    if given is not None:
+        seed = int(given)
+    elif os.environ.get(SEED_VARIABLE):
+        seed = int(os.environ[SEED_VARIABLE])
+    else:
+        seed = random.SystemRandom().randrange(2**32)
+    os.environ[SEED_VARIABLE] = str(seed)    # xdist workers start after this and inherit it
+    core.global_force_seed = seed
+    return seed
+
+
+# -- markers that say what a test needs, applied by rule rather than by hand ------------------------
+FIRMWARE_MODULE_PREFIXES = ("test_firmware_", "test_sim_")
+FIRMWARE_FIXTURES = {"sketch_elf", "sim", "fw", "firmware_elf", "pin_runs"}
+
+
+def pytest_configure(config):
+    config.hypothesis_seed_used = _hypothesis_seed(config)
+
+
+def pytest_report_header(config):
+    seed = config.hypothesis_seed_used
+    return [f"hypothesis: profile {settings.get_current_profile_name()}, seed {seed} "
+            f"(replay: pytest --hypothesis-seed={seed})"]
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        name = item.path.name
+        if name.startswith(FIRMWARE_MODULE_PREFIXES) or FIRMWARE_FIXTURES & set(item.fixturenames):
+            item.add_marker(pytest.mark.firmware)
+        if name.startswith("test_tui_tmux"):
+            item.add_marker(pytest.mark.tmux)

@@ -9,9 +9,10 @@ from emulator.controller.pd import PdController
 from emulator.controller.profile import TrapezoidProfile, stopping_counts
 
 from tests.conftest import require_tools
+from tests.conftest import examples
 
 pytestmark = pytest.mark.timeout(120)
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=examples(200), deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 

@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from emulator.physics.ir_model import FIRMWARE_DEFAULT_CALIBRATION, raw_to_distance_mm
 
 from tests.conftest import require_tools
+from tests.conftest import examples
 
 pytestmark = pytest.mark.timeout(120)
 ARDUINO = Path(__file__).resolve().parent.parent / "arduino"
@@ -43,7 +44,7 @@ def test_default_calibration_every_count(fw):
         assert close(got, want, cal.c), f"raw {raw}: firmware {got} mm, Python {want} mm"
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=examples(300), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(raw=st.integers(0, 1023), a=st.floats(0.0, 1e5), b=st.floats(0.01, 5.0), c=st.floats(-500.0, 500.0))
 def test_any_calibration_equals_python(fw, raw, a, b, c):
     a, b, c = (struct.unpack("<f", struct.pack("<f", v))[0] for v in (a, b, c))  # the board's f32

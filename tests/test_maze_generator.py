@@ -7,11 +7,12 @@ from hypothesis import given, settings, strategies as st
 from emulator.cellsim import simulate
 from emulator.maze import Direction, contest_problems, generate_maze, load_maze
 from emulator.maze.validate import distances_from, shortest_path_cells, wall_follower_cells
+from tests.conftest import examples
 
 PAPER_TARGETS = [(0, 3), (3, 0), (1, 2), (2, 0), (3, 3)]
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(size=st.integers(5, 32), seed=st.integers(0, 10**6))
 def test_generated_mazes_keep_every_contest_rule(size, seed):
     maze = generate_maze(size, seed)

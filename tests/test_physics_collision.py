@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from emulator.maze import Direction, Maze
 from emulator.physics import ActuatorFrame, RobotConfig, RobotPhysics
 from emulator.physics.walls import rectangle_overlaps_box
+from tests.conftest import examples
 
 
 def footprint_overlaps_any_wall(robot: RobotPhysics) -> bool:
@@ -76,7 +77,7 @@ def test_a_free_turn_in_the_cell_centre_does_not_collide():
     assert abs(robot.yaw_rate_rad_s) > 1.0
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(seed=st.integers(0, 1_000_000))
 def test_random_driving_never_passes_through_a_wall(seed):
     rng = random.Random(seed)

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from emulator.maze import Direction, Maze
 from emulator.physics import RobotConfig, RobotPhysics
 from emulator.physics.walls import WallGeometry
+from tests.conftest import examples
 
 MAX_MM = 300.0
 
@@ -63,7 +64,7 @@ def brute_force_distance(g: WallGeometry, x, y, angle, max_mm, step=0.05):
     return max_mm
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(seed=st.integers(0, 10_000), x=st.floats(10, 530), y=st.floats(10, 530),
        angle=st.floats(-math.pi, math.pi))
 def test_ray_distance_matches_marching_along_the_ray(seed, x, y, angle):

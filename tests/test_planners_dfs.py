@@ -8,6 +8,7 @@ from emulator.maze.generator import random_walls_maze
 from emulator.maze.validate import distances_from
 from emulator.planners import DIRECTION_NONE, DfsExplorer, DfsState, KnownMap, sensed_sides_mask
 from emulator.planners.known_map import DX, DY
+from tests.conftest import examples
 
 
 def run_dfs(maze: Maze, goal: tuple[int, int]):
@@ -72,7 +73,7 @@ def test_unreachable_target_exhausts_the_maze_and_fails_at_start():
             assert dfs.is_visited(x, y) == ((x, y) != (2, 2))
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(width=st.integers(2, 12), height=st.integers(2, 12), seed=st.integers(0, 10**6),
        share=st.floats(0, 0.6))
 def test_dfs_never_revisits_a_finished_branch_and_finds_reachable_targets(width, height, seed,

@@ -8,6 +8,7 @@ from hypothesis import given, settings, strategies as st
 from emulator.maze.generator import random_walls_maze
 from emulator.planners import DIRECTION_NONE, FloodFill, KnownMap, choose_next_direction
 from emulator.planners.known_map import DX, DY, KNOWN_BITS, WALL_BITS
+from tests.conftest import examples
 
 
 def reference_distances(known: KnownMap, goals, unknown_is_wall: bool) -> list[int]:
@@ -60,7 +61,7 @@ def test_flood_of_an_open_map_is_the_manhattan_distance():
     assert FloodFill(32, 32).unreachable == 0xFFFF
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(width=st.integers(1, 16), height=st.integers(1, 16), seed=st.integers(0, 10**6),
        share=st.floats(0, 0.7), known_share=st.floats(0, 1))
 def test_flood_values_are_the_bfs_distances_of_the_known_map(width, height, seed, share,

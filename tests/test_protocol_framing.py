@@ -12,6 +12,7 @@ from hypothesis import given, settings, strategies as st
 import protocol
 from protocol import codec, framing
 from protocol_strategies import any_message, chunked, cut_points
+from tests.conftest import examples
 
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
@@ -66,7 +67,7 @@ def _run(splitter_type, chunks):
     return trace
 
 
-@settings(max_examples=300)
+@settings(max_examples=examples(300))
 @given(data=st.data())
 def test_c_and_python_splitters_agree(c_splitter, data):
     pieces = data.draw(st.lists(st.builds(lambda: None), max_size=12), label="pieces")

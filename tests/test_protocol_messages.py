@@ -14,6 +14,7 @@ from protocol import codec, golden, schema
 from protocol_strategies import (
     ALL_MESSAGES, expected_after_decode, integer_range, message_strategy,
 )
+from tests.conftest import examples
 
 MESSAGE_NAMES = [m.name for m in ALL_MESSAGES]
 
@@ -91,7 +92,7 @@ def _out_of_range(field):
 
 
 @pytest.mark.parametrize("name, field_name", list(_numeric_fields()))
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(data=st.data())
 def test_out_of_range_refused_naming_message_field_value(name, field_name, data):
     msg = schema.MESSAGE_BY_NAME[name]

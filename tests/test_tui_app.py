@@ -91,4 +91,5 @@ async def test_parameter_edit_is_validated_then_read_back():
         await settle(pilot, app, lambda: ("set_param", "kp_straight", 2.0) in source.calls)
         await settle(pilot, app, lambda: "read back" in str(app.query_one("#param-status").render()))
         index = [p.name for p in protocol.PARAMS].index("kp_straight")
-        assert app.view.params[index].value == 2.0
+        # the PARAM_VALUE the board sent travels as its own message: it may land after the status
+        await settle(pilot, app, lambda: app.view.params[index].value == 2.0)

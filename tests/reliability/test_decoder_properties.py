@@ -18,6 +18,7 @@ from fuzz import decoder_diff, firmware_decoder
 from protocol import MESSAGE_CLASSES
 from protocol.codec import encode_frame
 from protocol.framing import CFrameSplitter
+from tests.conftest import examples
 
 pytestmark = pytest.mark.timeout(300)
 TYPE_IDS = sorted(MESSAGE_CLASSES)
@@ -55,13 +56,13 @@ def damaged_streams(draw):
 chunks = st.lists(st.integers(1, 80), max_size=40)
 
 
-@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(1500), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(damaged_streams(), chunks)
 def test_c_and_python_decoders_agree_with_the_spec(stream, chunk_sizes):
     decoder_diff.check_stream(stream, chunk_sizes)
 
 
-@settings(max_examples=500, deadline=None)
+@settings(max_examples=examples(500), deadline=None)
 @given(st.binary(max_size=600), chunks)
 def test_random_bytes_never_break_a_decoder(stream, chunk_sizes):
     decoder_diff.check_stream(stream, chunk_sizes)
@@ -101,7 +102,7 @@ def expected_firmware_results(stream: bytes) -> list[tuple[str, bytes | None]]:
     return expected
 
 
-@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(1500), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(damaged_streams())
 def test_the_firmware_decoder_agrees_with_the_python_one(firmware, stream):
     assert firmware.decode(stream) == expected_firmware_results(stream)
