@@ -15,7 +15,7 @@ from groundstation.sim import SimAvr
 from tests.conftest import require_tools
 from tests.sim_support import require_sim_tools
 
-pytestmark = pytest.mark.timeout(600)
+pytestmark = pytest.mark.timeout(300)
 
 
 @pytest.fixture(scope="module")

@@ -40,6 +40,7 @@ def test_byte_corrupting_channel():
     assert result.crc_passed_corrupted <= poisson_upper(result.crc_expectation)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(150)
 def test_emulator_under_its_fault_modes(tmp_path):
     errors = []

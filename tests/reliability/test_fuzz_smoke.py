@@ -18,7 +18,7 @@ FUZZ_DIR = REPO / "fuzz"
 BUILD = FUZZ_DIR / "build"
 SMOKE_S = {"fuzz_decoder": 20, "fuzz_firmware": 40}
 
-pytestmark = pytest.mark.timeout(400)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow]
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import pytest
 
 from fuzz.soak import soak_run
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.timeout(120), pytest.mark.slow]
 
 
 def test_short_soak_at_1000_frames_per_second(tmp_path):
