@@ -1,29 +1,33 @@
 #!/usr/bin/env bash
-# The test command of the README: set up (Python packages) and run every test.
+# The README's test command: set up the Python environment (.venv) and run every test.
+#
+#   bash scripts/test.sh           everything: the pytest suite in parallel (pytest-xdist), then
+#                                  the HIL suite again against the firmware under simavr
+#   bash scripts/test.sh --quick   the same without the slow tier and without the simavr HIL pass
+#   bash scripts/test.sh ARGS...   pytest with these arguments only (e.g. tests/test_maze_cli.py)
+#
+# GS_TEST_JOBS sets the number of pytest workers (default 3 on this 2-core machine: many tests
+# wait on real time, not on the CPU). .ci/run calls this after `python3 -m venv --clear .venv`, so
+# that CI installs into a new environment every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Install into the current Python; where the system Python is "externally managed" (Debian's
-# own python3), into a virtual environment in .venv instead.
-PYTHON=python3
-if ! python3 -m pip install -q -e ".[test,bench]" 2>.pip-install.log; then
-    if grep -q externally-managed .pip-install.log; then
-        [ -x .venv/bin/python ] || python3 -m venv .venv
-        PYTHON=.venv/bin/python
-        $PYTHON -m pip install -q -e ".[test,bench]"
-    else
-        cat .pip-install.log >&2
-        exit 1
-    fi
-fi
-rm -f .pip-install.log
-PYTHON_BIN_DIR="$(cd "$(dirname "$(command -v $PYTHON)")" && pwd)"
-export PATH="$PYTHON_BIN_DIR:$PATH"     # the `gs` of that environment first
+[ -x .venv/bin/python ] || python3 -m venv .venv
+.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[test,bench]"
+export PATH="$PWD/.venv/bin:$PATH"     # the `gs` of that environment first
+JOBS="${GS_TEST_JOBS:-3}"
+PYTEST=(python -m pytest -q -p no:cacheprovider)
 status=0
-$PYTHON -m pytest -q -p no:cacheprovider "$@" || status=$?
-# The HIL suite again, against the firmware in simavr (it ran against the emulator above):
-# protocol HIL and pin-level co-simulation on paper-4x4 and three classic 16x16 mazes (about
-# 5 minutes here); not when the caller picked tests of their own.
-if [ $# -eq 0 ]; then
-    $PYTHON -m pytest -q -p no:cacheprovider --board sim tests/hil || status=$?
+if [ "${1:-}" = "--quick" ]; then
+    shift
+    "${PYTEST[@]}" -n "$JOBS" -m "not slow" "$@" || status=$?
+    exit $status
 fi
+if [ $# -gt 0 ]; then
+    exec "${PYTEST[@]}" "$@"
+fi
+"${PYTEST[@]}" -n "$JOBS" || status=$?
+# The HIL suite again, against the firmware in simavr (it ran against the emulator above):
+# protocol HIL and pin-level co-simulation on paper-4x4 and three corpus mazes, one xdist group per
+# maze so that each run is made once.
+"${PYTEST[@]}" -n 2 --dist loadgroup --board sim tests/hil || status=$?
 exit $status
