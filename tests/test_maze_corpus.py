@@ -2,15 +2,20 @@
 valid contest maze, and the corpus is found by name wherever a maze is taken."""
 from __future__ import annotations
 
+import subprocess
+import sys
 from importlib import resources
 
 import pytest
 
 from emulator.maze import contest_problems, load_maze
 from emulator.maze.corpus import CORPUS_PACKAGE, QUICK_CORPUS, corpus_names
-from emulator.maze.corpus_tool import INDEX_NAME, SOURCE_DIR, build_corpus, corpus_files
+from emulator.maze.corpus_tool import (
+    INDEX_NAME, SOURCE_DIR, build_corpus, check_corpus, corpus_files,
+)
 
 MIN_CORPUS = 32
+GS = [sys.executable, "-c", "import sys; from groundstation.cli import main; sys.exit(main())"]
 
 
 @pytest.fixture(scope="module")
@@ -59,3 +64,32 @@ def test_every_purpose_is_covered(built):
     purposes = {entry.category.key for entry in built}
     assert {"long-path", "dead-ends", "loops", "straight", "detour", "equal-paths", "spiral",
             "trap"} <= purposes
+
+
+def test_check_finds_a_changed_missing_or_stale_file(built, tmp_path):
+    expected = corpus_files(built)
+    for name, data in expected.items():
+        (tmp_path / name).write_bytes(data)
+    assert check_corpus(tmp_path, expected) == []
+    (tmp_path / "corpus-05.txt").write_bytes(expected["corpus-05.txt"].replace(b"|", b" ", 1))
+    (tmp_path / "corpus-06.txt").unlink()
+    (tmp_path / "corpus-99.txt").write_text("x")
+    problems = check_corpus(tmp_path, expected)
+    assert [problem.split(": ")[-1] for problem in problems] == [
+        "missing", "not produced by the tool (stale)", "differs from what the tool produces"]
+
+
+def test_gs_maze_corpus_write_check_and_list(built, tmp_path, monkeypatch, capsys):
+    from emulator.maze import corpus_tool
+    from groundstation.cli import main
+    files = corpus_files(built)
+    monkeypatch.setattr(corpus_tool, "corpus_files", lambda: files)  # built once per module
+    assert main(["maze", "corpus", "--check"]) == 0
+    assert main(["maze", "corpus", "--write", str(tmp_path)]) == 0
+    assert main(["maze", "corpus", "--check", str(tmp_path)]) == 0
+    (tmp_path / "INDEX.md").write_text("edited\n")
+    assert main(["maze", "corpus", "--check", str(tmp_path)]) == 1
+    assert "INDEX.md: differs" in capsys.readouterr().err
+    listing = subprocess.run(GS + ["maze", "list"], capture_output=True, text=True,
+                             timeout=60).stdout
+    assert all(name in listing for name in corpus_names()) and "paper-4x4" in listing

@@ -4,8 +4,9 @@
     serial.protocol_handler_packages.append("emulator.device")
     port = serial.serial_for_url("emu://paper-4x4?seed=1&speed=fast&faults=drop:5", timeout=0.1)
 
-URL: `emu://MAZE?OPTIONS`, MAZE a built-in name or a file path (`emu:///abs/path.txt`,
-`emu://../shared/mazefiles/classic/x.txt`; empty = paper-4x4). Options: `seed=N`,
+URL: `emu://MAZE?OPTIONS`, MAZE a built-in or corpus name (`emu://corpus-07`), a fetched real
+maze (`emu://mazefiles:classic/kirei`) or a file path (`emu:///abs/path.txt`,
+`emu://mazes/x.txt`; empty = paper-4x4). Options: `seed=N`,
 `speed=X` or `speed=fast`, `baud=N`, `faults=SPEC` (emulator/device/faults.py), `eeprom=PATH`,
 `rate=HZ` (telemetry rate at boot) and `name=NAME`. Without `name` each open starts its own
 emulator and close stops it. With `name`, the emulator lives on in the process after close, and

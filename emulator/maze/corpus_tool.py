@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Callable
 
 from emulator.maze.corpus import CORPUS_PREFIX
-from emulator.maze.figures import ESCAPE_RADIUS, MazeFigures, measure
+from emulator.maze.figures import ESCAPE_RADIUS, NOT_RUN, MazeFigures, measure
 from emulator.maze.generator import LOOP_OPENINGS_PER_CELL, generate_maze
 from emulator.maze.text_format import format_text
 from emulator.maze.validate import contest_problems
@@ -45,6 +45,7 @@ class Category:
     knobs: dict
     score: Callable[[MazeFigures], object]  # larger is better (a number or a tuple)
     eligible: Callable[[MazeFigures], bool] = lambda figures: True
+    needs_run: bool = False  # the score or eligibility reads the flood-fill run's figures
 
 
 CATEGORIES = (
@@ -52,7 +53,7 @@ CATEGORIES = (
              f"explorations among seeds whose optimal path is at least {QUICK_MIN_OPTIMAL} "
              f"moves with at least {QUICK_MIN_DEAD_ENDS} dead ends",
              QUICK_COUNT, 100, {}, lambda f: -f.explore_moves,
-             lambda f: _real_maze(f)),
+             lambda f: _real_maze(f), needs_run=True),
     Category("long-path", "long optimal path (few loops, the most moves start to goal)",
              4, 200, {"loop_share": 0.02}, lambda f: f.optimal),
     Category("dead-ends", "dead ends (a near-perfect tree: the most one-sided cells)",
@@ -69,7 +70,8 @@ CATEGORIES = (
     Category("spiral", "spiral-ish approach (the shortest path keeps turning one way)",
              4, 800, {"left_bias": 0.9, "loop_share": 0.02}, lambda f: f.winding),
     Category("trap", f"near-start traps (flood fill wastes the most moves before it is "
-             f"{ESCAPE_RADIUS} cells from the start)", 4, 900, {}, lambda f: f.escape_waste),
+             f"{ESCAPE_RADIUS} cells from the start)", 4, 900, {}, lambda f: f.escape_waste,
+             needs_run=True),
 )
 
 
@@ -93,9 +95,17 @@ def _candidates(category: Category, taken: set[str]):
         text = format_text(maze)
         if text in taken or contest_problems(maze):
             continue
-        figures = measure(maze)
+        figures = measure(maze, run=category.needs_run)
         if category.eligible(figures):
             yield Entry(category, seed, text, figures)
+
+
+def _with_run(entry: Entry) -> Entry:
+    """The entry with every figure (the run ones measured now if they were skipped)."""
+    if entry.figures.explore_moves == NOT_RUN:
+        maze = generate_maze(SIZE, entry.seed, **entry.category.knobs)
+        entry.figures = measure(maze)
+    return entry
 
 
 def build_corpus() -> list[Entry]:
@@ -106,7 +116,7 @@ def build_corpus() -> list[Entry]:
         ranked = sorted(_candidates(category, taken), reverse=True,
                         key=lambda entry: (category.score(entry.figures), -entry.seed))
         for entry in ranked[:category.count]:
-            chosen.append(entry)
+            chosen.append(_with_run(entry))
             taken.add(entry.text)
     quick = sorted((entry for entry in chosen if _real_maze(entry.figures)),
                    key=lambda entry: (entry.figures.explore_moves,
@@ -166,9 +176,9 @@ def _existing(folder: Path) -> set[str]:
         {INDEX_NAME} if (folder / INDEX_NAME).exists() else set())
 
 
-def check_corpus(folder: Path = SOURCE_DIR) -> list[str]:
+def check_corpus(folder: Path = SOURCE_DIR, expected: dict[str, bytes] | None = None) -> list[str]:
     """Differences between the folder and what the tool produces (empty when identical)."""
-    expected = corpus_files()
+    expected = corpus_files() if expected is None else expected
     problems = [f"{folder / name}: missing" for name in sorted(set(expected) - _existing(folder))]
     problems += [f"{folder / name}: not produced by the tool (stale)"
                  for name in sorted(_existing(folder) - set(expected))]

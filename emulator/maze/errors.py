@@ -23,4 +23,4 @@ class MazeFormatError(MazeError):
 
 
 class MazeNotFoundError(MazeError):
-    """Neither a built-in maze name nor an existing file."""
+    """Neither a known maze name (built-in, corpus, mazefiles:) nor an existing file."""

@@ -10,6 +10,7 @@ from emulator.maze.model import Direction, Maze
 from emulator.maze.validate import distances_from
 
 ESCAPE_RADIUS = 6  # Manhattan distance from the start that counts as out of the start area
+NOT_RUN = -1  # the run figures of measure(run=False)
 
 
 @dataclass(frozen=True)
@@ -23,15 +24,21 @@ class MazeFigures:
     ring_detour: float  # mean moves into the goal from the cells touching it (1 = direct)
     escape_waste: int  # flood-fill search moves beyond ESCAPE_RADIUS before leaving the start area
     explore_moves: int  # flood-fill search + exploration moves (a contest run before the return)
+    # (the last two come from a cell-level flood-fill run; NOT_RUN when measure(run=False))
 
     def as_dict(self) -> dict:
         return asdict(self)
 
 
-def measure(maze: Maze) -> MazeFigures:
-    """Every figure; a solvable maze is assumed (contest_problems() first)."""
+def measure(maze: Maze, run: bool = True) -> MazeFigures:
+    """Every figure (without the flood-fill run's two when `run` is false, which is quicker);
+    a solvable maze is assumed (contest_problems() first)."""
     from_goal = distances_from(maze, maze.goal)
-    run = simulate(maze, "floodfill", record_trail=True)
+    escape = explore = NOT_RUN
+    if run:
+        result = simulate(maze, "floodfill", record_trail=True)
+        escape = escape_waste(result.trail)
+        explore = result.phases["search"].cells + result.phases["explore"].cells
     return MazeFigures(
         optimal=from_goal[tuple(maze.start)],
         dead_ends=dead_end_count(maze),
@@ -40,8 +47,7 @@ def measure(maze: Maze) -> MazeFigures:
         shortest_paths=shortest_path_count(maze),
         winding=winding_degrees(maze, from_goal),
         ring_detour=ring_detour(maze, from_goal),
-        escape_waste=escape_waste(run.trail),
-        explore_moves=run.phases["search"].cells + run.phases["explore"].cells)
+        escape_waste=escape, explore_moves=explore)
 
 
 def _open_sides(maze: Maze, x: int, y: int) -> int:

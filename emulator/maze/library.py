@@ -6,6 +6,7 @@ from pathlib import Path
 
 from emulator.maze.corpus import corpus_names, corpus_text
 from emulator.maze.errors import MazeFormatError, MazeNotFoundError
+from emulator.maze import mazefiles
 from emulator.maze.maz_format import MAZ_SIZE_BYTES, format_maz, parse_maz
 from emulator.maze.model import Maze
 from emulator.maze.num_format import format_num, parse_num
@@ -70,20 +71,26 @@ def read_maze_file(path: str | Path) -> Maze:
 
 
 def load_maze(name_or_path: str | Path) -> Maze:
-    """A built-in maze by name (see builtin_names()), a corpus maze (corpus_names()) or a maze
+    """A built-in maze by name (see builtin_names()), a corpus maze (corpus_names()), a maze of
+    the fetched mazefiles collection (`mazefiles:classic/japan2011`, see mazefiles.py) or a maze
     file in any supported format."""
     text = str(name_or_path)
     if text in builtin_names():
         return load_builtin(text)
     if text in corpus_names():
         return load_corpus(text)
+    if mazefiles.is_mazefiles_name(text):
+        maze = read_maze_file(mazefiles.resolve(text))
+        maze.name = text
+        return maze
     path = Path(text)
     if path.is_file():
         return read_maze_file(path)
     corpus = corpus_names()
     raise MazeNotFoundError(f"{text}: no such maze file and no built-in maze of that name "
                             f"(built-in: {', '.join(builtin_names())}; corpus: "
-                            f"{corpus[0]}..{corpus[-1]})")
+                            f"{corpus[0]}..{corpus[-1]}; real mazes: {mazefiles.PREFIX}NAME "
+                            "after `gs maze fetch`)")
 
 
 def maze_bytes(maze: Maze, kind: str = "text") -> bytes:

@@ -20,7 +20,8 @@ def register(subparsers) -> None:
         "emulate", help="run the emulated board behind a pty (the robot in a maze, full physics)",
         description=__doc__.splitlines()[0])
     parser.add_argument("--maze", default="paper-4x4", metavar="NAME|FILE",
-                        help="built-in maze name or maze file (default paper-4x4)")
+                        help="built-in or corpus maze name (corpus-07), mazefiles:classic/NAME "
+                             "after `gs maze fetch`, or a maze file (default paper-4x4)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (sensor noise, faults)")
     clock = parser.add_mutually_exclusive_group()
     clock.add_argument("--speed", type=float, default=1.0, metavar="X",

@@ -30,7 +30,8 @@ def register(subparsers) -> None:
     parser.add_argument("port", nargs="?", help="the board: serial port, pty or URL "
                                                 "(not with --pins)")
     parser.add_argument("--maze", required=True, metavar="NAME|FILE",
-                        help="built-in maze name or maze file (the true maze of the physics)")
+                        help="built-in or corpus maze name, mazefiles:classic/NAME or a maze file "
+                             "(the true maze of the physics)")
     parser.add_argument("--algorithm", choices=("floodfill", "dfs"), default="floodfill")
     parser.add_argument("--target", metavar="X,Y", help="explore to this cell instead of the "
                                                         "maze's goal area")

@@ -1,4 +1,5 @@
-"""`gs maze`: generate, show, list and check mazes (files or built-in names)."""
+"""`gs maze`: generate, show, list and check mazes (files, built-in, corpus and `mazefiles:`
+names); fetch the real mazes; write or check the test corpus."""
 from __future__ import annotations
 
 import sys
@@ -7,6 +8,7 @@ from pathlib import Path
 from emulator.maze import (
     FORMATS, MazeError, contest_problems, generate_maze, load_maze, maze_bytes,
 )
+from emulator.maze import mazefiles
 from emulator.maze.library import named_mazes
 from emulator.maze.validate import shortest_path_cells
 
@@ -22,13 +24,35 @@ def register(subparsers) -> None:
     generate.add_argument("--format", choices=FORMATS, default="text")
     generate.set_defaults(func=run_generate)
 
-    show = actions.add_parser("show", help="print a maze file or built-in maze")
+    show = actions.add_parser("show", help="print a maze file or named maze")
     show.add_argument("maze", metavar="FILE|NAME")
     show.add_argument("--format", choices=FORMATS, default="text")
     show.set_defaults(func=run_show)
 
     listing = actions.add_parser("list", help="list the built-in and corpus mazes")
+    listing.add_argument("--mazefiles", action="store_true",
+                         help="list the fetched real mazes (mazefiles:NAME) instead")
     listing.set_defaults(func=run_list)
+
+    fetch = actions.add_parser(
+        "fetch", help="download (or update) the public mazefiles collection with git",
+        description="Clone the mazefiles collection into the cache folder, or fast-forward the "
+                    "clone already there; its mazes are then named mazefiles:classic/NAME.")
+    fetch.add_argument("--url", default=mazefiles.DEFAULT_URL,
+                       help=f"git URL (default {mazefiles.DEFAULT_URL})")
+    fetch.add_argument("--dir", type=Path, default=None,
+                       help="where to put it (default $XDG_CACHE_HOME/micromouse-gs/mazefiles, "
+                            "~/.cache/micromouse-gs/mazefiles)")
+    fetch.set_defaults(func=run_fetch)
+
+    corpus = actions.add_parser("corpus", help="write or check the project's test maze corpus")
+    corpus_action = corpus.add_mutually_exclusive_group(required=True)
+    corpus_action.add_argument("--write", metavar="DIR", type=Path,
+                               help="write the corpus mazes and INDEX.md into DIR")
+    corpus_action.add_argument("--check", metavar="DIR", type=Path, nargs="?", const=True,
+                               help="exit 1 when DIR (default: the package's corpus folder) "
+                                    "differs from what the tool produces")
+    corpus.set_defaults(func=run_corpus)
 
     check = actions.add_parser("check", help="read mazes and report problems")
     check.add_argument("mazes", nargs="+", metavar="FILE|NAME")
@@ -80,11 +104,46 @@ def run_show(args) -> int:
 
 
 def run_list(args) -> int:
+    if args.mazefiles:
+        return _list_mazefiles()
     for name in named_mazes():
         maze = load_maze(name)
         print(f"{name:24} {maze.width}x{maze.height}  shortest path {shortest_path_cells(maze)} "
               "cells")
     return 0
+
+
+def _list_mazefiles() -> int:
+    from groundstation.cli import UserError
+    folders = [folder for folder in mazefiles.search_dirs() if folder.is_dir()]
+    if not folders:
+        raise UserError("the mazefiles collection is not on this machine (looked in "
+                        f"{' and '.join(map(str, mazefiles.search_dirs()))}); run `gs maze "
+                        "fetch`")
+    for folder in folders:
+        names = mazefiles.maze_names(folder)
+        print(f"# {folder}: {len(names)} mazes")
+        for name in names:
+            print(mazefiles.PREFIX + name)
+    return 0
+
+
+def run_fetch(args) -> int:
+    from groundstation.cli import UserError
+    try:
+        print(mazefiles.fetch(args.url, args.dir))
+    except mazefiles.MazefilesError as error:
+        raise UserError(str(error)) from None
+    print(f"names: {mazefiles.PREFIX}classic/NAME ... (`gs maze list --mazefiles`)")
+    return 0
+
+
+def run_corpus(args) -> int:
+    from emulator.maze import corpus_tool
+    if args.write is not None:
+        return corpus_tool.run(args.write, write=True)
+    folder = corpus_tool.SOURCE_DIR if args.check is True else args.check
+    return corpus_tool.run(folder, write=False)
 
 
 def run_check(args) -> int:

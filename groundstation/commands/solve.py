@@ -12,7 +12,7 @@ import sys
 from multiprocessing import Pool
 
 from emulator.cellsim import simulate
-from emulator.maze import MazeError, builtin_names, check_solvable, load_maze
+from emulator.maze import MazeError, builtin_names, check_solvable, load_maze, mazefiles
 
 PROGRESS_MIN_MAZES = 10  # smaller batches finish before a bar would help
 TABLE_COLUMNS = (("search", "search_cells"), ("explore", "explore_cells"),
@@ -25,7 +25,8 @@ def register(subparsers) -> None:
         "solve", help="simulate a planner on mazes cell by cell and report moves",
         description="Run search, explore-until-proven, return and speed run on each maze.")
     parser.add_argument("mazes", nargs="+", metavar="MAZE",
-                        help="maze file, glob or built-in name (" + ", ".join(builtin_names()) + ")")
+                        help="maze file, glob, built-in name (" + ", ".join(builtin_names())
+                        + "), corpus-01.. or mazefiles:classic/NAME")
     parser.add_argument("--algorithm", choices=("floodfill", "dfs"), default="floodfill",
                         help="search algorithm (default floodfill)")
     parser.add_argument("--target", metavar="X,Y", type=parse_target,
@@ -49,12 +50,18 @@ def parse_target(text: str) -> tuple[int, int]:
 
 
 def expand_mazes(specs: list[str]) -> list[str]:
-    """Globs expanded (sorted); names and paths kept as given (a glob matching nothing too,
+    """Globs expanded (sorted; `mazefiles:classic/*` over the fetched collection); names and
+    paths kept as given (a glob matching nothing too,
     so its row says so)."""
     expanded = []
     builtins = set(builtin_names())
     for spec in specs:
-        matches = sorted(glob.glob(spec)) if spec not in builtins and glob.has_magic(spec) else []
+        if spec in builtins or not glob.has_magic(spec):
+            matches = []
+        elif mazefiles.is_mazefiles_name(spec):
+            matches = mazefiles.expand(spec)
+        else:
+            matches = sorted(glob.glob(spec))
         expanded.extend(matches or [spec])
     return expanded
 
