@@ -5,6 +5,7 @@ the Debian packages (in CI it fails)."""
 from __future__ import annotations
 
 import json
+import time
 
 import pytest
 
@@ -35,7 +36,9 @@ def require_firmware_and_simavr() -> None:
 
 def test_bench_hil_paper_4x4_firmware_in_both_modes_against_the_emulator(capsys):
     require_firmware_and_simavr()
+    started = time.perf_counter()
     code = main(["bench", "hil", "--mazes", "paper-4x4", "--modes", "protocol,pins", "--json"])
+    elapsed_s = time.perf_counter() - started
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
     assert len(lines) == 1, captured.out
@@ -71,6 +74,13 @@ def test_bench_hil_paper_4x4_firmware_in_both_modes_against_the_emulator(capsys)
         assert ratio["emulator_sim_s_per_wall_s"] == emulator_speed
         assert ratio["ratio"] == pytest.approx(firmware_speed / emulator_speed, rel=1e-3)
     assert result["success"] is True
+    # oracles from outside the output: the test's own clock bounds the runs' wall time, and the
+    # three boards (the emulator's Python controller, the firmware in two modes) made the same
+    # moves, so their simulated times agree
+    assert sum(row["wall_s"] for row in rows.values()) <= elapsed_s
+    emulator_sim_s = rows[("protocol", "emulator (emu://)")]["sim_s"]
+    for row in rows.values():
+        assert row["sim_s"] == pytest.approx(emulator_sim_s, rel=0.05), row
 
 
 def test_bench_hil_bad_arguments_give_one_line_and_exit_2(capsys):
