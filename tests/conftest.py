@@ -72,6 +72,7 @@ FIRMWARE_FIXTURES = {"sketch_elf", "sim", "fw", "firmware_elf", "pin_runs"}
 
 def pytest_configure(config):
     config.hypothesis_seed_used = _hypothesis_seed(config)
+    config.pluginmanager.register(MazeTiers(), "maze-tiers")
 
 
 def pytest_report_header(config):
@@ -87,3 +88,19 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.firmware)
         if name.startswith("test_tui_tmux"):
             item.add_marker(pytest.mark.tmux)
+
+
+# -- maze tiers: the project's corpus always, the real mazes when present (tests/maze_tiers.py) ----
+class MazeTiers:
+    """The report header names the tiers a run uses; a run told to use the real tier
+    (GS_MAZEFILES set) that is missing or empty stops with an error in CI (skips otherwise)."""
+
+    def pytest_report_header(self, config):
+        import maze_tiers
+        return [maze_tiers.header_line()]
+
+    def pytest_sessionstart(self, session):
+        import maze_tiers
+        problem = maze_tiers.ci_problem(IN_CI)
+        if problem:
+            pytest.exit(f"{problem} (CI=true)", returncode=pytest.ExitCode.USAGE_ERROR)

@@ -1,7 +1,6 @@
-"""Cell-level simulation of the contest strategy on real, built-in and random mazes."""
+"""Cell-level simulation of the contest strategy on the corpus, real (when the real tier is
+there, tests/maze_tiers.py), built-in and random mazes."""
 from __future__ import annotations
-
-from pathlib import Path
 
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -12,11 +11,8 @@ from emulator.maze.generator import random_walls_maze
 from emulator.maze.validate import shortest_path_cells
 from emulator.planners import FloodFill
 from emulator.planners import strategy as strategy_module
+from maze_tiers import maze_cases, real_cases
 from test_planners_floodfill import reference_distances
-
-MAZEFILES = Path(__file__).resolve().parents[1].parent / "shared" / "mazefiles"
-CLASSIC = sorted((MAZEFILES / "classic").glob("*.txt"))
-SOLVABLE = sorted(MAZEFILES.glob("*/*.txt"))
 
 
 @pytest.mark.parametrize("name", builtin_names())
@@ -28,9 +24,9 @@ def test_builtin_mazes_are_solved_proven_and_speed_run_is_optimal(name, algorith
     assert result.phases["speed_run"].cells == result.optimal_cells == shortest_path_cells(maze)
 
 
-@pytest.mark.parametrize("path", CLASSIC, ids=lambda p: p.name)
-def test_every_classic_maze_both_algorithms(path):
-    maze = load_maze(path)
+@pytest.mark.parametrize("maze_spec", maze_cases())
+def test_every_corpus_and_classic_maze_both_algorithms(maze_spec):
+    maze = load_maze(maze_spec)
     for algorithm in ("floodfill", "dfs"):
         result = simulate(maze, algorithm)
         assert result.reached_goal and result.returned_to_start and result.proven, algorithm
@@ -38,18 +34,14 @@ def test_every_classic_maze_both_algorithms(path):
         assert result.phases["search"].cells >= result.optimal_cells
 
 
-def test_half_size_and_training_mazes_reach_their_goals_and_return():
-    if not SOLVABLE:
-        pytest.skip(f"no mazes in {MAZEFILES}")
-    for path in SOLVABLE:
-        if path.parent.name == "classic":
-            continue
-        maze = load_maze(path)
-        solvable = shortest_path_cells(maze) is not None
-        result = simulate(maze, "floodfill")
-        assert result.reached_goal == solvable and result.returned_to_start, path.name
-        if solvable:
-            assert result.phases["speed_run"].cells == result.optimal_cells, path.name
+@pytest.mark.parametrize("path", real_cases("halfsize") + real_cases("training"))
+def test_half_size_and_training_mazes_reach_their_goals_and_return(path):
+    maze = load_maze(path)
+    solvable = shortest_path_cells(maze) is not None
+    result = simulate(maze, "floodfill")
+    assert result.reached_goal == solvable and result.returned_to_start, path.name
+    if solvable:
+        assert result.phases["speed_run"].cells == result.optimal_cells, path.name
 
 
 def test_target_override_and_no_explore_paper_runs():

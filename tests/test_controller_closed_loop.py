@@ -1,13 +1,13 @@
 """The controller with full physics: runs that reach the goal and return without touching a wall,
 speed runs equal to the shortest path, and the paper's position and angle accuracy.
 
-Classic mazes are read from ../shared/mazefiles/classic (never copied). A fast subset runs by
-default; the wider sample is marked slow.
+The 16x16 runs take a few corpus mazes (emulator/maze/corpus, always) and, when the real maze
+tier is there (tests/maze_tiers.py), classic contest mazes too. A fast subset runs by default;
+the wider sample is marked slow.
 """
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 
@@ -21,20 +21,21 @@ from emulator.physics import ActuatorFrame
 from emulator.physics.robot import heading_rad
 from protocol import enum_value
 
-CLASSIC = Path(__file__).resolve().parents[2] / "shared" / "mazefiles" / "classic"
+from maze_tiers import maze_cases
+
+# full-physics runs cost seconds each: a sample of the corpus by purpose (emulator/maze/corpus/
+# INDEX.md): quick, detour, loops by default; straight, spiral, trap, equal-paths in the slow tier
+CORPUS_SAMPLE = ("corpus-01", "corpus-21", "corpus-14")
+CORPUS_SLOW_SAMPLE = ("corpus-18", "corpus-29", "corpus-33", "corpus-24")
+CLASSIC_SAMPLE = ("alljapan-002-1981.txt",)
+CLASSIC_SLOW_SAMPLE = ("88.txt", "AAMC18Maze.txt", "apec2016.txt", "boston.txt",
+                       "alljapan-033-2012-frsh-fin.txt")
 GOAL_REACHED = enum_value("EventKind", "GOAL_REACHED")
 START_REACHED = enum_value("EventKind", "START_REACHED")
 RUN_FINISHED = enum_value("EventKind", "RUN_FINISHED")
 RUN_FAILED = enum_value("EventKind", "RUN_FAILED")
 PAPER_TARGETS = [(0, 3), (3, 0), (1, 2), (2, 0), (3, 3)]  # Tables 2 and 3
 CELL_MM = 180.0
-
-
-def classic_maze(name: str):
-    path = CLASSIC / name
-    if not path.exists():
-        pytest.skip(f"{path} is missing (the shared maze files sit beside the repository)")
-    return load_maze(path)
 
 
 def explore_return_and_speed_run(maze, algorithm: int, seed: int = 1, params=None,
@@ -86,18 +87,18 @@ def test_paper_targets_reached_and_back_in_the_papers_mode(algorithm):
         assert 2.0 < goal[0].duration_ms / 1000 < 60.0
 
 
-def test_classic_maze_floodfill_without_touching_a_wall():
-    maze = classic_maze("alljapan-002-1981.txt")
+@pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_SAMPLE, CLASSIC_SAMPLE))
+def test_16x16_maze_floodfill_without_touching_a_wall(maze_spec):
+    maze = load_maze(maze_spec)
     loop, finished = explore_return_and_speed_run(maze, 0)
     assert finished.count == optimal_cells(maze, maze.goal_indices())
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["88.txt", "AAMC18Maze.txt", "apec2016.txt", "boston.txt",
-                                  "alljapan-033-2012-frsh-fin.txt"])
+@pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_SLOW_SAMPLE, CLASSIC_SLOW_SAMPLE))
 @pytest.mark.parametrize("algorithm", [0, 1], ids=["floodfill", "dfs"])
-def test_classic_mazes_without_touching_a_wall(name, algorithm):
-    maze = classic_maze(name)
+def test_16x16_mazes_without_touching_a_wall(maze_spec, algorithm):
+    maze = load_maze(maze_spec)
     _, finished = explore_return_and_speed_run(maze, algorithm, seed=5)
     assert finished.count == optimal_cells(maze, maze.goal_indices())
 

@@ -1,16 +1,18 @@
 """Full-physics runs of the simulated robot: both algorithms reach the goal and come back, no wall
-touched, on paper-4x4 and on a sample of the classic mazes (read from ../shared/mazefiles)."""
+touched, on paper-4x4, on a sample of the corpus and, when the real maze tier is there
+(tests/maze_tiers.py), on a sample of the classic mazes."""
 from __future__ import annotations
-
-from pathlib import Path
 
 import pytest
 
 from emulator.device.maze_run import make_robot, run_exploration, run_speed_run
 from emulator.device.paper_experiment import TARGETS
 from emulator.maze import load_maze
+from maze_tiers import maze_cases
 
-CLASSIC = Path(__file__).resolve().parents[1].parent / "shared" / "mazefiles" / "classic"
+# a long optimal path and a near-start trap (emulator/maze/corpus/INDEX.md); then a detour maze
+CORPUS_SAMPLE = ("corpus-05", "corpus-32")
+CORPUS_PROVEN = ("corpus-20",)
 CLASSIC_SAMPLE = ("japan1988.txt", "apec1997.txt")
 
 
@@ -40,19 +42,20 @@ def test_paper_maze_every_target_and_back(algorithm):
 
 
 @pytest.mark.timeout(600)
-@pytest.mark.parametrize("maze_name", CLASSIC_SAMPLE)
+@pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_SAMPLE, CLASSIC_SAMPLE))
 @pytest.mark.parametrize("algorithm", ["floodfill", "dfs"])
-def test_classic_maze_search_and_return(maze_name, algorithm):
-    maze = load_maze(CLASSIC / maze_name)
+def test_16x16_maze_search_and_return(maze_spec, algorithm):
+    maze = load_maze(maze_spec)
     robot = make_robot(maze, seed=2, explore_until_proven=False)
     check(run_exploration(robot, algorithm, max_sim_s=3000))
 
 
 @pytest.mark.timeout(600)
-def test_classic_maze_proven_exploration_then_speed_run():
+@pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_PROVEN, CLASSIC_SAMPLE[:1]))
+def test_16x16_maze_proven_exploration_then_speed_run(maze_spec):
     from emulator.cellsim import optimal_cells
 
-    maze = load_maze(CLASSIC / CLASSIC_SAMPLE[0])
+    maze = load_maze(maze_spec)
     robot = make_robot(maze, seed=3, explore_until_proven=True)
     check(run_exploration(robot, "floodfill", max_sim_s=3000))
     speed = run_speed_run(robot)

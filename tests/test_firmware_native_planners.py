@@ -2,12 +2,12 @@
 
 Flood distances on hypothesis-generated wall maps (including the repair path of the firmware's
 smaller BFS queue), and move-by-move equality of the contest strategy (flood fill and DFS,
-with and without exploration) on generated mazes and on the shared contest mazes."""
+with and without exploration) on generated mazes, on the corpus and, when the real maze tier is
+there (tests/maze_tiers.py), on contest mazes."""
 from __future__ import annotations
 
 import random
 import shutil
-from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
@@ -18,9 +18,10 @@ from emulator.planners.floodfill import FloodFill, choose_next_direction
 from emulator.planners.known_map import DIRECTION_NONE, DX, DY, KnownMap, sensed_sides_mask
 from emulator.planners.strategy import ContestStrategy
 
+from maze_tiers import maze_cases
 from tests.conftest import require_tools
 
-SHARED_MAZES = Path(__file__).resolve().parent.parent.parent / "shared" / "mazefiles"
+REAL_SAMPLE = 12  # the first classic mazes of the real tier
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -154,25 +155,13 @@ def test_strategy_moves_equal_python_when_the_start_faces_a_dead_end(fw, algorit
     assert moves and moves[0] == 0, "the first move leaves the dead end northwards"
 
 
-def shared_classic_mazes(count: int):
-    folder = SHARED_MAZES / "classic"
-    if not folder.is_dir():
-        return []
-    return sorted(folder.glob("*.txt"))[:count]
-
-
-@pytest.mark.parametrize("path", shared_classic_mazes(12), ids=lambda p: p.stem)
+@pytest.mark.parametrize("maze_spec", maze_cases(real_limit=REAL_SAMPLE))
 @pytest.mark.parametrize("algorithm", [0, 1])
-def test_strategy_moves_equal_python_on_shared_mazes(fw, path, algorithm):
-    maze = load_maze(path)
+def test_strategy_moves_equal_python_on_corpus_and_real_mazes(fw, maze_spec, algorithm):
+    maze = load_maze(maze_spec)
     if maze.width > 16 or maze.height > 16:
         pytest.skip("the firmware holds mazes up to 16x16")
     run_both(fw, maze, algorithm, explore=True)
-
-
-def test_shared_mazes_are_there():
-    if not shared_classic_mazes(1):
-        pytest.fail(f"no classic mazes under {SHARED_MAZES}: the differential tests need them")
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

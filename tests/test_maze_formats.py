@@ -1,7 +1,6 @@
-"""Maze files: every real maze reads and re-writes identically; bad files say where they are bad."""
+"""Maze files: every real maze (the real tier, tests/maze_tiers.py) reads and re-writes
+identically; bad files say where they are bad."""
 from __future__ import annotations
-
-from pathlib import Path
 
 import pytest
 
@@ -10,26 +9,30 @@ from emulator.maze import (
 )
 from emulator.maze.maz_format import format_maz, parse_maz
 from emulator.maze.num_format import format_num, parse_num
+from maze_tiers import REAL, SUBFOLDERS, real_cases, require_real_tier
 
-MAZEFILES = Path(__file__).resolve().parents[1].parent / "shared" / "mazefiles"
-ALL_FILES = sorted(MAZEFILES.glob("*/*.txt"))
 SMALL = "o---o---o\n|   |   |\no   o   o\n| S   G |\no---o---o\n"
+ALL_REAL = [case for subfolder in SUBFOLDERS for case in real_cases(subfolder)]
 
 
-def mazefiles_or_skip():
-    if not ALL_FILES:
-        pytest.skip(f"no mazes in {MAZEFILES} (the shared mazefiles collection)")
-    return ALL_FILES
+def manifest_or_skip():
+    """The real tier's folder and its MANIFEST.txt lines (a fetched clone may have none)."""
+    folder = require_real_tier()
+    manifest = folder / "MANIFEST.txt"
+    if not manifest.is_file():
+        pytest.skip(f"{manifest} is missing (only some copies of the collection carry one)")
+    return folder, manifest.read_text().splitlines()
 
 
+@REAL
 def test_the_collection_is_there_and_complete():
-    files = mazefiles_or_skip()
-    manifest = (MAZEFILES / "MANIFEST.txt").read_text().splitlines()
+    folder, manifest = manifest_or_skip()
+    files = sorted(folder.glob("*/*.txt"))
     listed = [line.split()[0] for line in manifest if line and not line.startswith("#")]
     assert len(files) == len(listed) > 150
 
 
-@pytest.mark.parametrize("path", ALL_FILES, ids=lambda p: f"{p.parent.name}/{p.name}")
+@pytest.mark.parametrize("path", ALL_REAL)
 def test_every_mazefile_reads_and_rewrites_identically(path):
     text = path.read_text()
     maze = parse_text(text, str(path))
@@ -43,13 +46,14 @@ def test_every_mazefile_reads_and_rewrites_identically(path):
     assert parse_text(written) == maze
 
 
+@REAL
 def test_manifest_sizes_and_marks_match_what_is_read():
-    mazefiles_or_skip()
-    for line in (MAZEFILES / "MANIFEST.txt").read_text().splitlines():
+    folder, manifest = manifest_or_skip()
+    for line in manifest:
         if not line or line.startswith("#"):
             continue
         name, size, goals, starts = line.split()[:4]
-        maze = load_maze(MAZEFILES / name)
+        maze = load_maze(folder / name)
         assert f"{maze.width}x{maze.height}" == size, name
         if goals == "G=0":  # unmarked training mazes: start (0,0), goal the 2x2 centre
             assert not maze.goal_marked and maze.start == (0, 0) and len(maze.goal) == 4

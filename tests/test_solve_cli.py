@@ -10,7 +10,9 @@ from pathlib import Path
 
 import pytest
 
-MAZEFILES = Path(__file__).resolve().parents[1].parent / "shared" / "mazefiles"
+from emulator.maze.corpus_tool import SOURCE_DIR as CORPUS_DIR
+from maze_tiers import REAL, real_tier
+
 REQUIRED = {"maze", "width", "height", "algorithm", "reached_goal", "search_cells",
             "explore_cells", "return_cells", "proven", "speed_run_cells", "optimal_cells", "turns"}
 UNREACHABLE = "o---o---o\n|   | G |\no---o   o\n| S |   |\no---o---o\n"
@@ -63,16 +65,23 @@ def test_target_and_algorithm_and_bad_arguments():
     assert gs("solve", "paper-4x4", "--jobs", "0").returncode == 2
 
 
-def test_globs_and_jobs_give_the_same_rows():
-    if not (MAZEFILES / "classic").is_dir():
-        pytest.skip(f"no mazes in {MAZEFILES}")
-    pattern = str(MAZEFILES / "classic" / "a*.txt")
-    serial = gs("solve", pattern, "--json")
-    parallel = gs("solve", pattern, "--json", "--jobs", "2")
+def glob_cases() -> list:
+    """(folder, glob) of maze files: the corpus files always, the real tier's when there."""
+    tier = real_tier()
+    real = pytest.param(tier.folder / "classic" if tier.present else None, "a*.txt",
+                        id="real-classic", marks=[REAL] if tier.present else
+                        [REAL, pytest.mark.skip(reason=tier.reason())])
+    return [pytest.param(CORPUS_DIR, "corpus-0*.txt", id="corpus"), real]
+
+
+@pytest.mark.parametrize("folder, pattern", glob_cases())
+def test_globs_and_jobs_give_the_same_rows(folder: Path, pattern: str):
+    serial = gs("solve", str(folder / pattern), "--json")
+    parallel = gs("solve", str(folder / pattern), "--json", "--jobs", "2")
     assert serial.returncode == parallel.returncode == 0
     assert rows(serial.stdout) == rows(parallel.stdout)
-    assert len(rows(serial.stdout)) == len(list((MAZEFILES / "classic").glob("a*.txt"))) > 5
-    nothing = gs("solve", str(MAZEFILES / "classic" / "zzz*.txt"), "--json")
+    assert len(rows(serial.stdout)) == len(list(folder.glob(pattern))) > 5
+    nothing = gs("solve", str(folder / "zzz*.txt"), "--json")
     assert nothing.returncode == 1 and "no such maze file" in rows(nothing.stdout)[0]["error"]
 
 
