@@ -93,3 +93,21 @@ def test_gs_maze_corpus_write_check_and_list(built, tmp_path, monkeypatch, capsy
     listing = subprocess.run(GS + ["maze", "list"], capture_output=True, text=True,
                              timeout=60).stdout
     assert all(name in listing for name in corpus_names()) and "paper-4x4" in listing
+
+
+def test_hil_and_bench_mazes_ship_in_the_package():
+    from emulator.device.bench import DEFAULT_BENCH_MAZE
+    from groundstation.hil.mazes import HIL_MAZES
+    assert HIL_MAZES == ("paper-4x4",) + QUICK_CORPUS
+    for name in HIL_MAZES + (DEFAULT_BENCH_MAZE,):
+        assert load_maze(name).name == name
+
+
+def test_no_product_code_reaches_beside_the_repository():
+    root = SOURCE_DIR.parents[2]
+    offenders = [f"{path.relative_to(root)}:{number}"
+                 for package in ("protocol", "emulator", "groundstation")
+                 for path in sorted((root / package).rglob("*.py"))
+                 for number, line in enumerate(path.read_text().splitlines(), 1)
+                 if '"shared"' in line or "../shared" in line or "parents[3]" in line]
+    assert offenders == []

@@ -1,6 +1,6 @@
 """`gs bench emulator`: how fast the emulator simulates, and how much telemetry it sustains.
 
-1. Full-physics search + return + speed run of a classic 16x16 maze, run twice: by the robot
+1. Full-physics search + return + speed run of a 16x16 maze (a corpus one by default), run twice: by the robot
    directly (the peer: no board, no link) and through `gs emulate --fast` behind a real pty,
    driven by a pyserial host. Prints simulated seconds per wall second for each.
 2. Telemetry at 1,000 frames/s (real time) over a real pty to a pyserial reader for a few seconds:
@@ -16,17 +16,16 @@ from protocol import enum_value
 
 from emulator.device.host_probe import HostProbe
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-CLASSIC_DIR = REPO_ROOT.parent / "shared" / "mazefiles" / "classic"
-DEFAULT_BENCH_MAZE = "japan1988.txt"
+DEFAULT_BENCH_MAZE = "corpus-05"  # a long 16x16 run (flood-fill search + exploration 204 moves)
 
 
 def register_bench(targets) -> None:
     """Add `emulator` to `gs bench`'s targets."""
     parser = targets.add_parser("emulator", help="emulator speed (sim s per wall s) and telemetry "
                                                  "throughput over a pty")
-    parser.add_argument("--maze", default=str(CLASSIC_DIR / DEFAULT_BENCH_MAZE),
-                        help=f"a 16x16 maze (default classic/{DEFAULT_BENCH_MAZE})")
+    parser.add_argument("--maze", default=DEFAULT_BENCH_MAZE,
+                        help=f"a 16x16 maze: a corpus name (default {DEFAULT_BENCH_MAZE}), "
+                             "mazefiles:classic/NAME after gs maze fetch, or a file")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--seconds", type=float, default=5.0,
                         help="length of the telemetry measurement")

@@ -1,8 +1,8 @@
 """`gs bench hil [--mazes M,...] [--modes protocol,pins] [--elf ELF] [--json]`: the firmware
 under simavr in the HIL loop, against the emulator's own board, maze by maze.
 
-For each maze (default paper-4x4 and the classic kirei, test-maze-classic and sec93, resolved by
-groundstation/hil/mazes.py) it runs a whole HIL maze run (exploration until the path is proven,
+For each maze (default paper-4x4 and the quick corpus mazes corpus-01..03, groundstation/hil/
+mazes.py; any name load_maze takes, `mazefiles:classic/NAME` too) it runs a whole HIL maze run (exploration until the path is proven,
 return, speed run) with the code `gs hil` uses (groundstation/hil):
 
 - firmware, `protocol`: the ELF free-running in the simavr harness behind its pty (as `gs sim`),
@@ -43,9 +43,9 @@ def register_target(targets) -> None:
                                             "pin level) against the emulator's own board",
                                  description=__doc__.splitlines()[0].replace("`", ""))
     parser.add_argument("--mazes", default=",".join(HIL_MAZES), metavar="M,...",
-                        help=f"comma-separated mazes: {', '.join(HIL_MAZES)} (the classic ones "
-                             f"from ../shared/mazefiles/classic), another built-in name or a "
-                             f"file (default: all four)")
+                        help=f"comma-separated mazes (default {', '.join(HIL_MAZES)}): "
+                             f"built-in or corpus names, mazefiles:classic/NAME (after gs maze "
+                             f"fetch) or files")
     parser.add_argument("--modes", default=",".join(MODES), metavar="MODE,...",
                         help="comma-separated firmware modes: protocol (HIL messages), pins "
                              "(pin-level co-simulation) (default: both)")
@@ -72,18 +72,14 @@ def parse_modes(text: str) -> list[str]:
 
 
 def load_mazes(text: str) -> list[tuple[str, str, object]]:
-    """(name, path load_maze took, Maze) per name in --mazes; UserError naming a bad one."""
+    """(name, what load_maze took, Maze) per name in --mazes; UserError naming a bad one."""
     from emulator.maze import MazeError, load_maze
-    from groundstation.hil.mazes import ClassicMazeMissing, hil_maze_path
 
     mazes = []
     for name in dict.fromkeys(_split(text, "mazes")):
         try:
-            path = hil_maze_path(name)
-            mazes.append((name, path, load_maze(path)))
-        except ClassicMazeMissing as error:
-            raise UserError(f"--mazes {name}: {error}") from None
-        except MazeError as error:
+            mazes.append((name, name, load_maze(name)))
+        except (MazeError, OSError) as error:
             raise UserError(f"--mazes {name}: {error}") from None
     return mazes
 
