@@ -1,8 +1,9 @@
 """`gs bench emulator`: how fast the emulator simulates, and how much telemetry it sustains.
 
-1. Full-physics search + return + speed run of a 16x16 maze (a corpus one by default), run twice: by the robot
-   directly (the peer: no board, no link) and through `gs emulate --fast` behind a real pty,
-   driven by a pyserial host. Prints simulated seconds per wall second for each.
+1. Full-physics search + return + speed run of a 16x16 maze (a corpus one by default), run
+   twice: by the robot directly (the peer: no board, no link) and through `gs emulate --fast`
+   behind a real pty, driven by a pyserial host. Prints simulated seconds per wall second for
+   each.
 2. Telemetry at 1,000 frames/s (real time) over a real pty to a pyserial reader for a few seconds:
    frames per second received and sequence gaps (over every frame the board sent).
 """

@@ -2,8 +2,9 @@
 under simavr in the HIL loop, against the emulator's own board, maze by maze.
 
 For each maze (default paper-4x4 and the quick corpus mazes corpus-01..03, groundstation/hil/
-mazes.py; any name load_maze takes, `mazefiles:classic/NAME` too) it runs a whole HIL maze run (exploration until the path is proven,
-return, speed run) with the code `gs hil` uses (groundstation/hil):
+mazes.py; any name load_maze takes, `mazefiles:classic/NAME` too) it runs a whole HIL maze run
+(exploration until the path is proven, return, speed run) with the code `gs hil` uses
+(groundstation/hil):
 
 - firmware, `protocol`: the ELF free-running in the simavr harness behind its pty (as `gs sim`),
   closed through HIL_SENSOR / HIL_ACTUATOR (`run_protocol`);
