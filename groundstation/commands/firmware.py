@@ -15,12 +15,17 @@ import subprocess
 from pathlib import Path
 
 from groundstation.cli import UserError
+from groundstation.sim.build import build_lock
 
 ARDUINO_DIR = Path(__file__).resolve().parent.parent.parent / "arduino"
 ELF_PATH = ARDUINO_DIR / "build" / "micromouse.elf"
 HEX_PATH = ARDUINO_DIR / "build" / "micromouse.hex"
 FLASH_BUDGET_BYTES = 24_576
 RAM_BUDGET_BYTES = 1_280
+# issue 7's timing budgets, in 16 MHz cycles (simavr debug-pin regions, docs/SIM.md; DIAGNOSTICS)
+TICK_BUDGET_CYCLES = 8_000           # one control tick (region 1), NORMAL and HIL mode
+FLOOD_BUDGET_CYCLES = 48_000         # one full 16x16 flood fill (region 2)
+STACK_UNUSED_BUDGET_BYTES = 256      # SRAM never used at the stack's deepest
 SRAM_BYTES = 2_048
 BOOTLOADER_BAUDS = (115_200, 57_600)
 
@@ -36,13 +41,16 @@ def require(tool: str) -> str:
 
 
 def build(quiet: bool = False) -> Path:
-    """Build the ELF and HEX; returns the ELF path; UserError with the compiler's last lines."""
+    """Build the ELF and HEX (under a file lock in arduino/build: concurrent callers build once);
+    returns the ELF path; UserError with the compiler's last lines."""
     for tool in ("make", "avr-g++", "avr-gcc", "avr-objcopy", "avr-size"):
         require(tool)
     core = Path("/usr/share/arduino/hardware/arduino/avr/cores/arduino/Arduino.h")
     if not core.exists():
         raise UserError(f"the Arduino core is missing ({core}): apt-get install arduino-core-avr")
-    done = subprocess.run(["make", "-C", str(ARDUINO_DIR), "-j2"], capture_output=True, text=True)
+    with build_lock(ELF_PATH.parent):    # parallel test workers: one make at a time, the others
+        done = subprocess.run(["make", "-C", str(ARDUINO_DIR), "-j2"],  # find it up to date
+                              capture_output=True, text=True)
     if done.returncode != 0:
         tail = "; ".join((done.stderr or done.stdout).strip().splitlines()[-3:])
         raise UserError(f"the sketch does not build: {tail}")

@@ -11,6 +11,7 @@ import fcntl
 import os
 import shutil
 import subprocess
+from contextlib import contextmanager
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -61,10 +62,19 @@ def build_dir() -> Path:
     return cache
 
 
-def _make(target: str, output: Path) -> Path:
-    directory = output.parent
+@contextmanager
+def build_lock(directory: Path):
+    """Holds an exclusive lock on `directory`/.build.lock (created with the directory): one build
+    at a time there across processes (parallel test workers, `gs` commands)."""
+    directory.mkdir(parents=True, exist_ok=True)
     with open(directory / ".build.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def _make(target: str, output: Path) -> Path:
+    directory = output.parent
+    with build_lock(directory):
         result = subprocess.run(
             ["make", "-s", "-C", str(SIM_SOURCE_DIR), f"BUILD={directory}", target],
             capture_output=True, text=True, check=False)

@@ -27,7 +27,6 @@ from groundstation.link import BoardClient, Link
 REPO = Path(__file__).resolve().parents[2]
 START_TIMEOUT_S = 20.0
 REBOOT_TIMEOUT_S = 20.0
-FIRMWARE_BUILD_TIMEOUT_S = 600.0
 # `gs` as the installed script runs it (`python -m groundstation.cli` would load the CLI twice,
 # as __main__ and as groundstation.cli, and its UserError would not be caught)
 GS = [sys.executable, "-c", "import sys; from groundstation.cli import main; sys.exit(main())"]
@@ -197,15 +196,15 @@ class SimBoard(BoardUnderTest):
 
 
 def build_firmware() -> Path:
-    """`make -C arduino`; the ELF it builds."""
-    from groundstation.sim import DEFAULT_FIRMWARE_ELF
+    """`make -C arduino` under the build's file lock (`gs firmware build`'s own build: pytest-xdist
+    workers starting together build once, the others wait and find it up to date); the ELF."""
+    from groundstation.cli import UserError
+    from groundstation.commands import firmware
 
-    result = subprocess.run(["make", "-C", str(REPO / "arduino")], capture_output=True, text=True,
-                            timeout=FIRMWARE_BUILD_TIMEOUT_S, check=False)
-    if result.returncode != 0 or not DEFAULT_FIRMWARE_ELF.is_file():
-        raise AssertionError(f"make -C arduino failed (exit {result.returncode}):\n"
-                             f"{result.stdout[-3000:]}{result.stderr[-3000:]}")
-    return DEFAULT_FIRMWARE_ELF
+    try:
+        return firmware.build(quiet=True)
+    except UserError as error:
+        raise AssertionError(f"make -C arduino failed: {error}") from None
 
 
 class BoardPool:
@@ -241,6 +240,14 @@ class BoardPool:
             board.connect()
         self.current = board
         return board
+
+    def release_simulator(self) -> None:
+        """Ends the free-running simulated board, if that is the current one (the next
+        board_for starts it again, on the same EEPROM file): its harness simulates at full speed
+        even while nobody talks to it, which costs a pin-level run on this machine a core."""
+        if self.current is not None and self.current.kind == "sim":
+            self.current.close()
+            self.current = None
 
     def close(self) -> None:
         if self.current is not None:

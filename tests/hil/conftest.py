@@ -84,9 +84,10 @@ def protocol_runs(board_pool):
 
 
 @pytest.fixture(scope="session")
-def pin_runs(board_kind, firmware_elf):
+def pin_runs(board_kind, firmware_elf, board_pool):
     """pin_runs(maze) -> the HilOutcome of a full pin-level co-simulation of the firmware (its
-    own harness process, ended before this returns), once per maze; only with --board sim."""
+    own harness process, ended before this returns), once per maze; only with --board sim. The
+    session's free-running simulated board is ended first (it would spin a core meanwhile)."""
     from emulator.maze import load_maze
     from groundstation.hil import HilOptions, PinCosim
 
@@ -96,6 +97,7 @@ def pin_runs(board_kind, firmware_elf):
 
     def run(name: str):
         if name not in outcomes:
+            board_pool.release_simulator()
             with PinCosim(firmware_elf, load_maze(maze_name(name))) as cosim:
                 outcomes[name] = cosim.run(HilOptions(), say=print)
         return outcomes[name]

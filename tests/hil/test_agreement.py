@@ -8,12 +8,13 @@ import pytest
 
 from emulator.maze import load_maze
 from groundstation.hil.expected import emulator_run, first_difference
-from hil.mazes import maze_name
+from hil.groups import per_maze
+from hil.mazes import HIL_MAZES, maze_name
 
 pytestmark = pytest.mark.timeout(900)
 
 
-@pytest.mark.parametrize("name", ("paper-4x4", "kirei"))
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES[:2]))
 def test_board_and_emulator_make_the_same_moves(protocol_runs, name):
     outcome = protocol_runs(name)
     emulator_exploration, emulator_speed_run = emulator_run(load_maze(maze_name(name)),

@@ -1,7 +1,8 @@
 """Full maze runs through the HIL loop (the host's physics, the board's controller): reach the
 goal, return to the start, and a speed run along the true shortest path, with no collision,
 entering exactly the cells the cell-level simulator enters, on paper-4x4 and three classic 16x16
-mazes; and `gs hil` itself, run as a user runs it."""
+mazes, with the board's control tick within issue 7's budget (not the emulator's); and `gs hil`
+itself, run as a user runs it."""
 from __future__ import annotations
 
 import json
@@ -10,8 +11,10 @@ import subprocess
 import pytest
 
 from emulator.maze import load_maze
+from groundstation.commands.firmware import TICK_BUDGET_CYCLES
 from groundstation.hil import HilOptions, run_protocol
 from hil.boards import GS, REPO
+from hil.groups import per_maze
 from hil.mazes import HIL_MAZES
 
 pytestmark = pytest.mark.timeout(900)
@@ -29,13 +32,33 @@ def assert_solved(outcome) -> None:
     assert outcome.success, report
 
 
-@pytest.mark.parametrize("name", HIL_MAZES)
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
 def test_protocol_hil_solves_the_maze(protocol_runs, name, record_property):
     outcome = protocol_runs(name)
     print("\n".join(outcome.lines()))
     record_property("sim_s_per_wall_s", round(outcome.sim_s_per_wall_s, 2))
     assert_solved(outcome)
     assert outcome.diagnostics is not None
+
+
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
+def test_protocol_hil_control_tick_within_budget(protocol_runs, board_kind, name, record_property):
+    """HIL mode's control tick as the board measures it on its own clock: DIAGNOSTICS
+    .tick_cycles_max after the run, the longest tick since the board booted (this maze's run and
+    any earlier run on the same board): per HIL_SENSOR frame, the frame's readings copied in, the
+    controller's tick and the telemetry queuing, with the interrupts inside (the UART's, as the
+    next frame arrives); the answer HIL_ACTUATOR and the plan come after it. Unlike NORMAL mode
+    (tests/hil/test_pin_cosim.py, tests/test_firmware_sim_timing.py) no ADC results, encoders or
+    motor pins. The same 8,000-cycle budget. Not for the emulator: its DIAGNOSTICS cycles are the
+    host's time."""
+    if board_kind == "emu":
+        pytest.skip("the emulator's DIAGNOSTICS cycles are host time, not the board's")
+    diagnostics = protocol_runs(name).diagnostics
+    assert diagnostics is not None, "no DIAGNOSTICS after the run"
+    record_property("tick_cycles_max", diagnostics["tick_cycles_max"])
+    print(f"{name}: DIAGNOSTICS {diagnostics}")
+    assert diagnostics["tick_cycles_max"] <= TICK_BUDGET_CYCLES, \
+        f"HIL-mode control tick over budget ({TICK_BUDGET_CYCLES} cycles): {diagnostics}"
 
 
 def test_protocol_hil_with_dfs_to_a_target(board_for):

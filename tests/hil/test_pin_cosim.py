@@ -2,30 +2,53 @@
 and motor driver code run unmodified in simavr against the physics (ADC voltages that follow the
 emitter pins, quadrature edges, PWM registers and direction pins read back), and the firmware
 solves paper-4x4 and three classic 16x16 mazes this way, making the same moves as in protocol
-HIL and as the cell-level simulator."""
+HIL and as the cell-level simulator, each control tick of the whole run (region 1 of the harness's
+debug pin: exploration, return, speed run) within issue 7's 8,000 cycles and each flood fill
+(region 2) within 48,000."""
 from __future__ import annotations
 
 import pytest
 
+from groundstation.commands.firmware import FLOOD_BUDGET_CYCLES, TICK_BUDGET_CYCLES
 from groundstation.hil.expected import first_difference
+from hil.groups import per_maze
 from hil.mazes import HIL_MAZES
 from hil.test_maze_runs import assert_solved
 
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(1200)]
 
 
-@pytest.mark.parametrize("name", HIL_MAZES)
+REGION_TICK, REGION_FLOOD = 1, 2
+
+
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
 def test_pin_level_cosimulation_solves_the_maze(pin_runs, name, record_property):
     outcome = pin_runs(name)
     print("\n".join(outcome.lines()))
     record_property("sim_s_per_wall_s", round(outcome.sim_s_per_wall_s, 2))
     assert_solved(outcome)
-    regions = outcome.simulator["regions"]
-    assert 1 in regions, "the firmware marked no control tick on the debug pin (region 1)"
-    assert 2 in regions, "the firmware marked no flood fill on the debug pin (region 2)"
 
 
-@pytest.mark.parametrize("name", ("paper-4x4", "kirei"))
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
+def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_property):
+    """The firmware in NORMAL mode with the robot moving through the maze (its own IR sampling,
+    encoder interrupts and motor code): the harness's maximum over every control tick of the run
+    (region 1, from the debug pin's rising to its falling edge, interrupts inside included) and
+    over every flood fill (region 2)."""
+    regions = pin_runs(name).simulator["regions"]
+    assert REGION_TICK in regions, "the firmware marked no control tick on the debug pin (region 1)"
+    assert REGION_FLOOD in regions, "the firmware marked no flood fill on the debug pin (region 2)"
+    tick, flood = regions[REGION_TICK], regions[REGION_FLOOD]
+    record_property("tick_cycles_max", tick["max_cycles"])
+    record_property("flood_cycles_max", flood["max_cycles"])
+    print(f"{name}: control tick {tick}; flood fill {flood}")
+    assert tick["max_cycles"] <= TICK_BUDGET_CYCLES, \
+        f"control tick over budget ({TICK_BUDGET_CYCLES} cycles): {tick}"
+    assert flood["max_cycles"] <= FLOOD_BUDGET_CYCLES, \
+        f"flood fill over budget ({FLOOD_BUDGET_CYCLES} cycles): {flood}"
+
+
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES[:2]))
 def test_pins_and_protocol_hil_make_the_same_moves(pin_runs, protocol_runs, name):
     pins, protocol = pin_runs(name), protocol_runs(name)
     assert first_difference(pins.exploration_moves, protocol.exploration_moves) is None
