@@ -1,0 +1,553 @@
+"""Tick-by-tick replay of a recorded Python run into a firmware build, shared by the native
+(tests/test_firmware_native_replay.py) and the AVR (tests/test_firmware_sim_replay.py) tests.
+
+- `draw_params(seed)`: a randomized parameter set from a seeded RNG: every parameter the
+  controller reads gets a value of its own, distinct from its default and from every other one,
+  within a sub-range around its default where the robot still drives and senses sensibly (so
+  swapping two parameters, dropping a term or scaling a constant changes the outputs).
+- `record_python_run(maze, params, ...)`: the Python controller closing its loop through the
+  physics (exploration, then the speed run): each tick's sensor frame and the controller's
+  answer, with the PWM it computed before rounding.
+- `HilBoard`: a firmware build as a HIL board (parameters and commands over its serial line, one
+  HIL_SENSOR per tick, its HIL_ACTUATOR and EVENTs back); `NativeHil` and `SimHil` (the AVR ELF
+  under simavr in lock-step) supply the transport.
+- `replay(board, maze, ticks, params, label)`: feeds the board the recorded frames and asserts,
+  tick by tick, the same state, motor modes, PWM and events. The PWM must be equal, except by one
+  step where Python's unrounded value lies within `ROUNDING_MARGIN_PWM` of a rounding boundary
+  (f32 on the board, f64 in Python: only there may the two round apart).
+"""
+from __future__ import annotations
+
+import math
+import os
+import random
+import warnings
+from dataclasses import dataclass, field
+
+import protocol
+from protocol import as_f32, enum_value
+from protocol.schema import PARAMS
+from emulator.controller.controller import (STATE_ALIGN_FRONT, STATE_EXECUTE_FORWARD,
+                                            STATE_SENSE_UPDATE)
+from emulator.controller.motion import (ALIGN_MEASURE_TICKS, ALIGN_SQUARE_MIN_MM,
+                                        ALIGN_TOLERANCE_MM, MOTION_ALIGN)
+from emulator.controller.profile import PROFILE_DECEL, stopping_counts
+
+PARAM_INDEX = {param.name: index for index, param in enumerate(PARAMS)}
+PARAM_DEFAULTS = {param.name: param.default for param in PARAMS}
+CELL_ENTERED = enum_value("EventKind", "CELL_ENTERED")
+RUN_ENDS = {enum_value("EventKind", "RUN_FINISHED"): "OK", enum_value("EventKind", "RUN_FAILED"): "FAILED"}
+RESULT_OK = enum_value("Result", "OK")
+RESULT_IN_PROGRESS = enum_value("Result", "IN_PROGRESS")
+MODE_DRIVE = 0
+STATE_NAMES = ("IDLE", "SENSE_UPDATE", "EXECUTE_TURN", "EXECUTE_FORWARD", "ALIGN_FRONT",
+               "REACHED_GOAL")
+PWM_LIMIT = 255
+# how near a rounding boundary (x.5) Python's unrounded PWM must be for the board to round it
+# the other way: f32 against f64 differ by far less (the largest seen: about 1e-4)
+ROUNDING_MARGIN_PWM = 0.01
+# Decisions on a tie: f32 on the board and f64 in Python may take apart a decision that lies
+# nearer its threshold than the board's arithmetic can tell. A profile decision (brake,
+# decelerate) is a tie within TIE_ULPS units in the last place of an f32 at the tick's encoder
+# counts (the progress and the brake lead are multiples of 0.25 counts, a target can be one too,
+# e.g. after a turn that cancels an earlier one, and the board keeps its references in f32:
+# 0.004 counts apart at 40,000 counts); a decision on an IR distance (walls, ALIGN_FRONT) within
+# IR_TIE_RELATIVE of the distance (the board's raw^-b is within 5e-5 of powf). When the board and
+# Python part within TIE_TICKS ticks of a tie, the replay stops there with a warning instead of
+# failing: from there on the two run different motions.
+TIE_ULPS = 4
+IR_TIE_RELATIVE = 2e-4
+TIE_TICKS = 3
+# the event fields both sides compute the same way (time_ms is the sensor frame's time)
+EVENT_FIELDS = ("kind", "phase", "cell_x", "cell_y", "heading", "time_ms", "count", "turns",
+                "floods", "duration_ms")
+
+# The sub-range of each parameter the controller reads, as factors of its default: gains and
+# the profile's rates widely, what ties the controller to the robot's real build (geometry, IR
+# calibration) narrowly, as a robot's calibration would be off. side_kp (default 0: off) gets an
+# absolute range; explore_until_proven a coin toss. Not drawn: the maze size and goal (from the
+# maze), and what only the link reads (telemetry_rate_hz, hil_timeout_ms, battery_low_mv).
+PARAM_FACTORS = {
+    "control_period_ms": (0.8, 1.2),
+    "kp_straight": (0.6, 1.6),
+    "kd_straight": (0.5, 4.0),
+    "kp_rotation": (0.6, 1.4),
+    "kd_rotation": (0.5, 4.0),
+    "profile_start_pwm": (0.85, 1.15),
+    "profile_max_pwm": (0.8, 1.2),
+    "profile_accel_pwm": (0.7, 1.6),
+    "profile_decel_pwm": (0.7, 1.6),
+    "profile_decel_counts": (0.6, 1.8),
+    "turn_max_pwm": (0.8, 1.2),
+    "speedrun_max_pwm": (0.85, 1.15),
+    "encoder_counts_per_rev": (0.985, 1.015),
+    "wheel_diameter_mm": (0.9985, 1.0015),       # of the diameter that keeps mm per count
+    "wheel_base_mm": (0.9985, 1.0015),
+    "wall_side_threshold_mm": (0.9, 1.1),
+    "wall_front_threshold_mm": (0.9, 1.1),
+    "align_front_target_mm": (0.9, 1.1),
+    "align_kp": (0.6, 1.6),
+    **{f"ir{sensor}_cal_{term}": spread for sensor in range(4)
+       for term, spread in (("a", (0.99, 1.01)), ("b", (0.996, 1.004)), ("c", (0.965, 1.035)))},
+}
+SIDE_KP_RANGE = (0.05, 0.3)
+
+
+def replay_seeds(default: tuple[int, ...]) -> tuple[int, ...]:
+    """The parameter seeds to replay: `GS_REPLAY_SEED` (one seed or a comma-separated list)
+    when set, else `default`."""
+    chosen = os.environ.get("GS_REPLAY_SEED", "").strip()
+    if not chosen:
+        return default
+    return tuple(int(seed) for seed in chosen.split(","))
+
+
+def _draw(rng: random.Random, name: str, values: dict[str, float]) -> float:
+    param = PARAMS[PARAM_INDEX[name]]
+    centre = param.default
+    if name == "wheel_diameter_mm":          # the encoder's counts are whole: mm per count kept
+        centre *= values["encoder_counts_per_rev"] / PARAM_DEFAULTS["encoder_counts_per_rev"]
+    if name == "side_kp":
+        low, high = SIDE_KP_RANGE
+    else:
+        low, high = (factor * centre for factor in PARAM_FACTORS[name])
+        if low > high:                          # a negative default (the IR offsets c)
+            low, high = high, low
+    low, high = max(low, param.min), min(high, param.max)
+    if param.type == "F32":
+        return as_f32(rng.uniform(low, high))
+    return float(rng.randint(math.ceil(low), math.floor(high)))
+
+
+def draw_params(seed: int) -> dict[str, float]:
+    """A parameter set for `seed`: each value distinct from its default and from all others."""
+    rng = random.Random(seed)
+    values: dict[str, float] = {}
+    for name in (*PARAM_FACTORS, "side_kp"):
+        value = _draw(rng, name, values)
+        while value == PARAM_DEFAULTS[name] or value in values.values():
+            value = _draw(rng, name, values)
+        values[name] = value
+    values["explore_until_proven"] = float(rng.randint(0, 1))
+    return values
+
+
+def default_params() -> dict[str, float]:
+    """The defaults, with the contest strategy (explore until the shortest path is proven)."""
+    return {"explore_until_proven": 1.0}
+
+
+@dataclass
+class Start:
+    """A run command the Python side gave before the next tick, the events it emitted and how
+    the run ended (the Result name of its final ACK; None: still running at the last tick)."""
+    command: str
+    events: list
+    args: tuple = ()
+    result: str | None = None
+
+
+@dataclass
+class Tick:
+    sensors: object                      # emulator.physics.frames.SensorFrame
+    pwm: tuple[int, int]
+    modes: tuple[int, int]
+    state: int
+    cell: tuple[int, int, int]           # x, y, heading after the tick
+    events: list = field(default_factory=list)
+    unrounded_pwm: tuple[float, float] | None = None   # what Python rounded (driving only)
+    tie: str = ""                        # a decision this tick took on a tie (see TIE_ULPS)
+
+
+def event_tuples(events) -> list:
+    return [tuple(getattr(e, f) for f in EVENT_FIELDS) for e in events]
+
+
+def cells_entered(ticks: list) -> int:
+    return sum(1 for t in ticks if isinstance(t, Tick) for e in t.events if e[0] == CELL_ENTERED)
+
+
+def _capture(motion) -> dict:
+    """Wraps the motion's drive output and its profile's update so each tick keeps the PWM before
+    rounding ("pwm": None when the tick did not drive) and how near the profile's decisions came
+    to their thresholds ("profile": the smallest |remaining - threshold| in counts, None when the
+    profile did not run)."""
+    seen = {"pwm": None, "profile": None}
+    drive = motion._output_drive
+    profile = motion.profile
+    update = profile.update
+
+    def output_drive(left: float, right: float) -> None:
+        seen["pwm"] = (left, right)
+        drive(left, right)
+
+    def profile_update(travelled_counts, speed_counts_per_tick, brake_lead_counts=0.0):
+        remaining = profile.total_counts - travelled_counts
+        needed = stopping_counts(profile.pwm, profile.start_pwm, profile.decel_pwm,
+                                 speed_counts_per_tick)
+        margins = [remaining - brake_lead_counts]
+        if profile.phase != PROFILE_DECEL:
+            margins += [remaining - profile.decel_counts, remaining - needed - brake_lead_counts]
+        seen["profile"] = min(abs(margin) for margin in margins)
+        return update(travelled_counts, speed_counts_per_tick, brake_lead_counts)
+    motion._output_drive = output_drive
+    profile.update = profile_update
+    return seen
+
+
+def tie_tolerance_counts(sensors) -> float:
+    """TIE_ULPS units in the last place of an f32 as large as this tick's encoder counts."""
+    largest = max(abs(sensors.encoder_left), abs(sensors.encoder_right), 1)
+    return TIE_ULPS * 2.0 ** (math.floor(math.log2(largest)) - 23)
+
+
+def _ir_decisions(controller, state_before: int, measured_before: int, side_kp: float) -> list:
+    """(what, value, threshold) of the decisions this tick took on IR distances."""
+    walls = controller.walls
+    motion = controller.motion
+    side, front = walls.side_threshold_mm, walls.front_threshold_mm
+    if state_before == STATE_SENSE_UPDATE:
+        mean = walls.mean_distance_mm
+        return [("left wall", mean[0], side), ("right wall", mean[3], side),
+                ("front wall", 0.5 * (mean[1] + mean[2]), front)]
+    if state_before == STATE_EXECUTE_FORWARD and side_kp > 0.0:
+        now = walls.distance_mm
+        return [("side_kp left wall", now[0], side), ("side_kp right wall", now[3], side)]
+    if state_before != STATE_ALIGN_FRONT or motion.kind != MOTION_ALIGN:
+        return []
+    distance, rotation = motion.align_distance_error_mm, motion.align_rotation_error_mm
+    if measured_before < ALIGN_MEASURE_TICKS:
+        if motion.align_measure_ticks < ALIGN_MEASURE_TICKS:
+            return []
+        return [("ALIGN_FRONT wall", distance + motion.align_target_mm, front),
+                ("ALIGN_FRONT squaring", abs(rotation), ALIGN_SQUARE_MIN_MM)]
+    return [("ALIGN_FRONT distance", abs(distance), ALIGN_TOLERANCE_MM),
+            ("ALIGN_FRONT squareness", abs(rotation) if motion.align_squaring else 0.0,
+             ALIGN_TOLERANCE_MM)]
+
+
+def _tie(controller, sensors, profile_margin, state_before, measured_before, side_kp) -> str:
+    """What this tick decided on a tie (TIE_ULPS, IR_TIE_RELATIVE), or ""."""
+    if profile_margin is not None and profile_margin <= tie_tolerance_counts(sensors):
+        return f"the profile's {profile_margin:.1e} counts from its threshold"
+    scale_mm = max(controller.motion.align_target_mm, 1.0)
+    for what, value, threshold in _ir_decisions(controller, state_before, measured_before,
+                                                side_kp):
+        if abs(value - threshold) <= IR_TIE_RELATIVE * max(threshold, scale_mm):
+            return f"{what} {value - threshold:+.1e} mm from its threshold"
+    return ""
+
+
+def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = None,
+                      speed_run: bool = True, algorithm: int = 0,
+                      target: tuple[int, int] | None = None) -> list:
+    """The Python controller in the physics with `params` (name -> value; the rest default):
+    exploration (search, explore, return) with the algorithm (0 flood fill, 1 DFS) to the target
+    (None: the maze's goal), then the speed run; every tick's sensor frame and answer."""
+    from emulator.device.maze_run import make_robot
+    from emulator.params import ParamStore
+
+    params = dict(params or default_params())
+    explore = bool(params.pop("explore_until_proven", 1))
+    robot = make_robot(maze, seed=0, explore_until_proven=explore, params=ParamStore(params))
+    controller = robot.controller
+    seen = _capture(controller.motion)
+    ticks: list = []
+    starts = [("START_EXPLORE", lambda: controller.start_explore(algorithm, target))]
+    if speed_run:
+        starts.append(("SPEED_RUN", controller.speed_run))
+    for name, start in starts:
+        result, _ = start()
+        assert result == "OK", f"Python's {name}: {result}"
+        args = (algorithm, *(target or (255, 255))) if name == "START_EXPLORE" else ()
+        run = Start(name, event_tuples(controller.drain_events()), args)
+        ticks.append(run)
+        ends: list[str] = []
+        while len(ticks) < max_ticks:
+            seen["pwm"] = seen["profile"] = None
+            state_before = controller.state
+            measured_before = controller.motion.align_measure_ticks
+            tick = robot.tick()
+            out = tick.actuators
+            tie = _tie(controller, tick.sensors, seen["profile"], state_before, measured_before,
+                       robot.params["side_kp"])
+            ticks.append(Tick(tick.sensors, (out.pwm_left, out.pwm_right),
+                              (int(out.mode_left), int(out.mode_right)), controller.state,
+                              (controller.cell_x, controller.cell_y, controller.heading),
+                              event_tuples(tick.events), seen["pwm"], tie))
+            ends += [RUN_ENDS[e[0]] for e in ticks[-1].events if e[0] in RUN_ENDS]
+            if not robot.run_active:
+                run.result = ends[-1] if ends else None
+                break
+        if run.result != "OK":           # no speed run after a failed exploration
+            break
+    return ticks
+
+
+class HilBoard:
+    """A firmware build as a HIL board; subclasses give `_write(bytes)` and `_advance(ms) ->
+    bytes` (run the board `ms` milliseconds and return what it sent meanwhile)."""
+
+    REPLY_MS = 50                         # the longest wait for an ACK or a HIL_ACTUATOR
+    LINK_PARAMS: dict[str, float] = {}    # parameters of the link only (the controller's alike)
+
+    def __init__(self) -> None:
+        self.decoder = protocol.StreamDecoder()
+        self.seq = 0
+        self.inbox: list = []
+
+    def _write(self, data: bytes) -> None:
+        raise NotImplementedError
+
+    def _advance(self, ms: int) -> bytes:
+        raise NotImplementedError
+
+    def transit_ms(self, frame_bytes: int) -> int:
+        """How long the board may run before a frame of `frame_bytes` it was sent can have been
+        answered (the line's time for it)."""
+        return 1
+
+    def send(self, message) -> tuple[int, int]:
+        """Sends `message`; returns its sequence number and its length on the line."""
+        seq = self.seq
+        self.seq = (self.seq + 1) & 0xFF
+        frame = protocol.encode(message, seq)
+        self._write(frame)
+        return seq, len(frame)
+
+    def pump(self, ms: int = 1) -> int:
+        """Runs the board; returns the number of bytes it sent meanwhile."""
+        data = self._advance(ms)
+        self.inbox += [packet.message for packet in self.decoder.feed(data)]
+        return len(data)
+
+    def wait_for(self, cls, timeout_ms: int = 5000):
+        """Runs the board until a message of type `cls` arrives; returns it."""
+        for _ in range(timeout_ms):
+            self.pump(1)
+            found = self.take(cls)
+            if found:
+                return found[0]
+        raise AssertionError(f"no {cls.__name__} within {timeout_ms} ms")
+
+    def take(self, cls) -> list:
+        found = [m for m in self.inbox if isinstance(m, cls)]
+        self.inbox = [m for m in self.inbox if not isinstance(m, cls)]
+        return found
+
+    def drain(self, max_ms: int = 100) -> None:
+        """Runs the board until its line has been quiet for a millisecond (every frame out)."""
+        for _ in range(max_ms):
+            if self.pump(1) == 0:
+                return
+
+    def request(self, message) -> protocol.Ack:
+        seq, length = self.send(message)
+        self.pump(self.transit_ms(length))
+        for _ in range(self.REPLY_MS):
+            acks = [a for a in self.inbox if isinstance(a, protocol.Ack) and a.acked_seq == seq]
+            if acks:
+                self.inbox.remove(acks[0])
+                return acks[0]
+            self.pump(1)
+        raise AssertionError(f"no ACK for {message}")
+
+    def final_ack(self, ack: protocol.Ack) -> protocol.Ack | None:
+        """The final ACK (not IN_PROGRESS) for the long command `ack` answered, waited for
+        REPLY_MS at most (None when none came)."""
+        for _ in range(self.REPLY_MS):
+            finals = [a for a in self.take(protocol.Ack) if a.acked_seq == ack.acked_seq
+                      and a.acked_type == ack.acked_type and a.result != RESULT_IN_PROGRESS]
+            if finals:
+                return finals[-1]
+            self.pump(1)
+        return None
+
+    def set_param(self, name: str, value: float) -> None:
+        ack = self.request(protocol.ParamSet(index=PARAM_INDEX[name], value=float(value)))
+        assert ack.result == RESULT_OK, f"{name} = {value}: {ack}"
+
+    def command(self, name: str, a=0, b=0, c=0) -> protocol.Ack:
+        return self.request(protocol.Command(command=enum_value("Command", name), arg_a=a, arg_b=b,
+                                             arg_c=c, arg_value=0))
+
+    def tick(self, number: int, sensors, expected_events: int = 0) -> tuple[object, list]:
+        """One HIL_SENSOR; returns the HIL_ACTUATOR and the EVENTs that followed it, once the
+        answer and `expected_events` events are in (more would show in the next tick's)."""
+        _, length = self.send(protocol.HilSensor(tick=number, time_ms=sensors.time_ms,
+                                                 ir_raw=tuple(sensors.ir_raw),
+                                                 encoder_left=sensors.encoder_left,
+                                                 encoder_right=sensors.encoder_right,
+                                                 battery_mv=sensors.battery_mv))
+        self.pump(self.transit_ms(length))
+        answer = None
+        for _ in range(self.REPLY_MS):
+            if answer is None:
+                answers = self.take(protocol.HilActuator)
+                assert [a.tick for a in answers] in ([], [number]), \
+                    f"HIL_ACTUATOR for ticks {[a.tick for a in answers]}, expected {number}"
+                answer = answers[0] if answers else None
+            if answer is not None and \
+                    sum(isinstance(m, protocol.Event) for m in self.inbox) >= expected_events:
+                break
+            self.pump(1)
+        if answer is None:
+            raise AssertionError(f"no HIL_ACTUATOR for tick {number}")
+        return answer, event_tuples(self.take(protocol.Event))
+
+
+class NativeHil(HilBoard):
+    """The native build (tests/firmware_native.py), powered on with its defaults."""
+
+    def __init__(self, fw) -> None:
+        super().__init__()
+        self.fw = fw
+        fw.set_tx_bytes_per_ms(100)      # a fast line: nothing waits for TX space
+        fw.power_on(keep_eeprom=False)
+        self.pump(5)
+
+    def _write(self, data: bytes) -> None:
+        self.fw.send(data)
+
+    def _advance(self, ms: int) -> bytes:
+        self.fw.advance_ms(ms)
+        return self.fw.receive()
+
+
+class SimHil(HilBoard):
+    """The AVR ELF in simavr, lock-stepped (groundstation.sim.SimAvr(..., lockstep=True)):
+    the host's bytes go into its pty (`port`, a pyserial port opened with timeout 0) and enter
+    the USART at 115200 baud while it runs; what it sent is in the pty when a step returns."""
+
+    LINE_BYTES_PER_MS = 6                 # what simavr's USART moves at 115200 baud with U2X
+    ANSWER_BYTES = 16                     # an ACK or HIL_ACTUATOR frame, about
+    # no TELEMETRY (it is not compared): it would take some 40 % of the line's time
+    LINK_PARAMS = {"telemetry_rate_hz": 0}
+
+    def __init__(self, sim, port) -> None:
+        super().__init__()
+        self.sim = sim
+        self.port = port
+        self.wait_for(protocol.Hello)    # the boot's HELLO: its receiver is on
+
+    def transit_ms(self, frame_bytes: int) -> int:
+        return max(1, (frame_bytes + self.ANSWER_BYTES) // self.LINE_BYTES_PER_MS)
+
+    def _write(self, data: bytes) -> None:
+        self.port.write(data)
+        self.port.flush()
+
+    def _advance(self, ms: int) -> bytes:
+        self.sim.step_ms(ms)
+        return self.port.read(65536)
+
+
+def describe(label: str, number: int, python: Tick) -> str:
+    x, y, h = python.cell
+    return (f"{label}tick {number} (t = {python.sensors.time_ms} ms, Python in "
+            f"{STATE_NAMES[python.state]} at ({x},{y}) facing {'NESW'[h]})")
+
+
+def _pwm_agrees(board: int, python: int, unrounded: float | None) -> bool:
+    if board == python:
+        return True
+    if unrounded is None or abs(board - python) != 1 or abs(unrounded) > PWM_LIMIT:
+        return False
+    return abs(abs(unrounded - math.floor(unrounded)) - 0.5) <= ROUNDING_MARGIN_PWM
+
+
+def check_tick(where: str, python: Tick, answer, events: list) -> None:
+    """The board's answer to one tick against Python's."""
+    assert answer.state == python.state, f"{where}: the firmware is in {STATE_NAMES[answer.state]}"
+    assert (answer.mode_left, answer.mode_right) == python.modes, \
+        f"{where}: motor modes {answer.mode_left, answer.mode_right}, Python {python.modes}"
+    unrounded = python.unrounded_pwm or (None, None)
+    assert _pwm_agrees(answer.pwm_left, python.pwm[0], unrounded[0]) and \
+        _pwm_agrees(answer.pwm_right, python.pwm[1], unrounded[1]), \
+        (f"{where}: PWM {answer.pwm_left, answer.pwm_right}, Python {python.pwm}"
+         + (f" (before rounding {unrounded[0]:.4f}, {unrounded[1]:.4f})"
+            if python.unrounded_pwm else ""))
+    assert events == python.events, f"{where}: events {events}, Python {python.events}"
+
+
+def configure(board: HilBoard, maze, params: dict[str, float]) -> None:
+    """The maze, its goal rectangle and `params` on the board, then HIL mode."""
+    xs = [x for x, _ in maze.goal]
+    ys = [y for _, y in maze.goal]
+    values = {"maze_width": maze.width, "maze_height": maze.height,
+              "goal_x": min(xs), "goal_y": min(ys), "goal_width": max(xs) - min(xs) + 1,
+              "goal_height": max(ys) - min(ys) + 1, **board.LINK_PARAMS, **params}
+    for name, value in values.items():
+        board.set_param(name, value)
+    assert board.command("SET_MODE", 1).result == RESULT_OK
+    board.drain()
+    board.take(protocol.Event)
+
+
+def _check_final_ack(board: HilBoard, running: tuple, label: str) -> None:
+    """The run `running` (its Start and first ACK) ended on the board as it did in Python."""
+    start, ack = running
+    final = board.final_ack(ack)
+    assert final is not None and final.result == enum_value("Result", start.result), \
+        f"{label}{start.command} ended with {final}, Python's with {start.result}"
+
+
+@dataclass
+class Replayed:
+    """What a replay compared: ticks, the cells the board entered meanwhile, and why it stopped
+    before the end (`tie`: empty when it compared every tick)."""
+    ticks: int
+    cells: int
+    tie: str = ""
+
+
+def check_coverage(replayed: Replayed, python_ticks: list, min_cells: int) -> None:
+    """The replay compared at least half the run and more than `min_cells` cells (all of the
+    run's when it was not stopped by a tie)."""
+    assert replayed.ticks >= len(python_ticks) // 2 and replayed.cells > min_cells, \
+        (f"compared {replayed.ticks} of {len(python_ticks)} ticks and {replayed.cells} cells "
+         f"(at least half and more than {min_cells} expected): {replayed.tie}")
+    if not replayed.tie:
+        assert replayed.cells == cells_entered(python_ticks)
+
+
+def replay(board: HilBoard, maze, python_ticks: list, params: dict[str, float] | None = None,
+           label: str = "") -> Replayed:
+    """Feed the board the Python run's frames (recorded with the same `params`); assert equality
+    tick by tick, failures prefixed with `label`. A parting right after a tie (TIE_ULPS) ends the
+    replay with a warning."""
+    configure(board, maze, params or default_params())
+    cells = 0
+    running = None                       # the long command running and its first ACK
+    last_tie, tie = -TIE_TICKS - 1, ""   # the last tick that decided on a tie, and how
+    for number, python in enumerate(python_ticks, start=1):
+        if isinstance(python, Start):    # the Python side started a run before this tick
+            if running is not None:
+                _check_final_ack(board, running, label)
+            ack = board.command(python.command, *python.args)
+            assert ack.result == RESULT_IN_PROGRESS, f"{label}{python.command}: {ack}"
+            running = (python, ack)
+            board.drain()
+            events = event_tuples(board.take(protocol.Event))
+            assert events == python.events, \
+                f"{label}{python.command}: events {events}, Python {python.events}"
+            continue
+        if python.tie:
+            last_tie, tie = number, python.tie
+        answer, events = board.tick(number, python.sensors, len(python.events))
+        try:
+            check_tick(describe(label, number, python), python, answer, events)
+        except AssertionError as error:
+            if number - last_tie > TIE_TICKS:
+                raise
+            note = (f"{error} -- {number - last_tie} tick(s) after a decision on a tie "
+                    f"({tie}), which f32 may take the other way: replay stopped")
+            warnings.warn(note)
+            return Replayed(number - 1, cells, note)
+        cells += sum(1 for e in events if e[0] == CELL_ENTERED)
+    board.drain()
+    events = event_tuples(board.take(protocol.Event))
+    assert not events, f"{label}events after the last tick: {events}"
+    if running is not None and running[0].result is not None:
+        _check_final_ack(board, running, label)
+    return Replayed(len(python_ticks), cells)
