@@ -111,3 +111,16 @@ def test_no_product_code_reaches_beside_the_repository():
                  for number, line in enumerate(path.read_text().splitlines(), 1)
                  if '"shared"' in line or "../shared" in line or "parents[3]" in line]
     assert offenders == []
+
+
+def test_emu_url_takes_a_corpus_name():
+    from emulator.device import protocol_emu
+    from emulator.device.host_probe import HostProbe
+    protocol_emu.register()
+    host = HostProbe("emu://corpus-07?seed=1")
+    try:
+        hello = host.wait_name("HELLO", 10)
+        assert (hello.maze_width, hello.maze_height) == (16, 16)
+    finally:
+        host.close()
+        protocol_emu.shutdown()

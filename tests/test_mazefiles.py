@@ -142,3 +142,16 @@ def test_solve_expands_mazefiles_globs(upstream, env):
     done = gs(env, "solve", "--json", "mazefiles:classic/*")
     assert done.returncode == 0, done.stderr
     assert '"maze": "mazefiles:classic/alpha"' in done.stdout
+
+
+def test_emulate_and_emu_urls_take_mazefiles_names(upstream, env):
+    from emulator.device import protocol_emu
+    from emulator.device.host_probe import HostProbe
+    mazefiles.fetch(upstream.as_uri())
+    protocol_emu.register()
+    host = HostProbe("emu://mazefiles:classic/alpha?seed=1")
+    try:
+        assert host.wait_name("HELLO", 10).maze_width == 16
+    finally:
+        host.close()
+        protocol_emu.shutdown()
