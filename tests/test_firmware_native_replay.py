@@ -29,12 +29,15 @@ from tests.firmware_replay import (NativeHil, check_coverage, draw_params, recor
 pytestmark = pytest.mark.timeout(300)
 
 PAPER_SEEDS = replay_seeds((1, 2, 3, 4, 5, 6))
-# 16x16 mazes of the corpus (emulator/maze/corpus/INDEX.md): the three quick ones, loops, long
-# straights (multi-cell speed-run moves), many equal shortest paths
-CORPUS_MAZES = ("corpus-01", "corpus-02", "corpus-03", "corpus-12", "corpus-18", "corpus-24")
-CORPUS_SEEDS = (11, 12, 13, 15, 16, 17)
-CORPUS_CASES = (list(zip(CORPUS_SEEDS, CORPUS_MAZES)) if not os.environ.get("GS_REPLAY_SEED")
-                else [(seed, name) for seed in replay_seeds(()) for name in CORPUS_MAZES])
+# 16x16 mazes of the corpus (emulator/maze/corpus/INDEX.md), each with a seed of its own: the
+# three quick ones, loops, long straights (multi-cell speed-run moves), many equal shortest
+# paths; and seed 14 on corpus-02, whose parameters make the Python robot hit a wall and end its
+# exploration with RUN_FAILED (the board must fail the same way, at the same tick)
+CORPUS_CASES = [(17, "corpus-01"), (18, "corpus-02"), (11, "corpus-03"), (19, "corpus-12"),
+                (12, "corpus-18"), (16, "corpus-24"), (14, "corpus-02")]
+if os.environ.get("GS_REPLAY_SEED"):
+    CORPUS_CASES = [(seed, name) for seed in replay_seeds(())
+                    for name in dict.fromkeys(name for _, name in CORPUS_CASES)]
 DFS, FLOOD_FILL = 1, 0
 
 
