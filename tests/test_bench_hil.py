@@ -9,6 +9,7 @@ import time
 
 import pytest
 
+from emulator.maze import load_maze
 from groundstation.cli import main
 from tests.conftest import FIRMWARE_PACKAGES, IN_CI, require_tools
 
@@ -74,13 +75,34 @@ def test_bench_hil_paper_4x4_firmware_in_both_modes_against_the_emulator(capsys)
         assert ratio["emulator_sim_s_per_wall_s"] == emulator_speed
         assert ratio["ratio"] == pytest.approx(firmware_speed / emulator_speed, rel=1e-3)
     assert result["success"] is True
-    # oracles from outside the output: the test's own clock bounds the runs' wall time, and the
-    # three boards (the emulator's Python controller, the firmware in two modes) made the same
-    # moves, so their simulated times agree
+    # oracles from outside the output: the test's own clock bounds the runs' wall time, the
+    # shortest path is the test's own breadth-first search, and the three boards (the emulator's
+    # Python controller, the firmware in two modes) explored the same cells. (Their simulated
+    # times differ by the idle time between the host's commands, which depends on the load.)
     assert sum(row["wall_s"] for row in rows.values()) <= elapsed_s
-    emulator_sim_s = rows[("protocol", "emulator (emu://)")]["sim_s"]
+    shortest = shortest_cells(load_maze("paper-4x4"))
+    explored = {row["exploration_cells"] for row in rows.values()}
+    assert len(explored) == 1 and explored.pop() > shortest, rows
     for row in rows.values():
-        assert row["sim_s"] == pytest.approx(emulator_sim_s, rel=0.05), row
+        assert row["shortest_cells"] == row["speed_run_cells"] == shortest, row
+
+
+def shortest_cells(maze) -> int:
+    """Moves from the start cell (0, 0) to the nearest goal cell, breadth first."""
+    from emulator.maze.model import Direction
+
+    distance, frontier = {(0, 0): 0}, [(0, 0)]
+    while frontier:
+        cell = frontier.pop(0)
+        if cell in maze.goal:
+            return distance[cell]
+        for direction in Direction:
+            if not maze.has_wall(*cell, direction):
+                step = maze.neighbour(*cell, direction)
+                if step not in distance:
+                    distance[step] = distance[cell] + 1
+                    frontier.append(step)
+    raise AssertionError("the goal is unreachable")
 
 
 def test_bench_hil_bad_arguments_give_one_line_and_exit_2(capsys):
