@@ -11,6 +11,8 @@ import ctypes
 import subprocess
 from pathlib import Path
 
+from groundstation.sim.build import build_lock
+
 ARDUINO_DIR = Path(__file__).resolve().parent.parent / "arduino"
 LIBRARY_PATH = ARDUINO_DIR / "build" / "native" / "libmicromouse.so"
 
@@ -28,9 +30,12 @@ def _sources_newer_than_library() -> bool:
 
 
 def build() -> None:
-    if _sources_newer_than_library():
-        subprocess.run(["make", "-s", "-C", str(ARDUINO_DIR), "native"], check=True, timeout=300,
-                       capture_output=True)
+    """Builds the library when it is stale, under a file lock: pytest-xdist workers would
+    otherwise run make at once and load a library another one is still writing."""
+    with build_lock(LIBRARY_PATH.parent):
+        if _sources_newer_than_library():
+            subprocess.run(["make", "-s", "-C", str(ARDUINO_DIR), "native"], check=True,
+                           timeout=300, capture_output=True)
 
 
 def _buffer(data: bytes):
