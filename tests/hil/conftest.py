@@ -13,7 +13,13 @@ import pytest
 
 from conftest import IN_CI, require_tools
 from hil.boards import BoardPool, build_firmware
+from hil.groups import runs_first
 from hil.mazes import maze_name
+
+
+def pytest_collection_modifyitems(config, items):
+    """In each maze's xdist group the tests that run the maze first (tests/hil/groups.py)."""
+    runs_first(items)
 
 
 def _sim_firmware():
