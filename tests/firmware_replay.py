@@ -91,6 +91,7 @@ PARAM_FACTORS = {
        for term, spread in (("a", (0.99, 1.01)), ("b", (0.996, 1.004)), ("c", (0.965, 1.035)))},
 }
 SIDE_KP_RANGE = (0.05, 0.3)
+SEPARATION = 0.15
 
 
 def replay_seeds(default: tuple[int, ...]) -> tuple[int, ...]:
@@ -102,7 +103,8 @@ def replay_seeds(default: tuple[int, ...]) -> tuple[int, ...]:
     return tuple(int(seed) for seed in chosen.split(","))
 
 
-def _draw(rng: random.Random, name: str, values: dict[str, float]) -> float:
+def _range(name: str, values: dict[str, float]) -> tuple[float, float]:
+    """The sub-range `name` is drawn from (PARAM_FACTORS), within the schema's range."""
     param = PARAMS[PARAM_INDEX[name]]
     centre = param.default
     if name == "wheel_diameter_mm":          # the encoder's counts are whole: mm per count kept
@@ -110,25 +112,43 @@ def _draw(rng: random.Random, name: str, values: dict[str, float]) -> float:
     if name == "side_kp":
         low, high = SIDE_KP_RANGE
     else:
-        low, high = (factor * centre for factor in PARAM_FACTORS[name])
-        if low > high:                          # a negative default (the IR offsets c)
-            low, high = high, low
-    low, high = max(low, param.min), min(high, param.max)
-    if param.type == "F32":
+        low, high = sorted(factor * centre for factor in PARAM_FACTORS[name])  # c < 0: swapped
+    return max(low, param.min), min(high, param.max)
+
+
+def _draw(rng: random.Random, name: str, low: float, high: float) -> float:
+    if PARAMS[PARAM_INDEX[name]].type == "F32":
         return as_f32(rng.uniform(low, high))
     return float(rng.randint(math.ceil(low), math.floor(high)))
 
 
 def draw_params(seed: int) -> dict[str, float]:
-    """A parameter set for `seed`: each value distinct from its default and from all others."""
+    """A parameter set for `seed`: each value apart from its default and from every other value
+    by at least SEPARATION of the narrower sub-range of the two (so that a swap of any two, or a
+    default used in place of a parameter, moves the outputs)."""
     rng = random.Random(seed)
+    while True:                          # a set with no room left for a value: draw another
+        values = _draw_apart(rng)
+        if values is not None:
+            values["explore_until_proven"] = float(rng.randint(0, 1))
+            return values
+
+
+def _draw_apart(rng: random.Random) -> dict[str, float] | None:
     values: dict[str, float] = {}
+    widths: dict[str, float] = {}
     for name in (*PARAM_FACTORS, "side_kp"):
-        value = _draw(rng, name, values)
-        while value == PARAM_DEFAULTS[name] or value in values.values():
-            value = _draw(rng, name, values)
-        values[name] = value
-    values["explore_until_proven"] = float(rng.randint(0, 1))
+        low, high = _range(name, values)
+        width = high - low
+        others = [(PARAM_DEFAULTS[name], width)] + [(values[other], min(width, widths[other]))
+                                                   for other in values]
+        for _ in range(100):
+            value = _draw(rng, name, low, high)
+            if all(abs(value - other) >= SEPARATION * apart for other, apart in others):
+                break
+        else:
+            return None
+        values[name], widths[name] = value, width
     return values
 
 

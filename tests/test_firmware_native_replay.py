@@ -31,10 +31,10 @@ pytestmark = pytest.mark.timeout(300)
 PAPER_SEEDS = replay_seeds((1, 2, 3, 4, 5, 6))
 # 16x16 mazes of the corpus (emulator/maze/corpus/INDEX.md), each with a seed of its own: the
 # three quick ones, loops, long straights (multi-cell speed-run moves), many equal shortest
-# paths; and seed 14 on corpus-02, whose parameters make the Python robot hit a wall and end its
+# paths; and seed 13 on corpus-03, whose parameters make the Python robot hit a wall and end its
 # exploration with RUN_FAILED (the board must fail the same way, at the same tick)
-CORPUS_CASES = [(17, "corpus-01"), (18, "corpus-02"), (11, "corpus-03"), (19, "corpus-12"),
-                (12, "corpus-18"), (16, "corpus-24"), (14, "corpus-02")]
+CORPUS_CASES = [(11, "corpus-01"), (12, "corpus-02"), (14, "corpus-03"), (13, "corpus-12"),
+                (15, "corpus-18"), (16, "corpus-24"), (13, "corpus-03")]
 if os.environ.get("GS_REPLAY_SEED"):
     CORPUS_CASES = [(seed, name) for seed in replay_seeds(())
                     for name in dict.fromkeys(name for _, name in CORPUS_CASES)]

@@ -26,8 +26,8 @@ from tests.sim_support import require_sim_tools
 
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(300)]
 
-CASES = [("paper-4x4", seed, 5) for seed in replay_seeds((10,))] + \
-        [("corpus-01", seed, 25) for seed in replay_seeds((9,))]
+CASES = [("paper-4x4", seed, 5) for seed in replay_seeds((8,))] + \
+        [("corpus-01", seed, 25) for seed in replay_seeds((27,))]
 
 
 @pytest.fixture(scope="module")
