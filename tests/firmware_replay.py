@@ -2,19 +2,22 @@
 (tests/test_firmware_native_replay.py) and the AVR (tests/test_firmware_sim_replay.py) tests.
 
 - `draw_params(seed)`: a randomized parameter set from a seeded RNG: every parameter the
-  controller reads gets a value of its own, distinct from its default and from every other one,
-  within a sub-range around its default where the robot still drives and senses sensibly (so
-  swapping two parameters, dropping a term or scaling a constant changes the outputs).
-- `record_python_run(maze, params, ...)`: the Python controller closing its loop through the
-  physics (exploration, then the speed run): each tick's sensor frame and the controller's
-  answer, with the PWM it computed before rounding.
+  controller reads gets a value of its own, apart from its default and from every other one
+  (SEPARATION), within a sub-range around its default where the robot still drives and senses
+  sensibly (so swapping two parameters, dropping a term or scaling a constant changes the
+  outputs).
+- `record_python_run(maze, max_ticks, params, ...)`: the Python controller closing its loop
+  through the physics (exploration, then the speed run): each tick's sensor frame and the
+  controller's answer, with the PWM it computed before rounding and any decision it took on a
+  tie (TIE_ULPS).
 - `HilBoard`: a firmware build as a HIL board (parameters and commands over its serial line, one
   HIL_SENSOR per tick, its HIL_ACTUATOR and EVENTs back); `NativeHil` and `SimHil` (the AVR ELF
   under simavr in lock-step) supply the transport.
 - `replay(board, maze, ticks, params, label)`: feeds the board the recorded frames and asserts,
   tick by tick, the same state, motor modes, PWM and events. The PWM must be equal, except by one
   step where Python's unrounded value lies within `ROUNDING_MARGIN_PWM` of a rounding boundary
-  (f32 on the board, f64 in Python: only there may the two round apart).
+  (f32 on the board, f64 in Python: only there may the two round apart). A parting right after
+  a tie ends the replay with a warning; `check_coverage` then asks for at least half the run.
 """
 from __future__ import annotations
 
@@ -36,10 +39,10 @@ from emulator.controller.profile import PROFILE_DECEL, stopping_counts
 PARAM_INDEX = {param.name: index for index, param in enumerate(PARAMS)}
 PARAM_DEFAULTS = {param.name: param.default for param in PARAMS}
 CELL_ENTERED = enum_value("EventKind", "CELL_ENTERED")
-RUN_ENDS = {enum_value("EventKind", "RUN_FINISHED"): "OK", enum_value("EventKind", "RUN_FAILED"): "FAILED"}
+RUN_ENDS = {enum_value("EventKind", "RUN_FINISHED"): "OK",       # the Result of the final ACK
+            enum_value("EventKind", "RUN_FAILED"): "FAILED"}
 RESULT_OK = enum_value("Result", "OK")
 RESULT_IN_PROGRESS = enum_value("Result", "IN_PROGRESS")
-MODE_DRIVE = 0
 STATE_NAMES = ("IDLE", "SENSE_UPDATE", "EXECUTE_TURN", "EXECUTE_FORWARD", "ALIGN_FRONT",
                "REACHED_GOAL")
 PWM_LIMIT = 255
