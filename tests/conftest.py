@@ -81,7 +81,25 @@ def pytest_report_header(config):
             f"(replay: pytest --hypothesis-seed={seed})"]
 
 
+MAX_TEST_TIMEOUT_S = 300      # one hang must not eat the run
+
+
+def _too_long_timeouts(items) -> list[str]:
+    found = []
+    for item in items:
+        marker = item.get_closest_marker("timeout")
+        seconds = marker.args[0] if marker and marker.args else \
+            (marker.kwargs.get("timeout") if marker else None)
+        if seconds is not None and float(seconds) > MAX_TEST_TIMEOUT_S:
+            found.append(f"{item.nodeid}: timeout {seconds} s")
+    return found
+
+
 def pytest_collection_modifyitems(config, items):
+    too_long = _too_long_timeouts(items)
+    if too_long:
+        raise pytest.UsageError(f"per-test timeouts are at most {MAX_TEST_TIMEOUT_S} s; over it: "
+                                + "; ".join(too_long[:5]) + (" ..." if len(too_long) > 5 else ""))
     for item in items:
         name = item.path.name
         if name.startswith(FIRMWARE_MODULE_PREFIXES) or FIRMWARE_FIXTURES & set(item.fixturenames):

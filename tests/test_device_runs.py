@@ -41,7 +41,7 @@ def test_paper_maze_every_target_and_back(algorithm):
         check(run_exploration(robot, algorithm, target, max_sim_s=400))
 
 
-@pytest.mark.timeout(600)
+@pytest.mark.timeout(300)
 @pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_SAMPLE, CLASSIC_SAMPLE))
 @pytest.mark.parametrize("algorithm", ["floodfill", "dfs"])
 def test_16x16_maze_search_and_return(maze_spec, algorithm):
@@ -50,7 +50,7 @@ def test_16x16_maze_search_and_return(maze_spec, algorithm):
     check(run_exploration(robot, algorithm, max_sim_s=3000))
 
 
-@pytest.mark.timeout(600)
+@pytest.mark.timeout(300)
 @pytest.mark.parametrize("maze_spec", maze_cases(CORPUS_PROVEN, CLASSIC_SAMPLE[:1]))
 def test_16x16_maze_proven_exploration_then_speed_run(maze_spec):
     from emulator.cellsim import optimal_cells

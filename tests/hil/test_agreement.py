@@ -11,7 +11,7 @@ from groundstation.hil.expected import emulator_run, first_difference
 from hil.groups import per_maze
 from hil.mazes import HIL_MAZES, maze_name
 
-pytestmark = pytest.mark.timeout(900)
+pytestmark = pytest.mark.timeout(300)
 
 
 @pytest.mark.parametrize("name", per_maze(HIL_MAZES[:2]))

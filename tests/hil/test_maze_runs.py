@@ -17,7 +17,7 @@ from hil.boards import GS, REPO
 from hil.groups import per_maze
 from hil.mazes import HIL_MAZES
 
-pytestmark = pytest.mark.timeout(900)
+pytestmark = pytest.mark.timeout(300)
 
 
 def assert_solved(outcome) -> None:

@@ -15,7 +15,7 @@ from hil.groups import per_maze
 from hil.mazes import HIL_MAZES
 from hil.test_maze_runs import assert_solved
 
-pytestmark = [pytest.mark.firmware, pytest.mark.timeout(1200)]
+pytestmark = [pytest.mark.firmware, pytest.mark.timeout(300)]
 
 
 REGION_TICK, REGION_FLOOD = 1, 2
