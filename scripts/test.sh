@@ -19,13 +19,13 @@ PYTEST=(python -m pytest -q -p no:cacheprovider)
 status=0
 if [ "${1:-}" = "--quick" ]; then
     shift
-    "${PYTEST[@]}" -n "$JOBS" -m "not slow" "$@" || status=$?
+    "${PYTEST[@]}" -n "$JOBS" --dist loadgroup -m "not slow" "$@" || status=$?
     exit $status
 fi
 if [ $# -gt 0 ]; then
     exec "${PYTEST[@]}" "$@"
 fi
-"${PYTEST[@]}" -n "$JOBS" || status=$?
+"${PYTEST[@]}" -n "$JOBS" --dist loadgroup || status=$?
 # The HIL suite again, against the firmware in simavr (it ran against the emulator above):
 # protocol HIL and pin-level co-simulation on paper-4x4 and three corpus mazes, one xdist group per
 # maze so that each run is made once.
