@@ -75,10 +75,22 @@ def pytest_configure(config):
     config.pluginmanager.register(MazeTiers(), "maze-tiers")
 
 
-def pytest_report_header(config):
+def _seed_line(config) -> str:
     seed = config.hypothesis_seed_used
-    return [f"hypothesis: profile {settings.get_current_profile_name()}, seed {seed} "
-            f"(replay: pytest --hypothesis-seed={seed})"]
+    return (f"hypothesis: profile {settings.get_current_profile_name()}, seed {seed} "
+            f"(replay: pytest --hypothesis-seed={seed})")
+
+
+def pytest_report_header(config):
+    return [_seed_line(config)]
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    """Again at the end, where `-q` (the test command) shows it too: the seed and the maze tiers."""
+    if getattr(config, "workerinput", None) is None:
+        import maze_tiers
+        terminalreporter.write_line(_seed_line(config))
+        terminalreporter.write_line(maze_tiers.header_line())
 
 
 MAX_TEST_TIMEOUT_S = 300      # one hang must not eat the run

@@ -18,14 +18,19 @@ FUZZ_DIR = REPO / "fuzz"
 BUILD = FUZZ_DIR / "build"
 SMOKE_S = {"fuzz_decoder": 20, "fuzz_firmware": 40}
 
-pytestmark = [pytest.mark.timeout(300), pytest.mark.slow]
+# one worker runs them all (they share fuzz/build: its corpora, artifacts and binaries)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.xdist_group("fuzz-build")]
 
 
 @pytest.fixture(scope="module")
 def fuzz_build():
+    from groundstation.sim.build import build_lock
+
     require_tools("clang++", "make")
-    result = subprocess.run(["make", "-s", "-C", str(FUZZ_DIR), "build", "seeds"],
-                            capture_output=True, text=True, timeout=300)
+    with build_lock(BUILD):     # parallel workers: one make at a time in fuzz/build
+        result = subprocess.run(["make", "-s", "-C", str(FUZZ_DIR), "build", "seeds"],
+                                capture_output=True, text=True, timeout=300)
+        (BUILD / "artifacts").mkdir(exist_ok=True)
     assert result.returncode == 0, f"make -C fuzz build failed:\n{result.stdout}\n{result.stderr}"
     return BUILD
 
@@ -43,7 +48,6 @@ def executed_runs(output: str) -> int:
 
 @pytest.mark.parametrize("target", ["fuzz_decoder", "fuzz_firmware"])
 def test_libfuzzer_target_finds_nothing(fuzz_build, target):
-    (BUILD / "artifacts").mkdir(exist_ok=True)
     seconds = SMOKE_S[target]
     code, output = run_fuzzer([str(BUILD / target), f"-max_total_time={seconds}",
                                "-print_final_stats=1", "-max_len=4096",
