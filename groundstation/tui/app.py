@@ -207,6 +207,9 @@ class GroundStationApp(App):
             for line in new_logs[-50:]:
                 log.write_line(log_text(line))
             self._logs_shown = len(view.logs)
+        if self._changed("params", view.version_params):
+            # the table shows what the board sent; its rows update in place (the cursor stays)
+            self.query_one("#params-pane").fill_table()
 
     def _robot_cell(self) -> int:
         m = self.view.telemetry

@@ -18,6 +18,7 @@ from textual.widgets import Button, DataTable, Input, Label
 from protocol.schema import PARAMS
 
 PARAM_TYPES = ("U8", "U16", "I16", "F32")
+COLUMNS = ("name", "value", "min", "max", "unit", "default")
 
 
 def check_value(meta, text: str) -> float:
@@ -59,7 +60,8 @@ class ParamsPane(Vertical):
 
     def compose(self) -> ComposeResult:
         table = DataTable(id="param-table", cursor_type="row", zebra_stripes=True)
-        table.add_columns("name", "value", "min", "max", "unit", "default")
+        for column in COLUMNS:
+            table.add_column(column, key=column)
         yield table
         with Horizontal(id="param-edit"):
             yield Label("value ", id="param-name")
@@ -82,14 +84,28 @@ class ParamsPane(Vertical):
             return {m.name: m for m in sorted(self.view.params.values(), key=lambda m: m.index)}
         return {p.name: p for p in PARAMS}
 
-    def fill_table(self) -> None:
+    def fill_table(self, read_back: dict | None = None) -> None:
+        """Show every parameter; `read_back` (name -> value the board answered a set with) wins
+        over the view, whose PARAM_VALUE may still be on its way. The rows are updated in place,
+        so the cursor, and with it the parameter being edited, stays where the user put it."""
         table = self.query_one("#param-table", DataTable)
-        table.clear()
+        read_back = read_back or {}
+        rows = {}
         for name, meta in self.metadata().items():
-            value = getattr(meta, "value", None)
+            value = read_back.get(name, getattr(meta, "value", None))
             shown = format_value(value, meta.type) if value is not None else "?"
-            table.add_row(name, shown, f"{meta.min:g}", f"{meta.max:g}", meta.unit,
-                          f"{meta.default:g}", key=name)
+            rows[name] = (name, shown, f"{meta.min:g}", f"{meta.max:g}", meta.unit,
+                          f"{meta.default:g}")
+        if [key.value for key in table.rows] == list(rows):
+            for name, cells in rows.items():
+                for column, cell in zip(COLUMNS[1:], cells[1:]):
+                    table.update_cell(name, column, cell)
+            return
+        table.clear()
+        for name, cells in rows.items():
+            table.add_row(*cells, key=name)
+        if self.selected in rows:
+            table.move_cursor(row=table.get_row_index(self.selected))
 
     def set_status(self, text: str) -> None:
         self.query_one("#param-status", Label).update(text)
@@ -121,13 +137,19 @@ class ParamsPane(Vertical):
         try:
             read_back = self.source.set_param(name, value)
             text = f"{name} = {read_back:g} (read back from the board)"
+            answered = {name: read_back}
         except Exception as error:
-            text = f"{name}: {error}"
-        self.app.call_from_thread(self._after_change, text)
+            text, answered = f"{name}: {error}", None
+        self.app.call_from_thread(self._after_change, text, answered)
 
-    def _after_change(self, text: str) -> None:
+    def _after_change(self, text: str, read_back: dict | None = None) -> None:
+        """The board's answer to a set is the value it holds now: the view keeps it too, so
+        that a refresh before (or without) the PARAM_VALUE frame does not show the old one."""
+        for index, meta in list(self.view.params.items()):
+            if read_back and meta.name in read_back:
+                self.view.params[index] = meta._replace(value=read_back[meta.name])
         self.set_status(text)
-        self.fill_table()
+        self.fill_table(read_back)
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         handlers = {"param-read": self.read_all, "param-save": self.save_eeprom,
@@ -205,12 +227,12 @@ class ParamsPane(Vertical):
 
     @work(thread=True, group="params")
     def send_many(self, values: dict) -> None:
-        failures = []
+        failures, answered = [], {}
         for name, value in values.items():
             try:
-                self.source.set_param(name, value)
+                answered[name] = self.source.set_param(name, value)
             except Exception as error:
                 failures.append(f"{name}: {error}")
         text = (f"loaded {len(values) - len(failures)} of {len(values)}"
                 + (": " + "; ".join(failures[:3]) if failures else " (read back)"))
-        self.app.call_from_thread(self._after_change, text)
+        self.app.call_from_thread(self._after_change, text, answered)

@@ -1,0 +1,60 @@
+"""The parameter editor driven key by key through Textual's pilot, as a user drives it: the row the
+user picked stays the one that is written, however many times Enter is pressed, and the table shows
+the value the board read back (issue 20, defect 1: a set moved the editor's target to the first
+row, and a second Enter wrote control_period_ms)."""
+from __future__ import annotations
+
+import pytest
+
+import protocol
+from groundstation.tui.app import GroundStationApp
+from tests.test_tui_app import four_by_four_view, settle
+from tests.tui_sources import ScriptedSource
+
+pytestmark = pytest.mark.timeout(60)
+NAMES = [param.name for param in protocol.PARAMS]
+
+
+class LateParamValueSource(ScriptedSource):
+    """A board whose PARAM_VALUE after a set is lost (the ACK carries the read-back value): the
+    table must show what set_param answered, not wait for a frame that never comes."""
+
+    def set_param(self, name, value):
+        self._record("set_param", name, value)
+        self.params[name] = value
+        return value
+
+
+def value_cell(app, name: str) -> str:
+    table = app.query_one("#param-table")
+    return str(table.get_row(name)[1])          # the columns: name, value, min, max, ...
+
+
+@pytest.mark.parametrize("source_type", [ScriptedSource, LateParamValueSource])
+async def test_enter_twice_writes_the_row_the_user_picked(source_type):
+    source = source_type()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("3")
+        pane = app.query_one("#params-pane")
+        pane.read_all()
+        await settle(pilot, app, lambda: len(app.view.params) == len(NAMES))
+        await settle(pilot, app, lambda: value_cell(app, NAMES[0]) != "?")
+        app.query_one("#param-table").focus()
+        target = "kd_straight"
+        for _ in range(NAMES.index(target)):
+            await pilot.press("down")
+        await pilot.press("enter")                       # pick the row: the value box takes focus
+        assert pane.selected == target
+        await pilot.press("5", "enter")
+        await settle(pilot, app, lambda: ("set_param", target, 5.0) in source.calls)
+        await settle(pilot, app, lambda: "read back" in str(app.query_one("#param-status").render()))
+        await pilot.pause(0.2)
+        assert pane.selected == target
+        assert value_cell(app, target) == "5"
+        await pilot.press("enter")                       # the same value again, the same row
+        await settle(pilot, app, lambda: source.calls.count(("set_param", target, 5.0)) == 2)
+        await pilot.pause(0.2)
+        sets = [call for call in source.calls if call[0] == "set_param"]
+        assert sets == [("set_param", target, 5.0)] * 2, sets
+        assert app.query_one("#param-table").cursor_row == NAMES.index(target)
