@@ -58,3 +58,50 @@ async def test_enter_twice_writes_the_row_the_user_picked(source_type):
         sets = [call for call in source.calls if call[0] == "set_param"]
         assert sets == [("set_param", target, 5.0)] * 2, sets
         assert app.query_one("#param-table").cursor_row == NAMES.index(target)
+
+
+async def test_run_keys_do_nothing_on_the_params_tab_and_digits_edit_the_row():
+    """Issue 20, defect 2: `e` on a selected parameter row started an exploration and `2`
+    switched tabs. On the Params tab the run keys are off and a digit starts the edit; the
+    emergency stop still works; Esc leaves the editor and the tab keys work again."""
+    source = ScriptedSource()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("3")
+        pane = app.query_one("#params-pane")
+        app.query_one("#param-table").focus()
+        await pilot.press("down", "down")
+        assert pane.selected == NAMES[2]
+        await pilot.press("e", "d", "r", "f", "m")
+        await pilot.pause(0.3)
+        moving = {"explore", "return_to_start", "speed_run", "reset_maze"}
+        assert not [call for call in source.calls if call[0] in moving], source.calls
+        await pilot.press("2")
+        assert app.query_one("TabbedContent").active == "params"
+        field = app.query_one("#param-input")
+        assert field.has_focus and field.value == "2"
+        await pilot.press("space")
+        await settle(pilot, app, lambda: ("estop",) in source.calls)   # space in the value box
+        assert field.value == "2"
+        await pilot.press("escape", "1")
+        assert app.query_one("TabbedContent").active == "run"
+        await pilot.press("e")
+        await settle(pilot, app, lambda: ("explore", 0, None) in source.calls)
+
+
+@pytest.mark.parametrize("tab, box", [("3", "param-input"), ("3", "param-file"),
+                                      ("4", "cal-distances"), ("4", "cal-samples"),
+                                      ("4", "cal-file")])
+async def test_space_in_any_text_box_is_the_emergency_stop(tab, box):
+    """A focused Input took the space bar as text: the emergency stop did nothing while the user
+    typed a value (found while testing defect 2)."""
+    source = ScriptedSource()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=(160, 50)) as pilot:
+        await pilot.press(tab)
+        field = app.query_one(f"#{box}")
+        field.focus()
+        before = field.value
+        await pilot.press("space")
+        await settle(pilot, app, lambda: ("estop",) in source.calls)
+        assert field.value == before

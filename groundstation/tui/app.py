@@ -66,6 +66,10 @@ class BoardCommands(Provider):
                           lambda action=action: app.run_action(action), help=help_text)
 
 
+# actions that start or change a run: never from the parameter editor (see check_action)
+MOVING_ACTIONS = frozenset({"explore", "return_to_start", "speed_run", "reset_maze", "ask_target"})
+
+
 class GroundStationApp(App):
     TITLE = "micromouse ground station"
     COMMANDS = App.COMMANDS | {BoardCommands}
@@ -285,6 +289,14 @@ class GroundStationApp(App):
     def action_toggle_truth(self) -> None:
         maze = self.query_one(MazeView)
         maze.show_truth = not maze.show_truth
+
+    def check_action(self, action: str, parameters: tuple) -> bool | None:
+        """The keys that move the robot are off on the Params tab, where letters and digits are
+        edits (the footer greys them): a run starts from another tab (1: Run), deliberately.
+        Stop and the emergency stop work everywhere."""
+        if action in MOVING_ACTIONS and self.query_one(TabbedContent).active == "params":
+            return False
+        return True
 
     def action_show_tab(self, tab: str) -> None:
         self.query_one(TabbedContent).active = tab

@@ -13,6 +13,8 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, DataTable, Input, Label, Select, Static
 
+from groundstation.tui.widgets.estop_input import EstopInput
+
 from groundstation.calibration import (
     DEFAULT_SAMPLES, SENSOR_NAMES, CalibrationSession, parse_distances,
 )
@@ -42,9 +44,9 @@ class CalibrationPane(VerticalScroll):
     def compose(self) -> ComposeResult:
         with Horizontal(id="cal-settings"):
             yield Label("distances cm ")
-            yield Input(value="1-10", id="cal-distances")
+            yield EstopInput(value="1-10", id="cal-distances")
             yield Label(" samples ")
-            yield Input(value=str(DEFAULT_SAMPLES), id="cal-samples")
+            yield EstopInput(value=str(DEFAULT_SAMPLES), id="cal-samples")
             yield Select([(name, i) for i, name in enumerate(SENSOR_NAMES)], value=0,
                          allow_blank=False, id="cal-sensor")
             yield Button("New session", id="cal-new")
@@ -52,7 +54,7 @@ class CalibrationPane(VerticalScroll):
             yield Button("Sample", id="cal-sample", variant="primary")
             yield Button("Fit", id="cal-fit-button")
             yield Button("Save to board", id="cal-save-board")
-            yield Input(value="calibration.json", id="cal-file", classes="file")
+            yield EstopInput(value="calibration.json", id="cal-file", classes="file")
             yield Button("Save file", id="cal-save-file")
             yield Button("Export CSV", id="cal-export")
         yield Label("", id="cal-prompt")

@@ -15,10 +15,13 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, DataTable, Input, Label
 
+from groundstation.tui.widgets.estop_input import EstopInput
+
 from protocol.schema import PARAMS
 
 PARAM_TYPES = ("U8", "U16", "I16", "F32")
 COLUMNS = ("name", "value", "min", "max", "unit", "default")
+EDIT_START_CHARACTERS = frozenset("0123456789.-")
 
 
 def check_value(meta, text: str) -> float:
@@ -65,12 +68,12 @@ class ParamsPane(Vertical):
         yield table
         with Horizontal(id="param-edit"):
             yield Label("value ", id="param-name")
-            yield Input(placeholder="select a row, type a value, Enter", id="param-input")
+            yield EstopInput(placeholder="select a row, type a value, Enter", id="param-input")
         with Horizontal(id="param-buttons"):
             yield Button("Read all", id="param-read")
             yield Button("Save to EEPROM", id="param-save")
             yield Button("Reset defaults", id="param-reset")
-            yield Input(value="params.json", id="param-file")
+            yield EstopInput(value="params.json", id="param-file")
             yield Button("Save file", id="param-save-file")
             yield Button("Load file", id="param-load-file")
         yield Label("", id="param-status")
@@ -109,6 +112,22 @@ class ParamsPane(Vertical):
 
     def set_status(self, text: str) -> None:
         self.query_one("#param-status", Label).update(text)
+
+    def on_key(self, event) -> None:
+        """On a selected row, a digit, point or minus starts the edit (it would otherwise switch
+        tabs); Esc leaves the editor, so that the tab keys work again."""
+        table = self.query_one("#param-table", DataTable)
+        if event.key == "escape":
+            self.app.set_focus(None)
+            event.stop()
+        elif table.has_focus and self.selected and event.character and \
+                event.character in EDIT_START_CHARACTERS:
+            field = self.query_one("#param-input", Input)
+            field.value = event.character
+            field.cursor_position = len(field.value)
+            field.focus()
+            event.stop()
+            event.prevent_default()
 
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
         if event.row_key is not None:

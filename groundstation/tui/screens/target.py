@@ -7,6 +7,8 @@ from textual.containers import Vertical
 from textual.screen import ModalScreen
 from textual.widgets import Input, Label
 
+from groundstation.tui.widgets.estop_input import EstopInput
+
 
 def parse_target(text: str, width: int, height: int) -> tuple[int, int] | None:
     """'3,2' -> (3, 2); '' -> None (the maze goal); raises ValueError saying what is wrong."""
@@ -29,7 +31,7 @@ class TargetDialog(ModalScreen):
     def compose(self) -> ComposeResult:
         with Vertical():
             yield Label("Target cell X,Y (empty: the maze goal)")
-            yield Input(placeholder="e.g. 3,2", id="target-input")
+            yield EstopInput(placeholder="e.g. 3,2", id="target-input")
             yield Label("", id="target-error")
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
