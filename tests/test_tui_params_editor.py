@@ -105,3 +105,29 @@ async def test_space_in_any_text_box_is_the_emergency_stop(tab, box):
         await pilot.press("space")
         await settle(pilot, app, lambda: ("estop",) in source.calls)
         assert field.value == before
+
+
+class LatchedBoard(ScriptedSource):
+    """A board with its emergency stop latched: it refuses a return with BAD_STATE, as the
+    firmware and the emulator do."""
+
+    def return_to_start(self):
+        from groundstation.link import BoardRefused
+        self._record("return_to_start")
+        ack = protocol.Ack(acked_type=0, acked_seq=1, result=5, progress_pct=0, detail=-1)
+        raise BoardRefused("the board refused RETURN: BAD_STATE (not possible in the current "
+                           "state (e.g. a speed run before exploring))", ack)
+
+
+async def test_a_refusal_after_an_emergency_stop_says_what_to_press():
+    """Issue 20, defect 6: `r` after space answered with the ACK's words, cut off, no key named."""
+    source = LatchedBoard()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=(100, 30)) as pilot:
+        source.deliver(protocol.Telemetry(time_ms=100, flags=8, phase=7))
+        await pilot.press("space")
+        await settle(pilot, app, lambda: app.view.telemetry is not None)
+        await pilot.press("r")
+        await settle(pilot, app, lambda: "refused" in app.last_status)
+        assert app.last_status == ("return to start: refused, the emergency stop is latched: "
+                                   "press s to clear it")

@@ -19,6 +19,7 @@ from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.widgets import Footer, Header, Log, TabbedContent, TabPane
 
 from groundstation.tui.model import RobotView, event_text, log_text
+from groundstation.tui.refusals import refusal_text
 from groundstation.tui.source import BoardSource
 from groundstation.tui.widgets.ir_bars import IrBars
 from groundstation.tui.widgets.maze_view import MazeView
@@ -231,7 +232,7 @@ class GroundStationApp(App):
         try:
             result = function(*args)
         except Exception as error:  # a failed command is reported, never fatal
-            self.call_from_thread(self.status, f"{label}: {error}")
+            self.call_from_thread(self.status, refusal_text(label, error, self.view))
             return
         elapsed_ms = (time.monotonic() - started) * 1000
         text = f"{label}: {result}" if result not in (None, True) else f"{label}: ok"
