@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import protocol
 from protocol import as_f32, enum_value
-from protocol.schema import PARAMS
+from protocol.schema import ENUM_BY_NAME, PARAMS
 from emulator.controller.controller import (STATE_ALIGN_FRONT, STATE_EXECUTE_FORWARD,
                                             STATE_SENSE_UPDATE)
 from emulator.controller.motion import (ALIGN_MEASURE_TICKS, ALIGN_SQUARE_MIN_MM,
@@ -43,8 +43,7 @@ RUN_ENDS = {enum_value("EventKind", "RUN_FINISHED"): "OK",       # the Result of
             enum_value("EventKind", "RUN_FAILED"): "FAILED"}
 RESULT_OK = enum_value("Result", "OK")
 RESULT_IN_PROGRESS = enum_value("Result", "IN_PROGRESS")
-STATE_NAMES = ("IDLE", "SENSE_UPDATE", "EXECUTE_TURN", "EXECUTE_FORWARD", "ALIGN_FRONT",
-               "REACHED_GOAL")
+ROBOT_STATE = ENUM_BY_NAME["RobotState"]
 PWM_LIMIT = 255
 # how near a rounding boundary (x.5) Python's unrounded PWM must be for the board to round it
 # the other way: f32 against f64 differ by far less (the largest seen: about 1e-4)
@@ -468,7 +467,7 @@ class SimHil(HilBoard):
 def describe(label: str, number: int, python: Tick) -> str:
     x, y, h = python.cell
     return (f"{label}tick {number} (t = {python.sensors.time_ms} ms, Python in "
-            f"{STATE_NAMES[python.state]} at ({x},{y}) facing {'NESW'[h]})")
+            f"{ROBOT_STATE.name_of(python.state)} at ({x},{y}) facing {'NESW'[h]})")
 
 
 def _pwm_agrees(board: int, python: int, unrounded: float | None) -> bool:
@@ -481,7 +480,7 @@ def _pwm_agrees(board: int, python: int, unrounded: float | None) -> bool:
 
 def check_tick(where: str, python: Tick, answer, events: list) -> None:
     """The board's answer to one tick against Python's."""
-    assert answer.state == python.state, f"{where}: the firmware is in {STATE_NAMES[answer.state]}"
+    assert answer.state == python.state, f"{where}: the firmware is in {ROBOT_STATE.name_of(answer.state)}"
     assert (answer.mode_left, answer.mode_right) == python.modes, \
         f"{where}: motor modes {answer.mode_left, answer.mode_right}, Python {python.modes}"
     unrounded = python.unrounded_pwm or (None, None)

@@ -22,18 +22,20 @@ def builtin_names() -> list[str]:
     return sorted(item.name[:-4] for item in folder.iterdir() if item.name.endswith(".txt"))
 
 
-def load_builtin(name: str) -> Maze:
-    text = resources.files(BUILTIN_PACKAGE).joinpath(name + ".txt").read_text()
+def _named(text: str, name: str) -> Maze:
+    """A maze shipped in the package as text, named by its name rather than a path."""
     maze = parse_text(text, name)
     maze.name = name
     return maze
 
 
+def load_builtin(name: str) -> Maze:
+    return _named(resources.files(BUILTIN_PACKAGE).joinpath(name + ".txt").read_text(), name)
+
+
 def load_corpus(name: str) -> Maze:
     """A maze of the project's test corpus by name (`corpus-01` ...; see corpus_names())."""
-    maze = parse_text(corpus_text(name), name)
-    maze.name = name
-    return maze
+    return _named(corpus_text(name), name)
 
 
 def named_mazes() -> list[str]:

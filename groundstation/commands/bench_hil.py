@@ -72,14 +72,14 @@ def parse_modes(text: str) -> list[str]:
     return list(dict.fromkeys(modes))
 
 
-def load_mazes(text: str) -> list[tuple[str, str, object]]:
-    """(name, what load_maze took, Maze) per name in --mazes; UserError naming a bad one."""
+def load_mazes(text: str) -> list[tuple[str, object]]:
+    """(name, Maze) per name in --mazes (any name load_maze takes); UserError naming a bad one."""
     from emulator.maze import MazeError, load_maze
 
     mazes = []
     for name in dict.fromkeys(_split(text, "mazes")):
         try:
-            mazes.append((name, name, load_maze(name)))
+            mazes.append((name, load_maze(name)))
         except (MazeError, OSError) as error:
             raise UserError(f"--mazes {name}: {error}") from None
     return mazes
@@ -214,10 +214,10 @@ def run(args) -> int:
     started = time.monotonic()
     previous_sigterm = _interrupt_on_sigterm()
     try:
-        for name, path, maze in mazes:
+        for name, maze in mazes:
             _note(f"{name}: emulator (emu://), protocol HIL")
             rows.append(outcome_row(name, "protocol", EMULATOR_BOARD,
-                                    _emulator_run(path, maze, options)))
+                                    _emulator_run(name, maze, options)))
             _note_row(rows[-1])
             for mode in modes:
                 _note(f"{name}: firmware under simavr, {mode}")
@@ -230,7 +230,7 @@ def run(args) -> int:
     finally:
         if previous_sigterm is not None:
             signal.signal(signal.SIGTERM, previous_sigterm)
-    result = {"elf": str(elf), "modes": modes, "mazes": [name for name, _, _ in mazes],
+    result = {"elf": str(elf), "modes": modes, "mazes": [name for name, _ in mazes],
               "total_wall_s": round(time.monotonic() - started, 1), "rows": rows,
               "ratios": ratios(rows), "success": all(row["success"] for row in rows)}
     if args.json:

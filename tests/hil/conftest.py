@@ -14,7 +14,6 @@ import pytest
 from conftest import IN_CI, require_tools
 from hil.boards import BoardPool, build_firmware
 from hil.groups import runs_first
-from hil.mazes import maze_name
 
 
 def pytest_collection_modifyitems(config, items):
@@ -82,9 +81,8 @@ def protocol_runs(board_pool):
 
     def run(name: str):
         if name not in outcomes:
-            path = maze_name(name)
-            board = board_pool.board_for(path)
-            outcomes[name] = run_protocol(board.client, load_maze(path), HilOptions(), say=print)
+            board = board_pool.board_for(name)
+            outcomes[name] = run_protocol(board.client, load_maze(name), HilOptions(), say=print)
         return outcomes[name]
     return run
 
@@ -104,7 +102,7 @@ def pin_runs(board_kind, firmware_elf, board_pool):
     def run(name: str):
         if name not in outcomes:
             board_pool.release_simulator()
-            with PinCosim(firmware_elf, load_maze(maze_name(name))) as cosim:
+            with PinCosim(firmware_elf, load_maze(name)) as cosim:
                 outcomes[name] = cosim.run(HilOptions(), say=print)
         return outcomes[name]
     return run

@@ -9,7 +9,7 @@ import pytest
 from emulator.maze import load_maze
 from groundstation.hil.expected import emulator_run, first_difference
 from hil.groups import per_maze
-from hil.mazes import HIL_MAZES, maze_name
+from hil.mazes import HIL_MAZES
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -17,7 +17,7 @@ pytestmark = pytest.mark.timeout(300)
 @pytest.mark.parametrize("name", per_maze(HIL_MAZES[:2]))
 def test_board_and_emulator_make_the_same_moves(protocol_runs, name):
     outcome = protocol_runs(name)
-    emulator_exploration, emulator_speed_run = emulator_run(load_maze(maze_name(name)),
+    emulator_exploration, emulator_speed_run = emulator_run(load_maze(name),
                                                             "floodfill", None)
     assert len(emulator_exploration) > 0 and len(emulator_speed_run) > 0
     assert first_difference(outcome.exploration_moves, emulator_exploration) is None

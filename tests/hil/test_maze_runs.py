@@ -1,7 +1,7 @@
 """Full maze runs through the HIL loop (the host's physics, the board's controller): reach the
 goal, return to the start, and a speed run along the true shortest path, with no collision,
-entering exactly the cells the cell-level simulator enters, on paper-4x4 and three classic 16x16
-mazes, with the board's control tick within issue 7's budget (not the emulator's); and `gs hil`
+entering exactly the cells the cell-level simulator enters, on paper-4x4 and the three quick
+corpus mazes, with the board's control tick within issue 7's budget (not the emulator's); and `gs hil`
 itself, run as a user runs it."""
 from __future__ import annotations
 

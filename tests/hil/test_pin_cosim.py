@@ -1,7 +1,7 @@
 """Pin-level co-simulation (--board sim only): the firmware's own IR sampling, encoder interrupts
 and motor driver code run unmodified in simavr against the physics (ADC voltages that follow the
 emitter pins, quadrature edges, PWM registers and direction pins read back), and the firmware
-solves paper-4x4 and three classic 16x16 mazes this way, making the same moves as in protocol
+solves paper-4x4 and the three quick corpus mazes this way, making the same moves as in protocol
 HIL and as the cell-level simulator, each control tick of the whole run (region 1 of the harness's
 debug pin: exploration, return, speed run) within issue 7's 8,000 cycles and each flood fill
 (region 2) within 48,000."""
