@@ -3,7 +3,10 @@
 With `--headless` the first line of output is `PTY /dev/pts/N` and it runs until interrupted; each
 time the port comes back after an unplug (`--faults unplug:...`) another `PTY ...` line follows.
 Without `--headless` the TUI is opened on the pty (`groundstation.tui.run(port, true_maze=...)`);
-until the TUI exists it says so and runs headless. docs/EMULATOR.md has the details.
+until the TUI exists it says so and runs headless. The TUI's header names the pty, so that
+another program can be pointed at it while the TUI has the screen. With `--web` the emulator
+runs here and the TUI is served to a browser (`--host`, `--port`; groundstation/tui/web.py): each
+tab runs `gs connect PTY`. docs/EMULATOR.md has the details.
 """
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ import sys
 import threading
 
 from groundstation.cli import UserError
+from groundstation.tui.web import add_web_arguments
 
 
 def register(subparsers) -> None:
@@ -40,6 +44,7 @@ def register(subparsers) -> None:
                         help="keep a symlink at PATH pointed at the current pty (stable across unplugs)")
     parser.add_argument("--telemetry-rate", type=float, default=None, metavar="HZ",
                         help="telemetry frames per second at boot (0..1000; default: the parameter)")
+    add_web_arguments(parser)
     parser.set_defaults(func=run)
 
 
@@ -85,7 +90,11 @@ def announce(port) -> None:
     print(f"PTY {port.path}", flush=True)
 
 
-def run_tui(port_url: str, true_maze) -> bool:
+def tui_title(port_url: str, maze_spec: str) -> str:
+    return f"emulator on {port_url} (maze {maze_spec})"
+
+
+def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
     """Open the TUI on the port if groundstation.tui exists; False when it does not (yet)."""
     if importlib.util.find_spec("groundstation.tui") is None:
         return False
@@ -93,14 +102,30 @@ def run_tui(port_url: str, true_maze) -> bool:
     from groundstation.link import LinkError
 
     try:
-        tui.run(port_url, true_maze=true_maze)
+        tui.run(port_url, true_maze=true_maze, title=tui_title(port_url, maze_spec))
     except LinkError as error:
         raise UserError(f"the TUI could not connect to the emulator on {port_url}: {error}") \
             from None
     return True
 
 
+def serve_web(args, port_url: str) -> int:
+    """The TUI in a browser; the emulator keeps running here between tabs and reloads."""
+    from groundstation.tui.web import check_http_port, gs_command, serve
+
+    check_http_port(args.http_port)
+    title = tui_title(port_url, args.maze)
+    command = gs_command("connect", port_url, "--maze", args.maze, "--title", title)
+    notes = (f"each browser tab runs `gs connect {port_url}`: one tab at a time (the pty is "
+             "opened exclusively)",)
+    if args.faults and "unplug" in args.faults and not args.link:
+        notes += ("note: after an unplug the pty changes; use --link PATH for a stable name",)
+    return serve(command, args.host, args.http_port, title, notes)
+
+
 def run(args) -> int:
+    if args.web and args.headless:
+        raise UserError("--web and --headless: choose one (--web serves the TUI to a browser)")
     emulator = build(args, on_replug=announce)
     stop = threading.Event()
     previous = signal.signal(signal.SIGTERM, lambda *_: stop.set())
@@ -109,8 +134,10 @@ def run(args) -> int:
         if args.link:
             print(f"link {args.link} -> {emulator.port.path}", file=sys.stderr, flush=True)
         emulator.start()
+        if args.web:
+            return serve_web(args, args.link or emulator.port.path)
         if not args.headless:
-            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze):
+            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze, args.maze):
                 return 0
             print("gs emulate: the TUI is not installed yet; running headless "
                   "(Ctrl-C to stop)", file=sys.stderr, flush=True)

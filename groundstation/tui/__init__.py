@@ -2,6 +2,8 @@
 
 `run_tui(source, true_maze=None)` opens it on a `BoardSource` (groundstation/tui/source.py):
 `ClientSource(client)` for a live board or emulator, `ReplayBoardSource(replay)` for a recording.
+The header names what is shown (`title`: the port, "emulator on /dev/pts/N") and carries a
+"● REC FILE" mark while the session is recorded (`recording`).
 """
 from __future__ import annotations
 
@@ -23,15 +25,27 @@ def view_for_maze(maze=None, width: int = 16, height: int = 16, goal=None):
     return view
 
 
-def run_tui(source, true_maze=None, width: int = 16, height: int = 16, goal=None) -> int:
+def header_title(base: str, title: str | None = None, recording=None) -> str:
+    """The app's title line: what it shows, and the REC mark with the file while recording."""
+    parts = [base] + ([title] if title else [])
+    if recording is not None:
+        parts.append(f"● REC {recording}")
+    return " · ".join(parts)
+
+
+def run_tui(source, true_maze=None, width: int = 16, height: int = 16, goal=None,
+            title: str | None = None, recording=None) -> int:
     from groundstation.tui.app import GroundStationApp
 
     view = view_for_maze(true_maze or source.true_maze, width, height, goal)
-    GroundStationApp(source, view).run()
+    app = GroundStationApp(source, view)
+    app.title = header_title(app.TITLE, title, recording)
+    app.run()
     return 0
 
 
-def run(port: str, true_maze=None, baud: int = 115200, record_path=None) -> int:
+def run(port: str, true_maze=None, baud: int = 115200, record_path=None,
+        title: str | None = None) -> int:
     """Connect to a board (device, pty or URL) and open the TUI on it; LinkError if it fails."""
     from groundstation.link import BoardClient, Link
     from groundstation.tui.source import ClientSource
@@ -49,7 +63,8 @@ def run(port: str, true_maze=None, baud: int = 115200, record_path=None) -> int:
         source = ClientSource(client, true_maze=true_maze)
         width = getattr(hello, "maze_width", 16) or 16
         height = getattr(hello, "maze_height", 16) or 16
-        return run_tui(source, true_maze, width, height)
+        return run_tui(source, true_maze, width, height, title=title or port,
+                       recording=record_path)
     finally:
         if recorder is not None:
             recorder.close()
