@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from groundstation import __version__
@@ -36,6 +37,22 @@ class UserError(Exception):
     """An error the user can fix; printed as one line, exit code 2."""
 
 
+EXIT_BROKEN_PIPE = 141      # 128 + SIGPIPE: what a C tool stopped by `| head` exits with
+
+
+def _stdout_closed_by_reader() -> int:
+    """The reader of our stdout went away (`gs ... | head`): stop quietly, as `cat` does.
+    stdout is pointed at /dev/null so that the interpreter's last flush cannot fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    finally:
+        os.close(devnull)
+    return EXIT_BROKEN_PIPE
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="gs",
@@ -55,7 +72,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()          # a pipe closed early fails here, inside the handler below
+        return code
+    except BrokenPipeError:
+        return _stdout_closed_by_reader()
     except UserError as error:
         print(f"gs {args.command}: {error}", file=sys.stderr)
         return 2

@@ -36,6 +36,30 @@ def describe_goal(maze: Maze) -> str:
     return f"{len(cells)} cells ({cells[0][0]},{cells[0][1]})..({cells[-1][0]},{cells[-1][1]})"
 
 
+def structure_problems(maze: Maze) -> list[str]:
+    """What makes a maze unusable for a run, whatever the contest rules: an open outer wall
+    (each place named) or a start inside the goal (nothing to solve: a maze without a marked
+    goal whose default centre goal covers the start, such as a wall-less 2x2)."""
+    problems = []
+    openings = [f"({x},{maze.height - 1}) N" for x in range(maze.width)
+                if not maze.horizontal[maze.height][x]]
+    openings += [f"({x},0) S" for x in range(maze.width) if not maze.horizontal[0][x]]
+    openings += [f"(0,{y}) W" for y in range(maze.height) if not maze.vertical[y][0]]
+    openings += [f"({maze.width - 1},{y}) E" for y in range(maze.height)
+                 if not maze.vertical[y][maze.width]]
+    if openings:
+        shown = ", ".join(openings[:6]) + (f" and {len(openings) - 6} more"
+                                           if len(openings) > 6 else "")
+        problems.append(f"the outer wall is open at {len(openings)} places: {shown}")
+    sx, sy = maze.start
+    if (sx, sy) in maze.goal:
+        why = "" if maze.goal_marked else (" (no cell is marked 'G', so the goal is the "
+                                           "default centre, which covers the start)")
+        problems.append(f"the start ({sx},{sy}) is inside the goal {describe_goal(maze)}{why}: "
+                        "there is nothing to solve")
+    return problems
+
+
 def check_solvable(maze: Maze) -> int:
     """The shortest path length; raise MazeUnsolvableError saying so when there is none."""
     moves = shortest_path_cells(maze)

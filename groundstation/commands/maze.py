@@ -10,7 +10,7 @@ from emulator.maze import (
 )
 from emulator.maze import mazefiles
 from emulator.maze.library import named_mazes
-from emulator.maze.validate import shortest_path_cells
+from emulator.maze.validate import describe_goal, shortest_path_cells, structure_problems
 
 
 def register(subparsers) -> None:
@@ -155,12 +155,16 @@ def run_check(args) -> int:
             print(f"{spec}: ERROR: {error}")
             failures += 1
             continue
-        problems = contest_problems(maze) if args.contest else []
+        problems = structure_problems(maze)
+        problems += contest_problems(maze) if args.contest else []
         moves = shortest_path_cells(maze)
         if moves is None:
             problems.insert(0, "the goal cannot be reached from the start")
         problems = list(dict.fromkeys(problems))
         status = "ok" if not problems else "; ".join(problems)
+        if not problems and not maze.goal_marked:
+            status += (f" (no cell is marked as the goal: it is taken to be the centre, "
+                       f"{describe_goal(maze)})")
         print(f"{spec}: {maze.width}x{maze.height}, shortest path {moves}: {status}")
         failures += bool(problems)
     return 1 if failures else 0

@@ -2,10 +2,12 @@
 
 `set` checks the value against the board's range before sending, reads it back and says why a
 set failed; `save` writes the parameters to EEPROM; `reset` restores the defaults (in RAM).
+An `emu://` board ends with the command: `set` and `save` say so (commands/emu_lifetime.py).
 """
 from __future__ import annotations
 
 from groundstation.commands.board_session import add_port_arguments, connected_client
+from groundstation.commands.emu_lifetime import after_param_set, after_save
 
 
 def register(subparsers) -> None:
@@ -47,10 +49,10 @@ def run(args) -> int:
             value = params.set(args.name, args.value)
             info = params.info(args.name)
             print(f"{args.name} = {info.format_value(value)}" + (f" {info.unit}" if info.unit else "")
-                  + " (read back; `gs params PORT save` keeps it after a reset)")
+                  + " " + after_param_set(args.port))
         elif args.action == "save":
             params.save()
-            print("parameters saved to EEPROM")
+            print(after_save(args.port))
         elif args.action == "reset":
             params.reset()
             print("parameters reset to their defaults (in RAM; `save` to keep them)")

@@ -1,6 +1,7 @@
 """`gs solve`: run the cell-level simulation of a planner on many mazes, as a table or JSON lines.
 
-Each maze (a path, a glob or a built-in name) gets one row; a maze that cannot be read or whose
+Each maze (a path, a glob, a folder or a built-in name) gets one row (a folder: every maze file
+in it, .txt, .maz and .num, by name); a maze that cannot be read or whose
 goal cannot be reached is reported in its row and the batch goes on; the exit code is 1 at the
 end if any row failed.
 """
@@ -10,10 +11,12 @@ import glob
 import json
 import sys
 from multiprocessing import Pool
+from pathlib import Path
 
 from emulator.cellsim import simulate
 from emulator.maze import MazeError, builtin_names, check_solvable, load_maze, mazefiles
 
+MAZE_FILE_SUFFIXES = (".txt", ".maz", ".num")
 PROGRESS_MIN_MAZES = 10  # smaller batches finish before a bar would help
 TABLE_COLUMNS = (("search", "search_cells"), ("explore", "explore_cells"),
                  ("return", "return_cells"), ("speed", "speed_run_cells"),
@@ -25,7 +28,8 @@ def register(subparsers) -> None:
         "solve", help="simulate a planner on mazes cell by cell and report moves",
         description="Run search, explore-until-proven, return and speed run on each maze.")
     parser.add_argument("mazes", nargs="+", metavar="MAZE",
-                        help="maze file, glob, built-in name (" + ", ".join(builtin_names())
+                        help="maze file, folder of maze files, glob, built-in name ("
+                        + ", ".join(builtin_names())
                         + "), corpus-01.. or mazefiles:classic/NAME")
     parser.add_argument("--algorithm", choices=("floodfill", "dfs"), default="floodfill",
                         help="search algorithm (default floodfill)")
@@ -49,14 +53,22 @@ def parse_target(text: str) -> tuple[int, int]:
         raise ArgumentTypeError(f"target {error}") from None
 
 
+def maze_files_in(folder: str) -> list[str]:
+    """The maze files directly in `folder` (by suffix), sorted by name."""
+    return sorted(str(path) for path in Path(folder).iterdir()
+                  if path.is_file() and path.suffix.lower() in MAZE_FILE_SUFFIXES)
+
+
 def expand_mazes(specs: list[str]) -> list[str]:
-    """Globs expanded (sorted; `mazefiles:classic/*` over the fetched collection); names and
-    paths kept as given (a glob matching nothing too,
-    so its row says so)."""
+    """Globs expanded (sorted; `mazefiles:classic/*` over the fetched collection), folders
+    into their maze files; names and paths kept as given (a glob matching nothing and a folder
+    without maze files too, so that their row says so)."""
     expanded = []
     builtins = set(builtin_names())
     for spec in specs:
-        if spec in builtins or not glob.has_magic(spec):
+        if spec not in builtins and Path(spec).is_dir():
+            matches = maze_files_in(spec)
+        elif spec in builtins or not glob.has_magic(spec):
             matches = []
         elif mazefiles.is_mazefiles_name(spec):
             matches = mazefiles.expand(spec)
@@ -70,6 +82,10 @@ def solve_one(job: tuple) -> dict:
     """One row: the simulation record, or {"maze", "error"} when the maze cannot be solved."""
     spec, algorithm, target, explore = job
     try:
+        if Path(spec).is_dir():
+            raise MazeError(f"{spec}: a folder without maze files ({', '.join(MAZE_FILE_SUFFIXES)}"
+                            f"); give maze files, a folder of them or a glob such as "
+                            f"'{Path(spec) / '*.txt'}'")
         maze = load_maze(spec)
         if target and not maze.in_bounds(*target):
             raise MazeError(f"{spec}: target ({target[0]},{target[1]}) is outside the "

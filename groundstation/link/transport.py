@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import errno
 import os
+import stat
 import sys
 
 import serial
@@ -43,6 +44,8 @@ def open_port(port: str, baud: int = 115200, *, dtr: bool = True) -> serial.Seri
     then sends its HELLO. Raises PortNotFound, PortPermissionDenied, PortBusy or PortOpenFailed.
     """
     register_emulator_scheme()
+    if not is_url(port):
+        _refuse_non_device(port)
     kwargs = dict(baudrate=baud, timeout=READ_TIMEOUT_S, write_timeout=WRITE_TIMEOUT_S,
                   do_not_open=True)
     if not is_url(port) and os.name == "posix":
@@ -64,6 +67,25 @@ def open_port(port: str, baud: int = 115200, *, dtr: bool = True) -> serial.Seri
     return connection
 
 
+NOT_A_PORT_ADVICE = ("give the board's serial device (/dev/ttyUSB0, /dev/ttyACM0, COM3: `gs ports` "
+                     "lists them), a pty from `gs emulate --headless`, or a URL such as "
+                     "emu://paper-4x4")
+
+
+def _refuse_non_device(port: str) -> None:
+    """A regular file or a folder is never a serial port: say so before opening it (opening
+    it read-write would work, and pyserial's first ioctl would then fail with ENOTTY)."""
+    try:
+        mode = os.stat(port).st_mode
+    except OSError:
+        return                       # missing or unreadable: the open says which
+    if stat.S_ISDIR(mode):
+        raise PortOpenFailed(f"{port} is a folder, not a serial port: {NOT_A_PORT_ADVICE}")
+    if stat.S_ISREG(mode):
+        raise PortOpenFailed(f"{port} is a regular file, not a serial port: "
+                             f"{NOT_A_PORT_ADVICE}")
+
+
 def _explain(port: str, error: Exception):
     code = getattr(error, "errno", None)
     text = str(error)
@@ -75,6 +97,9 @@ def _explain(port: str, error: Exception):
     if code in (errno.EBUSY, errno.EAGAIN, errno.EWOULDBLOCK) or "lock" in text.lower() or \
             (sys.platform == "win32" and "Access is denied" in text):
         return PortBusy(f"{port} is busy: {BUSY_ADVICE}")
+    if code == errno.ENOTTY or "Inappropriate ioctl" in text:
+        return PortOpenFailed(f"{port} is not a serial port (a device without a terminal's "
+                              f"settings, such as /dev/null): {NOT_A_PORT_ADVICE}")
     if "unknown URL scheme" in text or "invalid URL" in text.lower():
         return PortNotFound(f"{port}: {text}")
     return PortOpenFailed(f"cannot open {port}: {text}")

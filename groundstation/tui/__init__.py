@@ -2,7 +2,7 @@
 
 `run_tui(source, true_maze=None)` opens it on a `BoardSource` (groundstation/tui/source.py):
 `ClientSource(client)` for a live board or emulator, `ReplayBoardSource(replay)` for a recording.
-The header names what is shown (`title`: the port, "emulator on /dev/pts/N") and carries a
+The header names what is shown (`title`: the port, "emulator on /dev/pts/N") and starts with a
 "● REC FILE" mark while the session is recorded (`recording`).
 """
 from __future__ import annotations
@@ -26,11 +26,12 @@ def view_for_maze(maze=None, width: int = 16, height: int = 16, goal=None):
 
 
 def header_title(base: str, title: str | None = None, recording=None) -> str:
-    """The app's title line: what it shows, and the REC mark with the file while recording."""
-    parts = [base] + ([title] if title else [])
-    if recording is not None:
-        parts.append(f"● REC {recording}")
-    return " · ".join(parts)
+    """The app's title line, most telling first (Textual cuts a long one at the end): the REC
+    mark with the file's name while recording, what is shown, then the app's name."""
+    from pathlib import Path
+
+    parts = [f"● REC {Path(recording).name}"] if recording is not None else []
+    return " · ".join(parts + ([title] if title else []) + [base])
 
 
 def run_tui(source, true_maze=None, width: int = 16, height: int = 16, goal=None,

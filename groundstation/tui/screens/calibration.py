@@ -8,6 +8,8 @@ file; Export writes the table as CSV.
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 from textual import work
 from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
@@ -209,8 +211,16 @@ class CalibrationPane(VerticalScroll):
             text = f"save to board: {error}"
         self.app.call_from_thread(self.set_status, text)
 
+    def _file_path(self, suffix: str | None = None) -> Path:
+        """The file box's path made absolute (a bare name lands in gs's current folder: the
+        status line says which)."""
+        path = Path(self.query_one("#cal-file", Input).value).expanduser()
+        if suffix is not None:
+            path = path.with_suffix(suffix)
+        return path.absolute()
+
     def save_file(self) -> None:
-        path = self.query_one("#cal-file", Input).value
+        path = self._file_path()
         try:
             self.session.save(path)
         except (OSError, ValueError) as error:
@@ -219,7 +229,7 @@ class CalibrationPane(VerticalScroll):
         self.set_status(f"calibration saved to {path}")
 
     def export_csv(self) -> None:
-        path = self.query_one("#cal-file", Input).value.rsplit(".", 1)[0] + ".csv"
+        path = self._file_path(".csv")
         try:
             self.session.export_csv(path)
         except OSError as error:
