@@ -29,6 +29,7 @@ COMMAND_MODULES = [
     "groundstation.commands.replay",
     "groundstation.commands.export",
     "groundstation.commands.report",
+    "groundstation.commands.campaign",
 ]
 
 

@@ -1,0 +1,64 @@
+"""`gs campaign` end to end with the full-physics emulator: a campaign killed mid-way and
+started again runs only the missing cells, and its rows equal an uninterrupted run's on another
+number of workers (a cell's result does not depend on what ran it); the report is written."""
+from __future__ import annotations
+
+import re
+import subprocess
+import time
+
+from campaign_support import GS, comparable, data_lines, kill, start
+from groundstation.campaign.results import read_rows
+
+CELLS = 8
+CAMPAIGN = f"""
+mazes = ["paper-4x4"]
+seeds = {{from = 0, count = {CELLS // 2}}}
+[settings.default]
+[settings.slow_turns]
+turn_max_pwm = 60
+"""
+
+
+def test_killed_campaign_resumes_with_the_same_rows(tmp_path):
+    campaign = tmp_path / "c.toml"
+    campaign.write_text(CAMPAIGN)
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    first = start(GS + ["campaign", str(campaign), "--jobs", "1", "--out", str(killed)],
+                  tmp_path / "first.log")
+    try:
+        deadline = time.monotonic() + 120
+        while data_lines(killed / "results.csv") < 3 and first.poll() is None \
+                and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        kill(first)
+    rows_at_kill = len(read_rows(killed / "results.csv"))
+    assert 3 <= rows_at_kill < CELLS, (rows_at_kill, (tmp_path / "first.log").read_text())
+
+    again = subprocess.run(GS + ["campaign", str(campaign), "--jobs", "1", "--out", str(killed),
+                                 "--quiet"], capture_output=True, text=True, timeout=200)
+    assert again.returncode == 0, again.stdout + again.stderr
+    ran, skipped = map(int, re.search(r"(\d+) runs now, (\d+) already", again.stdout).groups())
+    assert (ran, skipped) == (CELLS - rows_at_kill, rows_at_kill)
+
+    straight = subprocess.run(GS + ["campaign", str(campaign), "--jobs", "2", "--out",
+                                    str(whole), "--quiet"],
+                              capture_output=True, text=True, timeout=200)
+    assert straight.returncode == 0, straight.stdout + straight.stderr
+    resumed_rows = read_rows(killed / "results.csv")
+    whole_rows = read_rows(whole / "results.csv")
+    assert len(resumed_rows) == len(whole_rows) == CELLS
+    assert comparable(resumed_rows) == comparable(whole_rows)
+    assert all(row["success"] and row["contest_s"] > 0 for row in whole_rows)
+    assert len({row["worker"] for row in whole_rows}) == 2      # really two processes
+    # seeds change the noise, so the rows of one setting are not all alike
+    assert len({row["sim_s"] for row in whole_rows if row["setting"] == "default"}) > 1
+
+    page = (whole / "report.html").read_text()
+    for plot in ("success_by_setting.png", "contest_time_by_setting.png",
+                 "contest_time_by_maze.png"):
+        assert f"src='{plot}'" in page
+        assert (whole / plot).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "<td>slow_turns</td><td>4</td><td>100%</td>" in page
+    assert "setting" in straight.stdout and "slow_turns" in straight.stdout
