@@ -1,0 +1,136 @@
+"""`gs campaign --scheduler`: a real Dask cluster on 127.0.0.1 (`dask scheduler` and two
+`dask worker` processes, free ports) runs the same cells as local processes, with the same rows;
+a worker killed in the middle loses no result (the scheduler runs its task again elsewhere)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+from campaign_support import GS, comparable, data_lines, end, free_port, kill, start
+from groundstation.campaign.results import read_rows
+
+DASK = [str(Path(sys.executable).with_name("dask"))]
+CONNECT_TIMEOUT_S = 60
+
+
+def _wait_for_workers(address: str, count: int) -> None:
+    from distributed import Client
+
+    with Client(address, timeout=CONNECT_TIMEOUT_S) as client:
+        client.wait_for_workers(count, timeout=CONNECT_TIMEOUT_S)
+
+
+@contextmanager
+def _cluster(tmp_path: Path, workers: dict[str, dict]):
+    """A scheduler and single-threaded workers without nannies (a killed worker stays dead),
+    each worker with its own environment; every process is ended however the test ends."""
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    processes = {}
+    try:
+        processes["scheduler"] = start(DASK + ["scheduler", "--host", "127.0.0.1", "--port",
+                                               str(port), "--no-dashboard"],
+                                       tmp_path / "scheduler.log")
+        for name, env in workers.items():
+            processes[name] = start(DASK + ["worker", address, "--host", "127.0.0.1",
+                                            "--nthreads", "1", "--no-nanny", "--no-dashboard",
+                                            "--name", name, "--death-timeout", "60"],
+                                    tmp_path / f"{name}.log", env=env)
+        _wait_for_workers(address, len(workers))
+        yield address, processes
+    finally:
+        for process in processes.values():
+            end(process)
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    with _cluster(tmp_path, {"w1": dict(os.environ), "w2": dict(os.environ)}) as running:
+        yield running
+
+
+def _campaign(tmp_path: Path, board: str, seeds: int) -> Path:
+    path = tmp_path / f"{board}.toml"
+    path.write_text(f'board = "{board}"\nmazes = ["paper-4x4"]\nseeds = {{from = 0, count = '
+                    f'{seeds}}}\n[settings.default]\n[settings.slow]\nturn_max_pwm = 60\n')
+    return path
+
+
+def _has_row_from(path: Path, pid: int) -> bool:
+    return any(row["worker"].endswith(f":{pid}") for row in read_rows(path))
+
+
+def _run(args: list[str], timeout_s: float = 200) -> subprocess.CompletedProcess:
+    done = subprocess.run(GS + args + ["--quiet"], capture_output=True, text=True,
+                          timeout=timeout_s)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done
+
+
+def test_dask_rows_equal_local_rows_and_a_killed_worker_loses_nothing(tmp_path, cluster):
+    address, processes = cluster
+    # 1. the cell simulator: orchestration only, quick
+    cells = _campaign(tmp_path, "cells", 3)
+    _run(["campaign", str(cells), "--jobs", "2", "--out", str(tmp_path / "cells-local")])
+    shown = _run(["campaign", str(cells), "--scheduler", address, "--out",
+                  str(tmp_path / "cells-dask")])
+    assert "Dask scheduler" in shown.stdout and "2 workers" in shown.stdout
+    local = read_rows(tmp_path / "cells-local" / "results.csv")
+    remote = read_rows(tmp_path / "cells-dask" / "results.csv")
+    assert len(remote) == 6 and comparable(remote) == comparable(local)
+
+    # 2. full physics; worker w2 is killed (SIGKILL) once the first rows are in
+    physics = _campaign(tmp_path, "emulator", 5)
+    out = tmp_path / "emu-dask"
+    campaign = start(GS + ["campaign", str(physics), "--scheduler", address, "--out", str(out),
+                           "--quiet"], tmp_path / "emu-dask.log")
+    try:
+        killed_pid = processes["w2"].pid         # --no-nanny: the worker is that process
+        deadline = time.monotonic() + 150
+        while not _has_row_from(out / "results.csv", killed_pid) and campaign.poll() is None \
+                and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert campaign.poll() is None, (tmp_path / "emu-dask.log").read_text()
+        done_before_kill = len(read_rows(out / "results.csv"))
+        kill(processes["w2"])
+        campaign.wait(120)
+    finally:
+        end(campaign)
+    log = (tmp_path / "emu-dask.log").read_text()
+    assert campaign.returncode == 0, log
+    rows = read_rows(out / "results.csv")
+    assert data_lines(out / "results.csv") == 10 == len(rows), log
+    assert done_before_kill < 10
+    scheduler_log = (tmp_path / "scheduler.log").read_text()
+    assert "Remove worker" in scheduler_log and "name: w2" in scheduler_log
+    after_kill = rows[done_before_kill:]
+    assert after_kill and all(row["worker"].endswith(f":{processes['w1'].pid}")
+                              for row in after_kill)
+    _run(["campaign", str(physics), "--jobs", "2", "--out", str(tmp_path / "emu-local")])
+    assert comparable(rows) == comparable(read_rows(tmp_path / "emu-local" / "results.csv"))
+    assert all(row["success"] for row in rows)
+
+
+def test_firmware_campaign_names_the_worker_that_lacks_simavr(tmp_path):
+    """A worker whose PATH has no make and no C compiler cannot build the simavr harness: the
+    campaign refuses before running anything and names that worker."""
+    (tmp_path / "fw.elf").write_bytes(b"\x7fELF not run: refused before")
+    campaign = tmp_path / "fw.toml"
+    campaign.write_text('board = "firmware-protocol"\nfirmware = "fw.elf"\n'
+                        'mazes = ["paper-4x4"]\n')
+    bare = dict(os.environ, PATH=str(tmp_path / "no-tools-here"))
+    with _cluster(tmp_path, {"bare": bare}) as (address, _):
+        done = subprocess.run(GS + ["campaign", str(campaign), "--scheduler", address],
+                              capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert "board firmware-protocol runs the firmware under simavr on the workers, and 1 of 1 " \
+           "lack it" in done.stderr
+    assert "cannot run the firmware under simavr: missing make, gcc" in done.stderr
+    assert not (tmp_path / "fw.results" / "results.csv").exists() or \
+        data_lines(tmp_path / "fw.results" / "results.csv") == 0
