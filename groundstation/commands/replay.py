@@ -1,7 +1,8 @@
 """`gs replay FILE [--speed X] [--pause]`: play a recording through the live link's decoder.
 
-Opens the TUI (the same screens as a live board; `p` pauses, `n` steps a frame, `[` and `]`
-change the speed). `--speed 2` plays twice as fast, `--speed 0` as fast as possible; `--pause`
+Opens the TUI (the same screens as a live board) with a timeline: `p` plays and pauses, `,` `.`
+step back and forward by event, `<` `>` by cell, `{` `}` seek 5 s, `[` `]` change the speed, a
+click on the bar seeks (groundstation/tui/replay_app.py). `--speed 2` plays twice as fast, `--speed 0` as fast as possible; `--pause`
 starts paused; `--maze NAME|FILE` draws the true maze beneath. With `--print` (or a stdout that
 is not a terminal) it prints the session like `gs connect --print` instead, and with `--pause`
 steps one frame per Enter (`c` Enter continues).
@@ -57,11 +58,10 @@ def run(args) -> int:
         print(f"note: {replay.damaged_bytes} damaged and {replay.truncated_bytes} cut-off bytes "
               f"skipped in {args.file}", file=sys.stderr)
     if wants_tui(args):
-        from groundstation.tui import run_tui
-        from groundstation.tui.source import ReplayBoardSource
-        hello = replay.hello
-        return run_tui(ReplayBoardSource(replay, true_maze=true_maze), true_maze,
-                       getattr(hello, "maze_width", 16) or 16, getattr(hello, "maze_height", 16) or 16)
+        from groundstation.tui.replay_app import build_replay_app
+        replay.close()
+        build_replay_app(args.file, true_maze, speed=args.speed, paused=args.pause).run()
+        return 0
     stop = threading.Event()
     if args.pause:
         threading.Thread(target=_step_on_enter, args=(replay, stop), daemon=True).start()
