@@ -139,12 +139,14 @@ class GroundStationApp(App):
                         yield Log(id="events", max_lines=500)
             with TabPane("Plots", id="plots"):
                 with Vertical():
-                    yield Plot("speed (mm/s) and profile target (pwm)", lambda: [
-                        (s.name, s.points, None) for s in view.speed.values()], id="plot-speed")
+                    yield Plot("wheel speed (mm/s, left axis), profile target (pwm, right)", lambda: [
+                        (s.name, s.points, None, s.unit) for s in view.speed.values()],
+                        id="plot-speed")
                     yield Plot("PD error (counts)", lambda: [
-                        (view.pd_error.name, view.pd_error.points, None)], id="plot-pd")
+                        (view.pd_error.name, view.pd_error.points, None, view.pd_error.unit)],
+                        id="plot-pd")
                     yield Plot("IR readings (adc)", lambda: [
-                        (s.name, s.points, None) for s in view.ir], y_range=(0, 1023),
+                        (s.name, s.points, None, s.unit) for s in view.ir], y_range=(0, 1023),
                         id="plot-ir")
             with TabPane("Params", id="params"):
                 yield ParamsPane(self.source, view, id="params-pane")

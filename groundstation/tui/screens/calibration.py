@@ -196,7 +196,8 @@ class CalibrationPane(VerticalScroll):
         width = max(40, self.size.width - 2)
         plot = render_plot([("mean raw at each ruler distance", points, "bright_yellow"),
                             ("fitted model", curve, "bright_cyan")],
-                           width, 12, 1.0, x_range=(low_mm, high_mm), x_unit="mm")
+                           width, 12, 1.0, x_range=(low_mm, high_mm), x_unit="mm",
+                           y_unit="adc", x_label="ruler distance")
         self.query_one("#cal-curve", Static).update(plot)
 
     @work(thread=True, group="calibration")
