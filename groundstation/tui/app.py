@@ -47,6 +47,7 @@ COMMANDS = (
     ("Parameters", "open the parameter editor", "show_tab('params')"),
     ("Calibration", "open the IR calibration (Table 1)", "show_tab('calibration')"),
     ("Download map", "fetch walls, flood values and visited cells", "download_map"),
+    ("Maze editor", "draw, check and save a maze; the learned map as a maze file", "open_maze_editor"),
     ("Replay: pause / resume", "pause or resume a replay", "replay('pause')"),
     ("Replay: step one frame", "deliver the next recorded frame", "replay('step')"),
     ("Replay: faster", "double the replay speed", "replay('faster')"),
@@ -102,6 +103,7 @@ class GroundStationApp(App):
         Binding("right_square_bracket", "replay('faster')", "Faster", show=False),
         Binding("left_square_bracket", "replay('slower')", "Slower", show=False),
         Binding("q", "quit", "Quit"),
+        Binding("ctrl+e", "open_maze_editor", "Maze editor", show=False),
     ]
 
     def __init__(self, source: BoardSource, view: RobotView | None = None,
@@ -300,6 +302,10 @@ class GroundStationApp(App):
         if action in MOVING_ACTIONS and self.query_one(TabbedContent).active == "params":
             return False
         return True
+
+    def action_open_maze_editor(self) -> None:
+        from groundstation.tui.screens.maze_editor import open_maze_editor
+        open_maze_editor(self)
 
     def action_show_tab(self, tab: str) -> None:
         self.query_one(TabbedContent).active = tab
