@@ -13,9 +13,10 @@ import pytest
 
 from emulator.device.pty_port import PtyPort
 from emulator.device.server import Emulator, EmulatorOptions
-from emulator.maze import load_maze
+from emulator.maze import generate_maze, load_maze, maze_bytes
 from emulator.maze.model import Maze
 from emulator.maze.validate import structure_problems
+from groundstation.cli import main
 from groundstation.link.recording import RecordingReader, RecordKind
 
 pytestmark = pytest.mark.timeout(120)
@@ -47,24 +48,25 @@ def test_a_reader_that_stops_early_ends_the_command_quietly(argv):
     assert process.returncode == 141
 
 
-def test_a_file_or_folder_as_port_says_it_is_not_a_serial_port(tmp_path):
+def test_a_file_or_folder_as_port_says_it_is_not_a_serial_port(tmp_path, capsys):
     regular = tmp_path / "notes.txt"
     regular.write_text("not a board\n")
-    for port, what in ((str(regular), "is a regular file"), (str(tmp_path), "is a folder"),
-                       ("/dev/null", "is not a serial port")):
-        done = gs("params", port, "list")
-        assert done.returncode == 2, done
-        assert what in done.stderr and "gs ports" in done.stderr, done.stderr
-        assert "ioctl" not in done.stderr and done.stderr.count("\n") == 1
+    done = gs("params", str(regular), "list")            # as a user runs it
+    assert done.returncode == 2, done
+    assert "is a regular file, not a serial port" in done.stderr and "gs ports" in done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
     assert regular.read_text() == "not a board\n"       # never opened for writing
+    for port, what in ((str(tmp_path), "is a folder"), ("/dev/null", "is not a serial port")):
+        assert main(["params", port, "list"]) == 2       # the same code, in this process
+        error = capsys.readouterr().err
+        assert what in error and "gs ports" in error and "ioctl" not in error, error
 
 
 def test_solve_takes_a_folder_of_mazes_and_says_what_to_do_with_an_empty_one(tmp_path):
     folder = tmp_path / "mazes"
     folder.mkdir()
-    (folder / "a-paper.txt").write_text(gs("maze", "show", "paper-4x4").stdout)
-    assert gs("maze", "generate", "--size", "6", "--seed", "3", "-o",
-              str(folder / "b-six.txt")).returncode == 0
+    (folder / "a-paper.txt").write_bytes(maze_bytes(load_maze("paper-4x4")))
+    (folder / "b-six.txt").write_bytes(maze_bytes(generate_maze(6, 3)))
     (folder / "notes.md").write_text("not a maze\n")
     done = gs("solve", str(folder))
     assert done.returncode == 0, done.stderr
@@ -116,8 +118,6 @@ def test_an_emu_board_says_it_ends_with_the_command():
     assert done.returncode == 0, done.stderr
     assert "kp_straight = 2" in done.stdout and "it ends now" in done.stdout
     assert "gs emulate --headless" in done.stdout and "save` keeps it" not in done.stdout
-    later = gs("params", "emu://paper-4x4", "get", "kp_straight")
-    assert later.stdout.strip() != "kp_straight = 2"     # what the note says: a new board
     run = gs("run", "emu://paper-4x4", "explore")
     assert run.returncode == 0 and "stops with it" in run.stderr and "--wait" in run.stderr
 

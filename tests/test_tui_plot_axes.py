@@ -59,24 +59,19 @@ def telemetry(t_ms: int, speed: int, profile: int):
                               battery_mv=7900, loop_time_us=400)
 
 
-async def test_the_speed_plot_draws_speed_and_profile_on_separate_axes():
+async def test_the_speed_plot_and_the_calibration_chart_label_their_axes():
     source = ScriptedSource()
     app = GroundStationApp(source, view_for_maze(load_maze("paper-4x4")))
-    async with app.run_test(size=(120, 45)) as pilot:
+    async with app.run_test(size=(160, 50)) as pilot:
         for step in range(40):
             source.deliver(telemetry(100 * step, 300 + 10 * step, step))
         await pilot.press("2")
         await pilot.pause(0.3)
-        plot = app.query_one("#plot-speed")
-        lines = rows_of(plot.render())
+        lines = rows_of(app.query_one("#plot-speed").render())
         assert "profile target (pwm, right)" in lines[0], lines[0]
         assert any(line.rstrip().endswith("pwm") for line in lines[1:-1])
         assert any(line.split("┤")[0].strip() == "mm/s" for line in lines[1:-1])
 
-
-async def test_the_calibration_pane_labels_its_chart():
-    app = GroundStationApp(ScriptedSource(), view_for_maze(load_maze("paper-4x4")))
-    async with app.run_test(size=(160, 60)) as pilot:
         await pilot.press("4")
         pane = app.query_one("#calibration-pane")
         session = pane.session
