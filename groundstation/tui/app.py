@@ -47,6 +47,7 @@ COMMANDS = (
     ("Parameters", "open the parameter editor", "show_tab('params')"),
     ("Calibration", "open the IR calibration (Table 1)", "show_tab('calibration')"),
     ("Download map", "fetch walls, flood values and visited cells", "download_map"),
+    ("Maze editor", "draw, check and save a maze; the learned map as a maze file", "open_maze_editor"),
     ("Replay: pause / resume", "pause or resume a replay", "replay('pause')"),
     ("Replay: step one frame", "deliver the next recorded frame", "replay('step')"),
     ("Replay: faster", "double the replay speed", "replay('faster')"),
@@ -102,6 +103,7 @@ class GroundStationApp(App):
         Binding("right_square_bracket", "replay('faster')", "Faster", show=False),
         Binding("left_square_bracket", "replay('slower')", "Slower", show=False),
         Binding("q", "quit", "Quit"),
+        Binding("ctrl+e", "open_maze_editor", "Maze editor", show=False),
     ]
 
     def __init__(self, source: BoardSource, view: RobotView | None = None,
@@ -139,12 +141,14 @@ class GroundStationApp(App):
                         yield Log(id="events", max_lines=500)
             with TabPane("Plots", id="plots"):
                 with Vertical():
-                    yield Plot("speed (mm/s) and profile target (pwm)", lambda: [
-                        (s.name, s.points, None) for s in view.speed.values()], id="plot-speed")
+                    yield Plot("wheel speed (mm/s, left axis), profile target (pwm, right)", lambda: [
+                        (s.name, s.points, None, s.unit) for s in view.speed.values()],
+                        id="plot-speed")
                     yield Plot("PD error (counts)", lambda: [
-                        (view.pd_error.name, view.pd_error.points, None)], id="plot-pd")
+                        (view.pd_error.name, view.pd_error.points, None, view.pd_error.unit)],
+                        id="plot-pd")
                     yield Plot("IR readings (adc)", lambda: [
-                        (s.name, s.points, None) for s in view.ir], y_range=(0, 1023),
+                        (s.name, s.points, None, s.unit) for s in view.ir], y_range=(0, 1023),
                         id="plot-ir")
             with TabPane("Params", id="params"):
                 yield ParamsPane(self.source, view, id="params-pane")
@@ -298,6 +302,10 @@ class GroundStationApp(App):
         if action in MOVING_ACTIONS and self.query_one(TabbedContent).active == "params":
             return False
         return True
+
+    def action_open_maze_editor(self) -> None:
+        from groundstation.tui.screens.maze_editor import open_maze_editor
+        open_maze_editor(self)
 
     def action_show_tab(self, tab: str) -> None:
         self.query_one(TabbedContent).active = tab
