@@ -36,7 +36,8 @@ def _default_controller(params, maze_width, maze_height, goal_cells):
 
 def _default_physics(maze, seed):
     from emulator.physics import RobotPhysics
-    return RobotPhysics(maze, seed=seed)
+    from emulator.physics.config import EMULATOR_CONFIG
+    return RobotPhysics(maze, config=EMULATOR_CONFIG, seed=seed)
 
 
 def apply_maze_to_params(params: ParamStore, maze) -> list[str]:

@@ -85,6 +85,7 @@ class RobotConfig:
 
     # --- simulation ---------------------------------------------------------------------------
     substep_s: float = 0.001  # the largest internal integration step
+    implicit_motor_damping: bool = False  # back-EMF damping at the substep's end (large substeps)
 
     def __post_init__(self) -> None:
         positive = (
@@ -151,3 +152,10 @@ class RobotConfig:
         """Radius around the axle centre that contains the whole footprint."""
         half_length = self.body_length_mm / 2 + abs(self.body_centre_ahead_of_axle_mm)
         return math.hypot(half_length, self.body_width_mm / 2)
+
+
+# The emulator's robot (emulator/device/simulated_robot.py: `gs emulate`, `gs experiment`, the
+# campaigns): 4 ms substeps with the back-EMF damping taken implicitly, about twice as fast as
+# the 1 ms default for the same contest (the same moves; contest times within the seeds' own
+# spread: `python -m emulator.physics.step_error`, docs/PHYSICS.md).
+EMULATOR_CONFIG = RobotConfig(substep_s=0.004, implicit_motor_damping=True)

@@ -170,8 +170,13 @@ class NormalStream:
     def gauss(self, mu: float, sigma: float) -> float:
         batch = self._batch
         if not batch:
-            batch.extend(self._generator.standard_normal(self.BATCH).tolist())
+            self.refill()
         return mu + sigma * batch.pop()
+
+    def refill(self) -> None:
+        """Put the next BATCH numbers *below* those left, so that they come out after them
+        (pop takes from the end): the order of the numbers never depends on when this runs."""
+        self._batch[:0] = self._generator.standard_normal(self.BATCH).tolist()
 
 
 # --- calibration fit ------------------------------------------------------------------------

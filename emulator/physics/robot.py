@@ -19,13 +19,15 @@ Model and defaults: docs/PHYSICS.md.
 from __future__ import annotations
 
 import math
+from math import sqrt
 from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 from emulator.physics.battery import Battery
 from emulator.physics.config import STANDARD_GRAVITY_M_S2, IrMount, RobotConfig
 from emulator.physics.frames import PWM_MAX, ActuatorFrame, MotorMode, SensorFrame
-from emulator.physics.ir_model import IrReadingModel, NormalStream
+from emulator.physics.ir_model import (ADC_MAX_COUNTS, SHOT_NOISE_COUNTS_PER_COUNT, IrReadingModel,
+                                      NormalStream, signal_counts)
 from emulator.physics.walls import (CELL_MM, WallGeometry, point_box_distance_mm,
                                     rectangle_overlaps_box)
 
@@ -108,6 +110,7 @@ class RobotPhysics:
         self.forward_speed_mm_s = 0.0
         self.yaw_rate_rad_s = 0.0
         self._ambient_counts = cfg.ir_ambient_counts
+        self._ir_constants_of = None
         self._build_ir_models()
         self._precompute()
         self._contact_pose: Pose | None = None
@@ -140,6 +143,7 @@ class RobotPhysics:
         self._half_width = cfg.body_width_mm / 2
         self._body_offset = cfg.body_centre_ahead_of_axle_mm
         self._bounding = cfg.bounding_radius_mm
+        self._ir_mount_geometry = tuple((m.forward_mm, m.left_mm, m.angle_rad) for m in cfg.ir_mounts)
 
     def _build_ir_models(self) -> None:
         cfg = self.config
@@ -305,6 +309,14 @@ class RobotPhysics:
         alpha = h * (self._a_coef + self._p_coef + self._q_coef) + self._creep
         beta = h * (self._p_coef - self._q_coef)
         det = alpha * alpha - beta * beta
+        # implicit back-EMF damping (RobotConfig.implicit_motor_damping): the motor's torque
+        # falls by `damping` N m per wheel rad/s, taken at the end of the substep, which acts as
+        # a wheel inertia of jw + h * damping in the substep's equations
+        implicit = self.config.implicit_motor_damping
+        damping = tpa * kw / res
+        pq, creep = self._p_coef + self._q_coef, self._creep
+        jl = jr = jw
+        alpha_l = alpha_r = alpha
         rint = self.config.battery_internal_resistance_ohm
         logic = self.config.logic_current_a
         battery = self.battery
@@ -314,42 +326,100 @@ class RobotPhysics:
         x, y, theta = self._x, self._y, self._theta
         duty_sum = (l_duty + r_duty) / res
         angle_l, angle_r = lw.angle_rad, rw.angle_rad
-        # energies (J) L/R: battery, copper, gear, friction; slip (m) L/R; tyre (J) L/R; battery J
-        acc = [0.0] * 13
         if wl == 0.0 and wr == 0.0 and v == 0.0 and yaw == 0.0 and l_duty == 0.0 and r_duty == 0.0:
             self._rest(dt_s)  # nothing moves and nothing drives it: only the logic draws current
             return
+        # running sums (J): battery, copper, gear, friction, tyre per wheel; slip (m); battery J
+        batt_l = batt_r = copper_l = copper_r = gear_l = gear_r = 0.0
+        fric_l = fric_r = slip_dist_l = slip_dist_r = tyre_l = tyre_r = batt_total = 0.0
+        # the on-phase and off-phase weights of each channel (constant over the step)
+        l_off, r_off = 1.0 - l_duty, 1.0 - r_duty
+        ocv_term = battery.open_circuit_v - rint * logic
+        vb_den = 1.0 + rint * duty_sum
+        charge, next_refresh = battery.charge_drawn_c, battery.next_refresh_c
+        time_s = self.time_s
+        band = _STATIC_FRICTION_BAND_RAD_S
+        release = _CONTACT_RELEASE_MM
+        hypot, cos, sin = math.hypot, math.cos, math.sin
+        is_free = self._is_free
         for _ in range(substeps):
             # 1. battery and driver: battery current = logic + sum(duty * (Vb - sign * emf) / R)
             l_emf, r_emf = kw * wl, kw * wr
-            vb = ((battery.open_circuit_v - rint * logic + rint * (l_duty * l_sign * l_emf + r_duty * r_sign * r_emf) / res)
-                  / (1.0 + rint * duty_sum))
-            # 2. motors
-            tau_l, l_cur, l_batt, l_copper, l_gear = _motor_torque(
-                l_conn, l_duty, l_sign, l_emf, wl, vb, h, res, tpa, eff, tf, static_inertia)
-            tau_r, r_cur, r_batt, r_copper, r_gear = _motor_torque(
-                r_conn, r_duty, r_sign, r_emf, wr, vb, h, res, tpa, eff, tf, static_inertia)
-            acc[0] += vb * l_batt * h
-            acc[1] += vb * r_batt * h
-            acc[2] += l_copper * h
-            acc[3] += r_copper * h
-            acc[4] += l_gear * h
-            acc[5] += r_gear * h
+            vb = ((ocv_term + rint * (l_duty * l_sign * l_emf + r_duty * r_sign * r_emf) / res)
+                  / vb_den)
+            # 2. motors, left then right (inlined for speed: this loop is the emulator's hot
+            # spot): average armature current over the PWM period (on-phase: the battery across
+            # the motor; off-phase: terminals shorted), battery current, copper loss; torque at
+            # the wheel through the gearbox (efficiency when motoring, its inverse when
+            # back-driven), gear loss, Coulomb friction (static below the band: it holds the
+            # wheel up to its limit)
+            if l_conn:
+                i_on = (l_sign * vb - l_emf) / res  # PWM on-phase: the battery across the motor
+                i_off = -l_emf / res  # PWM off-phase: terminals shorted
+                l_cur = l_duty * i_on + l_off * i_off
+                l_batt = l_duty * l_sign * i_on
+                l_copper = res * (l_duty * i_on * i_on + l_off * i_off * i_off)
+            else:
+                l_cur = l_batt = l_copper = 0.0
+            shaft_nm = tpa * l_cur
+            shaft_power = shaft_nm * wl
+            tau_l = shaft_nm * eff if shaft_power >= 0 else shaft_nm / eff
+            l_gear = abs(shaft_power - tau_l * wl)
+            if wl > band:
+                tau_l -= tf
+            elif wl < -band:
+                tau_l += tf
+            else:  # static: friction holds the wheel up to its limit
+                hold = tau_l + static_inertia * wl / h
+                tau_l -= min(max(hold, -tf), tf)
+            if r_conn:
+                i_on = (r_sign * vb - r_emf) / res
+                i_off = -r_emf / res
+                r_cur = r_duty * i_on + r_off * i_off
+                r_batt = r_duty * r_sign * i_on
+                r_copper = res * (r_duty * i_on * i_on + r_off * i_off * i_off)
+            else:
+                r_cur = r_batt = r_copper = 0.0
+            shaft_nm = tpa * r_cur
+            shaft_power = shaft_nm * wr
+            tau_r = shaft_nm * eff if shaft_power >= 0 else shaft_nm / eff
+            r_gear = abs(shaft_power - tau_r * wr)
+            if wr > band:
+                tau_r -= tf
+            elif wr < -band:
+                tau_r += tf
+            else:
+                hold = tau_r + static_inertia * wr / h
+                tau_r -= min(max(hold, -tf), tf)
+            if implicit:
+                jl = jw + h * (0.0 if not l_conn else damping * eff if tpa * l_cur * wl >= 0
+                               else damping / eff)
+                jr = jw + h * (0.0 if not r_conn else damping * eff if tpa * r_cur * wr >= 0
+                               else damping / eff)
+                alpha_l = h * (r * r / jl + pq) + creep
+                alpha_r = h * (r * r / jr + pq) + creep
+                det = alpha_l * alpha_r - beta * beta
+            batt_l += vb * l_batt * h
+            batt_r += vb * r_batt * h
+            copper_l += l_copper * h
+            copper_r += r_copper * h
+            gear_l += l_gear * h
+            gear_r += r_gear * h
             # 3. tyres: the traction that brings each slip to its creep value, then friction limits
-            g_l = wl * r - (v - yaw * half_base) + h * r * tau_l / jw
-            g_r = wr * r - (v + yaw * half_base) + h * r * tau_r / jw
-            f_l = (alpha * g_l - beta * g_r) / det
-            f_r = (alpha * g_r - beta * g_l) / det
+            g_l = wl * r - (v - yaw * half_base) + h * r * tau_l / jl
+            g_r = wr * r - (v + yaw * half_base) + h * r * tau_r / jr
+            f_l = (alpha_r * g_l - beta * g_r) / det
+            f_r = (alpha_l * g_r - beta * g_l) / det
             if f_l > f_max or f_l < -f_max or f_r > f_max or f_r < -f_max:
                 if abs(f_l) >= abs(f_r):
                     f_l = f_max if f_l > 0 else -f_max
-                    f_r = min(max((g_r - beta * f_l) / alpha, -f_max), f_max)
+                    f_r = min(max((g_r - beta * f_l) / alpha_r, -f_max), f_max)
                 else:
                     f_r = f_max if f_r > 0 else -f_max
-                    f_l = min(max((g_l - beta * f_r) / alpha, -f_max), f_max)
+                    f_l = min(max((g_l - beta * f_r) / alpha_l, -f_max), f_max)
             # 4. wheels and body
-            wl_new = wl + h * (tau_l - f_l * r) / jw
-            wr_new = wr + h * (tau_r - f_r * r) / jw
+            wl_new = wl + h * (tau_l - f_l * r) / jl
+            wr_new = wr + h * (tau_r - f_r * r) / jr
             v_new = v + h * (f_l + f_r) / mass
             yaw_new = yaw + h * (f_r - f_l) * half_base / inertia
             if -1e-12 < v_new < 1e-12:  # keep decaying speeds out of subnormal floats
@@ -361,53 +431,71 @@ class RobotPhysics:
             if -1e-12 < wr_new < 1e-12:
                 wr_new = 0.0
             mean_wl, mean_wr = 0.5 * (wl + wl_new), 0.5 * (wr + wr_new)
-            if wl > _STATIC_FRICTION_BAND_RAD_S or wl < -_STATIC_FRICTION_BAND_RAD_S:
-                acc[6] += tf * abs(mean_wl) * h
-            if wr > _STATIC_FRICTION_BAND_RAD_S or wr < -_STATIC_FRICTION_BAND_RAD_S:
-                acc[7] += tf * abs(mean_wr) * h
+            if wl > band or wl < -band:
+                fric_l += tf * abs(mean_wl) * h
+            if wr > band or wr < -band:
+                fric_r += tf * abs(mean_wr) * h
             angle_l += mean_wl * h
             angle_r += mean_wr * h
             slip_l = wl_new * r - (v_new - yaw_new * half_base)
             slip_r = wr_new * r - (v_new + yaw_new * half_base)
-            acc[8] += abs(slip_l) * h
-            acc[9] += abs(slip_r) * h
-            acc[10] += f_l * slip_l * h
-            acc[11] += f_r * slip_r * h
+            slip_dist_l += abs(slip_l) * h
+            slip_dist_r += abs(slip_r) * h
+            tyre_l += f_l * slip_l * h
+            tyre_r += f_r * slip_r * h
             mean_v_mm = 500.0 * (v + v_new)
             mean_yaw = 0.5 * (yaw + yaw_new)
             theta_mid = theta + 0.5 * mean_yaw * h
-            x1 = x + mean_v_mm * math.cos(theta_mid) * h
-            y1 = y + mean_v_mm * math.sin(theta_mid) * h
+            x1 = x + mean_v_mm * cos(theta_mid) * h
+            y1 = y + mean_v_mm * sin(theta_mid) * h
             t1 = theta + mean_yaw * h
             wl, wr, v, yaw = wl_new, wr_new, v_new, yaw_new
             # 5. walls
             total = logic + l_batt + r_batt
-            acc[12] += vb * total * h
-            battery.charge_drawn_c += total * h
-            if battery.charge_drawn_c >= battery.next_refresh_c:
+            batt_total += vb * total * h
+            charge += total * h
+            if charge >= next_refresh:
+                battery.charge_drawn_c = charge
                 battery.refresh()
-            self.time_s += h
-            if self._is_free(x1, y1, t1):
+                next_refresh = battery.next_refresh_c
+                ocv_term = battery.open_circuit_v - rint * logic
+            time_s += h
+            # the clearance circle of _is_free, tested here first (the common case: no call)
+            safe = self._safe_cell
+            if safe is not None and int(x1 // CELL_MM) == safe[0] and int(y1 // CELL_MM) == safe[1] \
+                    and hypot(x1 - self._safe_x, y1 - self._safe_y) < self._safe_margin:
+                free = True
+            else:
+                free = is_free(x1, y1, t1)
+            if free:
                 x, y, theta = x1, y1, t1
                 contact = self._contact_pose
-                if contact is not None and math.hypot(x1 - contact.x_mm, y1 - contact.y_mm) > _CONTACT_RELEASE_MM:
+                if contact is not None and hypot(x1 - contact.x_mm, y1 - contact.y_mm) > release:
                     self._contact_pose = None
             else:
+                self.time_s = time_s
                 self._x, self._y, self._theta = x, y, theta
                 self.forward_speed_mm_s, self.yaw_rate_rad_s = v * 1000.0, yaw
                 self._stop_at_contact(x, y, theta, x1, y1, t1)
                 x, y, theta = self._x, self._y, self._theta
                 v, yaw = 0.0, 0.0
-        for wheel, k in ((lw, 0), (rw, 1)):
-            wheel.battery_energy_j += acc[0 + k]
-            wheel.copper_loss_j += acc[2 + k]
-            wheel.gear_loss_j += acc[4 + k]
-            wheel.friction_loss_j += acc[6 + k]
-            wheel.slip_distance_mm += acc[8 + k] * 1000.0
-            wheel.tyre_loss_j += acc[10 + k]
+        battery.charge_drawn_c = charge
+        self.time_s = time_s
+        lw.battery_energy_j += batt_l
+        rw.battery_energy_j += batt_r
+        lw.copper_loss_j += copper_l
+        rw.copper_loss_j += copper_r
+        lw.gear_loss_j += gear_l
+        rw.gear_loss_j += gear_r
+        lw.friction_loss_j += fric_l
+        rw.friction_loss_j += fric_r
+        lw.slip_distance_mm += slip_dist_l * 1000.0
+        rw.slip_distance_mm += slip_dist_r * 1000.0
+        lw.tyre_loss_j += tyre_l
+        rw.tyre_loss_j += tyre_r
         lw.motor_current_a, rw.motor_current_a = l_cur, r_cur
         lw.battery_current_a, rw.battery_current_a = l_batt, r_batt
-        self.battery_energy_j += acc[12]
+        self.battery_energy_j += batt_total
         lw.angle_rad, rw.angle_rad = angle_l, angle_r
         lw.speed_rad_s, rw.speed_rad_s = wl, wr
         lw.slip_mm_s = (wl * r - (v - yaw * half_base)) * 1000.0
@@ -431,14 +519,13 @@ class RobotPhysics:
     # --- sensors --------------------------------------------------------------------------------
     def ir_distances_mm(self) -> tuple[float, ...]:
         """True distance along each IR beam to the nearest wall face (max range if none)."""
-        c, s = math.cos(self._theta), math.sin(self._theta)
+        theta = self._theta
+        c, s = math.cos(theta), math.sin(theta)
+        x, y = self._x, self._y
         max_mm = self.config.ir_max_range_mm
-        out = []
-        for mount in self.config.ir_mounts:
-            sx = self._x + mount.forward_mm * c - mount.left_mm * s
-            sy = self._y + mount.forward_mm * s + mount.left_mm * c
-            out.append(self.walls.ray_distance_mm(sx, sy, self._theta + mount.angle_rad, max_mm))
-        return tuple(out)
+        ray = self.walls.ray_distance_mm
+        return tuple(ray(x + forward * c - left * s, y + forward * s + left * c, theta + angle, max_mm)
+                     for forward, left, angle in self._ir_mount_geometry)
 
     def ir_reading_at_mm(self, sensor: int, distance_mm: float) -> int:
         """One reading of `sensor` with a target `distance_mm` in front of it (a calibration
@@ -446,46 +533,54 @@ class RobotPhysics:
         return self._ir_models[sensor].read(distance_mm, self._bench_rng)
 
     def sensor_frame(self) -> SensorFrame:
-        """The sensors now, as the firmware reads them (IR with noise, encoders, battery)."""
+        """The sensors now, as the firmware reads them (IR with noise, encoders, battery).
+
+        The four readings are IrReadingModel.read's arithmetic, inlined with its constants
+        precomputed (_ir_constants): the same numbers from the same random draws."""
         rng = self._rng
-        m0, m1, m2, m3 = self._ir_models
-        d0, d1, d2, d3 = self.ir_distances_mm()
-        ir = (m0.read(d0, rng), m1.read(d1, rng), m2.read(d2, rng), m3.read(d3, rng))
+        batch = rng._batch          # NormalStream.gauss inlined: the same draws in the same order
+        ir = []
+        for distance_mm, (gain, jitter, noise_sq, ambient, off_sigma, difference, max_mm) in zip(
+                self.ir_distances_mm(), self._ir_constants()):
+            if len(batch) < 3:
+                rng.refill()
+            signal = 0.0
+            if distance_mm < max_mm:
+                if jitter:
+                    distance_mm += 0.0 + jitter * batch.pop()
+                signal = gain * signal_counts(distance_mm)
+            on_level = ambient + signal
+            on = round(on_level + (0.0 + sqrt(noise_sq + SHOT_NOISE_COUNTS_PER_COUNT * on_level)
+                                   * batch.pop()))
+            on = 0 if on < 0 else (ADC_MAX_COUNTS if on > ADC_MAX_COUNTS else on)
+            if not difference:
+                ir.append(on)
+                continue
+            off = round(ambient + (0.0 + off_sigma * batch.pop()))
+            off = 0 if off < 0 else (ADC_MAX_COUNTS if off > ADC_MAX_COUNTS else off)
+            ir.append(on - off if on > off else 0)
         left, right = self.encoder_counts()
         return SensorFrame(
             time_ms=int(self.time_s * 1000.0 + 1e-6),
-            ir_raw=ir,
+            ir_raw=tuple(ir),
             encoder_left=left,
             encoder_right=right,
             battery_mv=int(round(self.battery_voltage_v * 1000.0)),
         )
 
-
-def _motor_torque(connected: bool, duty: float, sign: float, emf: float, omega: float, vb: float, h: float,
-                  res: float, torque_per_amp: float, eff: float, friction_nm: float,
-                  static_inertia: float) -> tuple[float, float, float, float, float]:
-    """One channel for one substep: (net torque at the wheel N m, average motor current A,
-    battery current A, copper loss W, gear loss W)."""
-    if connected:
-        i_on = (sign * vb - emf) / res  # PWM on-phase: the battery across the motor
-        i_off = -emf / res  # PWM off-phase: terminals shorted
-        current = duty * i_on + (1.0 - duty) * i_off
-        battery_current = duty * sign * i_on
-        copper_w = res * (duty * i_on * i_on + (1.0 - duty) * i_off * i_off)
-    else:
-        current = battery_current = copper_w = 0.0
-    shaft_nm = torque_per_amp * current  # at the wheel, before gear losses
-    shaft_power = shaft_nm * omega
-    torque = shaft_nm * eff if shaft_power >= 0 else shaft_nm / eff
-    gear_w = abs(shaft_power - torque * omega)
-    if omega > _STATIC_FRICTION_BAND_RAD_S:
-        torque -= friction_nm
-    elif omega < -_STATIC_FRICTION_BAND_RAD_S:
-        torque += friction_nm
-    else:  # static: friction holds the wheel up to its limit
-        hold = torque + static_inertia * omega / h
-        torque -= min(max(hold, -friction_nm), friction_nm)
-    return torque, current, battery_current, copper_w, gear_w
+    def _ir_constants(self) -> list[tuple]:
+        """Per sensor: (gain, jitter, noise^2, ambient, emitter-off sigma, difference, range),
+        kept until the models change (ambient_counts)."""
+        models = self._ir_models
+        if self._ir_constants_of is not models:
+            self._ir_constants_cache = [
+                (m.gain, m.distance_jitter_mm, m.adc_noise_counts * m.adc_noise_counts,
+                 m.ambient_counts,
+                 sqrt(m.adc_noise_counts * m.adc_noise_counts
+                      + SHOT_NOISE_COUNTS_PER_COUNT * m.ambient_counts),
+                 m.difference_enabled, m.max_range_mm) for m in models]
+            self._ir_constants_of = models
+        return self._ir_constants_cache
 
 
 def _channel(mode: int, pwm: int) -> tuple[bool, float, float]:

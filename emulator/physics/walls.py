@@ -102,11 +102,24 @@ class WallGeometry:
 
         Only the band faces the ray can enter are visited: the next vertical band lines in the
         ray's x direction and the next horizontal ones in its y direction, nearest first."""
-        if self.is_solid(x_mm, y_mm):
+        # is_solid's test of the start point, inlined (this runs four times per control tick)
+        i = round(x_mm / CELL_MM)
+        if 0 <= i <= self.width and abs(x_mm - i * CELL_MM) <= WALL_HALF_THICKNESS_MM \
+                and self._solid_on_vertical_line(i, y_mm):
+            return 0.0
+        j = round(y_mm / CELL_MM)
+        if 0 <= j <= self.height and abs(y_mm - j * CELL_MM) <= WALL_HALF_THICKNESS_MM \
+                and self._solid_on_horizontal_line(j, x_mm):
             return 0.0
         dx, dy = math.cos(angle_rad), math.sin(angle_rad)
-        best = _cast_across_lines(x_mm, y_mm, dx, dy, self.vertical, self.width, self.height, max_mm)
-        return _cast_across_lines(y_mm, x_mm, dy, dx, self.horizontal, self.height, self.width, best)
+        best = max_mm
+        if not -1e-12 < dx < 1e-12:
+            best = _cast_across_lines(x_mm, y_mm, dx, dy, self.vertical, self.width, self.height,
+                                      best)
+        if not -1e-12 < dy < 1e-12:
+            best = _cast_across_lines(y_mm, x_mm, dy, dx, self.horizontal, self.height,
+                                      self.width, best)
+        return best
 
 
 def _cast_across_lines(along: float, across: float, d_along: float, d_across: float,
