@@ -30,6 +30,7 @@ COMMAND_MODULES = [
     "groundstation.commands.export",
     "groundstation.commands.report",
     "groundstation.commands.campaign",
+    "groundstation.commands.tune",
 ]
 
 

@@ -16,14 +16,19 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("campaign", help="run a matrix of whole contests (mazes x "
                                                     "seeds x settings) locally or on Dask",
                                    description=__doc__.splitlines()[0])
-    parser.add_argument("file", help="the campaign file (TOML)")
+    add_run_arguments(parser, "the campaign file (TOML)")
+    parser.add_argument("--report-only", action="store_true",
+                        help="run nothing: write the report of the rows already there")
+    parser.set_defaults(func=run)
+
+
+def add_run_arguments(parser, file_help: str) -> None:
+    """FILE, where to run (--jobs or --scheduler), --out and --quiet (gs campaign, gs tune)."""
+    parser.add_argument("file", help=file_help)
     add_executor_arguments(parser)
     parser.add_argument("--out", metavar="DIR", help="results folder (default: the file's "
                                                      "`output`, else FILE's stem + .results)")
-    parser.add_argument("--report-only", action="store_true",
-                        help="run nothing: write the report of the rows already there")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.set_defaults(func=run)
 
 
 def add_executor_arguments(parser) -> None:

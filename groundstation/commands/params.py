@@ -1,7 +1,10 @@
-"""`gs params PORT list|get NAME|set NAME VALUE|save|reset`: the board's parameters.
+"""`gs params PORT list|get NAME|set NAME VALUE|save|reset|dump FILE|load FILE`: the board's
+parameters.
 
 `set` checks the value against the board's range before sending, reads it back and says why a
-set failed; `save` writes the parameters to EEPROM; `reset` restores the defaults (in RAM).
+set failed; `save` writes the parameters to EEPROM; `reset` restores the defaults (in RAM);
+`dump` writes every value to a parameter file (JSON name -> value), `load` sets the values of
+one (checked against the schema first, each read back; e.g. `gs tune`'s result).
 """
 from __future__ import annotations
 
@@ -21,6 +24,10 @@ def register(subparsers) -> None:
     put.add_argument("value")
     actions.add_parser("save", help="write the parameters to the board's EEPROM")
     actions.add_parser("reset", help="every parameter back to its default (RAM; then save)")
+    dump = actions.add_parser("dump", help="write every parameter to a file (JSON)")
+    dump.add_argument("file")
+    load = actions.add_parser("load", help="set the parameters a file names (RAM; then save)")
+    load.add_argument("file")
     parser.set_defaults(func=run)
 
 
@@ -54,4 +61,27 @@ def run(args) -> int:
         elif args.action == "reset":
             params.reset()
             print("parameters reset to their defaults (in RAM; `save` to keep them)")
+        elif args.action == "dump":
+            from groundstation.params_file import write_params_file
+            table = params.list()
+            write_params_file(args.file, {p.name: p.value for p in table})
+            print(f"{len(table)} parameters written to {args.file}")
+        elif args.action == "load":
+            _load(params, args.file)
     return 0
+
+
+def _load(params, path: str) -> None:
+    from groundstation.cli import UserError
+    from groundstation.params_file import ParamsFileError, read_params_file
+
+    try:
+        values = read_params_file(path)
+    except ParamsFileError as error:
+        raise UserError(str(error)) from None
+    for name, value in values.items():
+        info = params.info(name)
+        print(f"{name} = {info.format_value(params.set(name, value))}"
+              + (f" {info.unit}" if info.unit else ""))
+    print(f"{len(values)} parameters loaded from {path} (read back; `gs params PORT save` keeps "
+          "them after a reset)")
