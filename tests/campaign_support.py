@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -40,9 +39,3 @@ def comparable(rows: list[dict]) -> list[dict]:
     from groundstation.campaign.results import EXECUTOR_COLUMNS
     return sorted(({k: v for k, v in row.items() if k not in EXECUTOR_COLUMNS} for row in rows),
                   key=lambda row: row["cell_id"])
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]

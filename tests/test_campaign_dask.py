@@ -1,58 +1,26 @@
 """`gs campaign --scheduler`: a real Dask cluster on 127.0.0.1 (`dask scheduler` and two
-`dask worker` processes, free ports) runs the same cells as local processes, with the same rows;
-a worker killed in the middle loses no result (the scheduler runs its task again elsewhere)."""
+`dask worker` processes on free ports, groundstation/campaign/local_cluster.py) runs the same
+cells as local processes, with the same rows; a worker killed in the middle loses no result
+(the scheduler runs its task again elsewhere)."""
 from __future__ import annotations
 
 import os
 import subprocess
-import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
 
-from campaign_support import GS, comparable, data_lines, end, free_port, kill, start
+from campaign_support import GS, comparable, data_lines, end, kill, start
+from groundstation.campaign.local_cluster import LocalDaskCluster
 from groundstation.campaign.results import read_rows
 
-DASK = [str(Path(sys.executable).with_name("dask"))]
-CONNECT_TIMEOUT_S = 60
-
-
-def _wait_for_workers(address: str, count: int) -> None:
-    from distributed import Client
-
-    with Client(address, timeout=CONNECT_TIMEOUT_S) as client:
-        client.wait_for_workers(count, timeout=CONNECT_TIMEOUT_S)
-
-
-@contextmanager
-def _cluster(tmp_path: Path, workers: dict[str, dict]):
-    """A scheduler and single-threaded workers without nannies (a killed worker stays dead),
-    each worker with its own environment; every process is ended however the test ends."""
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    processes = {}
-    try:
-        processes["scheduler"] = start(DASK + ["scheduler", "--host", "127.0.0.1", "--port",
-                                               str(port), "--no-dashboard"],
-                                       tmp_path / "scheduler.log")
-        for name, env in workers.items():
-            processes[name] = start(DASK + ["worker", address, "--host", "127.0.0.1",
-                                            "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                                            "--name", name, "--death-timeout", "60"],
-                                    tmp_path / f"{name}.log", env=env)
-        _wait_for_workers(address, len(workers))
-        yield address, processes
-    finally:
-        for process in processes.values():
-            end(process)
 
 
 @pytest.fixture
 def cluster(tmp_path):
-    with _cluster(tmp_path, {"w1": dict(os.environ), "w2": dict(os.environ)}) as running:
-        yield running
+    with LocalDaskCluster(2, log_dir=tmp_path) as running:
+        yield running.address, running.processes
 
 
 def _campaign(tmp_path: Path, board: str, seeds: int) -> Path:
@@ -125,8 +93,8 @@ def test_firmware_campaign_names_the_worker_that_lacks_simavr(tmp_path):
     campaign.write_text('board = "firmware-protocol"\nfirmware = "fw.elf"\n'
                         'mazes = ["paper-4x4"]\n')
     bare = dict(os.environ, PATH=str(tmp_path / "no-tools-here"))
-    with _cluster(tmp_path, {"bare": bare}) as (address, _):
-        done = subprocess.run(GS + ["campaign", str(campaign), "--scheduler", address],
+    with LocalDaskCluster({"bare": bare}, log_dir=tmp_path) as running:
+        done = subprocess.run(GS + ["campaign", str(campaign), "--scheduler", running.address],
                               capture_output=True, text=True, timeout=120)
     assert done.returncode == 2, done.stdout + done.stderr
     assert "board firmware-protocol runs the firmware under simavr on the workers, and 1 of 1 " \

@@ -35,6 +35,8 @@ def register(subparsers) -> None:
     register_link_bench(targets)   # gs bench link (issue 5)
     from groundstation.commands.bench_hil import register_target as register_hil_bench
     register_hil_bench(targets)    # gs bench hil (issue 8)
+    from groundstation.campaign.bench import register_bench as register_campaign_bench
+    register_campaign_bench(targets)   # gs bench campaign (issue 19)
 
 
 def _chunks(stream: bytes) -> list[bytes]:
