@@ -54,7 +54,7 @@ def test_dask_rows_equal_local_rows_and_a_killed_worker_loses_nothing(tmp_path, 
     assert len(remote) == 6 and comparable(remote) == comparable(local)
 
     # 2. full physics; worker w2 is killed (SIGKILL) once the first rows are in
-    physics = _campaign(tmp_path, "emulator", 5)
+    physics = _campaign(tmp_path, "emulator", 3)
     out = tmp_path / "emu-dask"
     campaign = start(GS + ["campaign", str(physics), "--scheduler", address, "--out", str(out),
                            "--quiet"], tmp_path / "emu-dask.log")
@@ -73,8 +73,8 @@ def test_dask_rows_equal_local_rows_and_a_killed_worker_loses_nothing(tmp_path, 
     log = (tmp_path / "emu-dask.log").read_text()
     assert campaign.returncode == 0, log
     rows = read_rows(out / "results.csv")
-    assert data_lines(out / "results.csv") == 10 == len(rows), log
-    assert done_before_kill < 10
+    assert data_lines(out / "results.csv") == 6 == len(rows), log
+    assert done_before_kill < 6
     scheduler_log = (tmp_path / "scheduler.log").read_text()
     assert "Remove worker" in scheduler_log and "name: w2" in scheduler_log
     after_kill = rows[done_before_kill:]

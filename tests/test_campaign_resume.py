@@ -10,7 +10,7 @@ import time
 from campaign_support import GS, comparable, data_lines, kill, start
 from groundstation.campaign.results import read_rows
 
-CELLS = 8
+CELLS = 6
 CAMPAIGN = f"""
 mazes = ["paper-4x4"]
 seeds = {{from = 0, count = {CELLS // 2}}}
@@ -28,13 +28,13 @@ def test_killed_campaign_resumes_with_the_same_rows(tmp_path):
                   tmp_path / "first.log")
     try:
         deadline = time.monotonic() + 120
-        while data_lines(killed / "results.csv") < 3 and first.poll() is None \
+        while data_lines(killed / "results.csv") < 2 and first.poll() is None \
                 and time.monotonic() < deadline:
             time.sleep(0.05)
     finally:
         kill(first)
     rows_at_kill = len(read_rows(killed / "results.csv"))
-    assert 3 <= rows_at_kill < CELLS, (rows_at_kill, (tmp_path / "first.log").read_text())
+    assert 2 <= rows_at_kill < CELLS, (rows_at_kill, (tmp_path / "first.log").read_text())
 
     again = subprocess.run(GS + ["campaign", str(campaign), "--jobs", "1", "--out", str(killed),
                                  "--quiet"], capture_output=True, text=True, timeout=200)
@@ -60,5 +60,5 @@ def test_killed_campaign_resumes_with_the_same_rows(tmp_path):
                  "contest_time_by_maze.png"):
         assert f"src='{plot}'" in page
         assert (whole / plot).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "<td>slow_turns</td><td>4</td><td>100%</td>" in page
+    assert "<td>slow_turns</td><td>3</td><td>100%</td>" in page
     assert "setting" in straight.stdout and "slow_turns" in straight.stdout

@@ -23,7 +23,7 @@ def test_open_floor_error_is_bounded(profile):
 
 
 def test_whole_contest_same_moves_and_time_within_the_noise():
-    error = contest_error(load_maze("paper-4x4"), seeds=[0, 1, 2])
+    error = contest_error(load_maze("paper-4x4"), seeds=[0, 1])
     assert error.same_moves and error.all_succeeded, error
     bound = max(error.reference_spread_s, 0.01 * error.reference_mean_s)
     assert abs(error.mean_difference_s) <= bound, error

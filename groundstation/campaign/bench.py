@@ -57,7 +57,11 @@ def measure(maze: str, runs: int, board: str) -> dict:
         results = {}
         rows_of = {}
         for label, jobs in (("local_1", 1), ("local_2", 2)):
-            results[label], rows_of[label] = _measure(spec, LocalExecutor(jobs), folder / label)
+            executor = LocalExecutor(jobs)
+            try:
+                results[label], rows_of[label] = _measure(spec, executor, folder / label)
+            finally:
+                executor.close()
         with LocalDaskCluster(2, log_dir=folder) as cluster:
             executor = DaskExecutor(cluster.address)
             try:

@@ -22,6 +22,7 @@ class LocalExecutor:
         if jobs < 1:
             raise CampaignError(f"--jobs {jobs}: at least 1")
         self.jobs = jobs
+        self._pool = None
         self.description = f"{jobs} local worker process{'es' if jobs > 1 else ''}"
 
     def check(self, board: str) -> None:
@@ -34,12 +35,14 @@ class LocalExecutor:
         tasks = list(tasks)
         if not tasks:
             return
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(max_workers=min(self.jobs, len(tasks)), mp_context=context)
+        if self._pool is None:        # kept for the next run (gs tune: one campaign per trial)
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs,
+                                             mp_context=multiprocessing.get_context("spawn"))
+        pool = self._pool
+        # at most 2 tasks per worker in flight: a kill loses little and rows come in order
+        pending = set()
+        queue = iter(tasks)
         try:
-            # at most 2 tasks per worker in flight: a kill loses little and rows come in order
-            pending = set()
-            queue = iter(tasks)
             for task in queue:
                 pending.add(pool.submit(run_cell, task))
                 if len(pending) >= 2 * self.jobs:
@@ -51,8 +54,14 @@ class LocalExecutor:
                     task = next(queue, None)
                     if task is not None:
                         pending.add(pool.submit(run_cell, task))
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
 
 
 class DaskExecutor:

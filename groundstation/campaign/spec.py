@@ -29,6 +29,7 @@ import fnmatch
 import glob
 import itertools
 import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -120,7 +121,8 @@ def parse_campaign(data: dict, path: Path) -> CampaignSpec:
         path=path, name=name, board=board, firmware=firmware, step_ms=step_ms,
         mazes=_mazes(data, path, base), seeds=_seeds(data, path), modes=modes,
         algorithms=algorithms, settings=_settings(data, path), timeouts=_timeouts(data, path),
-        output=base / _string(data, "output", path, f"{path.stem}.results"), raw=data)
+        output=Path(os.path.normpath(base / _string(data, "output", path,
+                                                   f"{path.stem}.results"))), raw=data)
     cells = len(spec.mazes) * len(spec.seeds) * len(spec.settings) * len(modes) * len(algorithms)
     if cells > MAX_CELLS:
         raise CampaignError(f"{path}: {cells} cells; at most {MAX_CELLS} in one campaign")
