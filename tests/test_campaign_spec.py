@@ -80,3 +80,21 @@ def test_bad_campaign_file_exits_2_with_the_message(tmp_path, capsys):
     assert main(["campaign", str(path)]) == 2
     err = capsys.readouterr().err
     assert f"gs campaign: {path}: key modes = 'contest'" in err and "issue 18" in err
+
+
+def test_progress_line_counts_rate_and_eta():
+    import io
+
+    from groundstation.campaign.progress import Progress
+
+    stream = io.StringIO()
+    progress = Progress(total=5, already_done=1, stream=stream)
+    progress.start -= 120.0                      # two minutes into this session's runs
+    progress.update({"success": True})
+    progress.update({"success": False})
+    line = progress.line()
+    assert line.startswith("[##################............] 3/5 runs, 1 failed, ")
+    assert line.endswith(" 1.0 runs/min, ETA 2m00s")
+    # not a tty: a plain line at the first run, then one every PLAIN_EVERY_S (10 s)
+    assert stream.getvalue().splitlines() == [
+        "[############..................] 2/5 runs, 0 failed, 0.5 runs/min, ETA 6m00s"]
