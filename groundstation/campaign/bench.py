@@ -2,8 +2,12 @@
 local worker processes and by a local Dask cluster of two workers (started here: a `dask
 scheduler` and two `dask worker` processes on 127.0.0.1), with the ratio of each to one local
 worker. Each executor runs the whole set of cells into its own empty results folder; the time
-is from the first submission to the last row (for Dask, the cluster is already up, as an
-existing cluster would be). The rows must agree across executors, or the bench fails."""
+is from the first submission to the last row, with the workers already started (the local
+worker processes are started and have imported the emulator first; the Dask cluster is up, as
+an existing cluster would be). Every worker, local or Dask, is its own session (setsid): with
+the kernel's autogroup scheduling a busy machine shares the CPU between sessions, so workers
+in one session would share one session's share. The rows must agree across executors, or the
+bench fails."""
 from __future__ import annotations
 
 import json
@@ -57,7 +61,8 @@ def measure(maze: str, runs: int, board: str) -> dict:
         results = {}
         rows_of = {}
         for label, jobs in (("local_1", 1), ("local_2", 2)):
-            executor = LocalExecutor(jobs)
+            executor = LocalExecutor(jobs, own_sessions=True)   # like the Dask workers
+            executor.start_workers()
             try:
                 results[label], rows_of[label] = _measure(spec, executor, folder / label)
             finally:

@@ -4,6 +4,7 @@ cluster (`--scheduler tcp://HOST:PORT`). Both take the same tasks and call the s
 from __future__ import annotations
 
 import multiprocessing
+import os
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Callable, Iterable
 
@@ -14,14 +15,26 @@ OnRow = Callable[[dict], None]
 CONNECT_TIMEOUT_S = 20
 
 
+def _warm_worker() -> int:
+    import time
+
+    import emulator.device.simulated_robot  # noqa: F401  (what every run imports first)
+    time.sleep(0.5)                         # hold this worker so the next task starts another
+    return multiprocessing.current_process().pid
+
+
 class LocalExecutor:
     """N worker processes on this machine (spawned: a fresh interpreter each, like a Dask
     worker, so nothing of the submitting process leaks into a result)."""
 
-    def __init__(self, jobs: int) -> None:
+    def __init__(self, jobs: int, own_sessions: bool = False) -> None:
         if jobs < 1:
             raise CampaignError(f"--jobs {jobs}: at least 1")
         self.jobs = jobs
+        # own_sessions: each worker calls setsid(), as a `dask worker` started as a service is
+        # its own session; with the kernel's autogroup scheduling a session's processes share
+        # one group's CPU share when the machine is busy (gs bench campaign compares alike)
+        self.own_sessions = own_sessions
         self._pool = None
         self.description = f"{jobs} local worker process{'es' if jobs > 1 else ''}"
 
@@ -31,14 +44,25 @@ class LocalExecutor:
             if problem:
                 raise CampaignError(problem)
 
+    def _the_pool(self) -> ProcessPoolExecutor:
+        if self._pool is None:        # kept for the next run (gs tune: one campaign per trial)
+            self._pool = ProcessPoolExecutor(
+                max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"),
+                initializer=os.setsid if self.own_sessions else None)
+        return self._pool
+
+    def start_workers(self) -> None:
+        """Start every worker process now (the bench times the runs, not the interpreters'
+        start-up), each with the emulator imported."""
+        pool = self._the_pool()
+        for future in [pool.submit(_warm_worker) for _ in range(self.jobs)]:
+            future.result()
+
     def run(self, tasks: Iterable[dict], on_row: OnRow) -> None:
         tasks = list(tasks)
         if not tasks:
             return
-        if self._pool is None:        # kept for the next run (gs tune: one campaign per trial)
-            self._pool = ProcessPoolExecutor(max_workers=self.jobs,
-                                             mp_context=multiprocessing.get_context("spawn"))
-        pool = self._pool
+        pool = self._the_pool()
         # at most 2 tasks per worker in flight: a kill loses little and rows come in order
         pending = set()
         queue = iter(tasks)
