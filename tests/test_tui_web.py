@@ -112,3 +112,12 @@ def test_web_refuses_a_busy_http_port(tmp_path):
     assert done.returncode == 2, done
     assert f"cannot listen on 127.0.0.1:{busy}" in done.stderr and "--port" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_a_wildcard_bind_advertises_an_address_a_browser_can_reach():
+    from groundstation.tui.web import page_url
+    assert page_url("127.0.0.1", 8001) == "http://127.0.0.1:8001/"
+    assert page_url("::1", 8002) == "http://[::1]:8002/"
+    everywhere = page_url("0.0.0.0", 8003)       # the page's websocket URL is built from it
+    assert everywhere.endswith(":8003/") and "0.0.0.0" not in everywhere
+    assert everywhere != "http://:8003/"

@@ -43,8 +43,27 @@ def gs_command(*arguments: str) -> str:
     return shlex.join(program)
 
 
+WILDCARD_HOSTS = ("", "0.0.0.0", "::")
+TEST_NET_ADDRESS = ("192.0.2.1", 9)    # RFC 5737: never routed; a UDP connect sends nothing
+
+
+def advertised_host(host: str) -> str:
+    """The address a browser should use: the host itself, or for a wildcard bind this machine's
+    outward address (the page's websocket URL is built from it, so it must not be 0.0.0.0)."""
+    import socket
+
+    if host not in WILDCARD_HOSTS:
+        return host
+    try:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+            probe.connect(TEST_NET_ADDRESS)
+            return probe.getsockname()[0]
+    except OSError:
+        return socket.gethostname()
+
+
 def page_url(host: str, http_port: int) -> str:
-    shown = "127.0.0.1" if host in ("", "0.0.0.0") else host
+    shown = advertised_host(host)
     if ":" in shown:                          # an IPv6 address
         shown = f"[{shown}]"
     return f"http://{shown}:{http_port}/"
@@ -73,6 +92,9 @@ def serve(command: str, host: str, http_port: int, title: str, notes: tuple[str,
                         f"(another server there? choose one with --port N)") from None
     url = page_url(host, http_port)
     print(f"serving the TUI at {url} (open it in a browser; Ctrl-C stops)", flush=True)
+    if host in WILDCARD_HOSTS:
+        print(f"listening on every interface ({host or '0.0.0.0'}): anyone who can reach port "
+              f"{http_port} can drive the robot", flush=True)
     for note in notes:
         print(note, flush=True)
     Server(command, host=host, port=http_port, title=title, public_url=url.rstrip("/")).serve()
