@@ -91,6 +91,12 @@ async def test_a_click_on_a_wall_segment_toggles_it_and_a_click_in_a_cell_select
         assert editor.cursor == (3, 0)
         await pilot.click("#editor-grid", offset=(6, 8))     # the south border: stays closed
         assert editor.maze.has_wall(1, 0, Direction.S)
+        await pilot.click("#editor-grid", offset=(10, 3))    # inside cell (2,2)
+        await pilot.press("t")                               # the exploration's target
+        assert app.target == (2, 2) and not isinstance(app.screen, MazeEditorScreen)
+        await pilot.press("e")
+        await wait_for(pilot, lambda: app.source.calls, 5, "the explore command")
+        assert app.source.calls[-1] == ("explore", 0, (2, 2))
 
 
 async def test_the_true_maze_loads_and_saves_as_the_same_maze(tmp_path):

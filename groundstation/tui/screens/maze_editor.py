@@ -7,7 +7,7 @@ outer border stays closed); Tab goes to the file box and back; `S` makes the cur
 the goal; `c` checks the maze (`gs maze check`'s checks and the contest rules); `L` loads the map
 the robot has learned (sides never seen are open: the status line counts them), `T` the true
 maze (emulator, HIL), `N` a new empty maze of the view's size; `ctrl+s` saves to the file named
-in the box; Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
+in the box; `t` makes the cursor's cell the exploration's target and closes; Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
 """
 from __future__ import annotations
 
@@ -114,6 +114,7 @@ class MazeEditorScreen(Screen):
         Binding("T", "load_true", "True maze"),
         Binding("N", "new_maze", "New", show=False),
         Binding("ctrl+s", "save", "Save"),
+        Binding("t", "use_as_target", "Target here"),
         Binding("escape", "close", "Close"),
     ]
 
@@ -226,6 +227,18 @@ class MazeEditorScreen(Screen):
 
     def action_close(self) -> None:
         self.app.pop_screen()
+
+    def action_use_as_target(self) -> None:
+        """The cursor's cell (picked with the arrows or a click) becomes the exploration's
+        target (`e`/`d` on the Run tab), as `t` there would set it."""
+        x, y = self.cursor
+        view = self.app.view
+        if not view.in_maze(x, y):
+            self.say(f"({x},{y}) is outside the board's {view.width}x{view.height} maze")
+            return
+        self.app.target = (x, y)
+        self.app.pop_screen()
+        self.app.status(f"target ({x}, {y}): e or d explores to it")
 
     def click_at(self, column: int, row: int) -> None:
         """A click on the grid's text: a wall segment toggles, a cell's inside moves the cursor."""
