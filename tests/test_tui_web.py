@@ -115,7 +115,7 @@ def test_web_refuses_a_busy_http_port(tmp_path):
 
 
 def test_a_wildcard_bind_advertises_an_address_a_browser_can_reach():
-    from groundstation.tui.web import page_url
+    from groundstation.commands.web_serve import page_url
     assert page_url("127.0.0.1", 8001) == "http://127.0.0.1:8001/"
     assert page_url("::1", 8002) == "http://[::1]:8002/"
     everywhere = page_url("0.0.0.0", 8003)       # the page's websocket URL is built from it

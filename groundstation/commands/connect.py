@@ -4,7 +4,7 @@ Keeps the link up (it reconnects by itself after an unplug and says so). `--rate
 board's telemetry rate first; `--maze NAME|FILE` draws that maze faintly beneath the learned one
 (for a robot in a known maze); `--print` (or a stdout that is not a terminal) prints telemetry
 lines instead of the TUI, and `--duration S` stops that after S seconds (else Ctrl-C).
-`--web` serves the same TUI to a browser instead (groundstation/tui/web.py; `--host`, `--port`).
+`--web` serves the same TUI to a browser instead (groundstation/commands/web_serve.py; `--host`, `--port`).
 An `emu://MAZE` port draws MAZE's true walls without `--maze`.
 """
 from __future__ import annotations
@@ -15,7 +15,7 @@ import threading
 
 from groundstation.commands.board_session import add_port_arguments, connected_client
 from groundstation.commands.live_print import print_live
-from groundstation.tui.web import add_web_arguments, running_under_web_driver
+from groundstation.commands.web_serve import add_web_arguments, running_under_web_driver
 
 
 def register(subparsers) -> None:
@@ -80,7 +80,7 @@ def web_child_arguments(args) -> list[str]:
 
 
 def serve_web(args) -> int:
-    from groundstation.tui.web import gs_command, serve
+    from groundstation.commands.web_serve import gs_command, serve
 
     notes = ["each browser tab opens its own connection to " + args.port
              + (" (its own emulator)" if args.port.startswith("emu://") else

@@ -5,7 +5,7 @@ time the port comes back after an unplug (`--faults unplug:...`) another `PTY ..
 Without `--headless` the TUI is opened on the pty (`groundstation.tui.run(port, true_maze=...)`);
 until the TUI exists it says so and runs headless. The TUI's header names the pty, so that
 another program can be pointed at it while the TUI has the screen. With `--web` the emulator
-runs here and the TUI is served to a browser (`--host`, `--port`; groundstation/tui/web.py): each
+runs here and the TUI is served to a browser (`--host`, `--port`; groundstation/commands/web_serve.py): each
 tab runs `gs connect PTY`. docs/EMULATOR.md has the details.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sys
 import threading
 
 from groundstation.cli import UserError
-from groundstation.tui.web import add_web_arguments
+from groundstation.commands.web_serve import add_web_arguments
 
 
 def register(subparsers) -> None:
@@ -111,7 +111,7 @@ def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
 
 def serve_web(args, port_url: str) -> int:
     """The TUI in a browser; the emulator keeps running here between tabs and reloads."""
-    from groundstation.tui.web import check_http_port, gs_command, serve
+    from groundstation.commands.web_serve import check_http_port, gs_command, serve
 
     check_http_port(args.http_port)
     title = tui_title(port_url, args.maze)

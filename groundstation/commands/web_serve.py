@@ -15,6 +15,8 @@ import os
 import shlex
 import sys
 
+from groundstation.cli import UserError
+
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_HTTP_PORT = 8000
 WEB_DRIVER_VARIABLE = "TEXTUAL_DRIVER"
@@ -70,8 +72,6 @@ def page_url(host: str, http_port: int) -> str:
 
 
 def check_http_port(http_port: int) -> None:
-    from groundstation.cli import UserError
-
     if not 0 < http_port < 65536:
         raise UserError(f"--port {http_port}: an HTTP port is 1..65535")
 
@@ -80,7 +80,6 @@ def serve(command: str, host: str, http_port: int, title: str, notes: tuple[str,
     """Serve `command` (a shell command line running the TUI) until Ctrl-C or SIGTERM."""
     import socket
 
-    from groundstation.cli import UserError
     from textual_serve.server import Server
 
     check_http_port(http_port)
