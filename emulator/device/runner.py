@@ -95,6 +95,15 @@ class BoardRunner:
             raise box["error"]
         return box.get("value")
 
+    def swap_robot(self, robot, maze_name: str) -> None:
+        """Put another robot (in another maze) on the board and reboot it, in one step of the
+        loop thread, so that no tick runs the new robot with the old maze's parameters."""
+        def swap(runner) -> None:
+            runner.board.robot = robot
+            runner.board.maze_name = maze_name
+            runner._reboot()
+        self.call(swap)
+
     def unplug(self) -> None:
         """The port vanishes (the USB cable is pulled); the robot keeps running on its battery."""
         self.call(lambda runner: runner._unplug())

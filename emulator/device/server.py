@@ -48,11 +48,18 @@ class Emulator:
                  on_replug=None) -> None:
         self.options = options
         self.faults = parse_faults(options.faults)
+        self._robot_factory = robot_factory or SimulatedRobot
         self.board = build_board(options, maze, robot_factory)
         self.port = port
         self.runner = BoardRunner(self.board, port, speed=options.speed, fast=options.fast,
                                   baud=options.baud, faults=self.faults, seed=options.seed,
                                   on_replug=on_replug)
+
+    def switch_maze(self, maze, name: str) -> None:
+        """The robot in another maze, as if the maze were swapped under a real robot and reset
+        pressed: the board reboots (a new HELLO), its parameters come from EEPROM with the new
+        maze's size and goal, the robot stands on the new start."""
+        self.runner.swap_robot(self._robot_factory(maze, seed=self.options.seed), name)
 
     def start(self) -> "Emulator":
         self.runner.start()

@@ -94,7 +94,7 @@ def tui_title(port_url: str, maze_spec: str) -> str:
     return f"emulator on {port_url} (maze {maze_spec})"
 
 
-def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
+def run_tui(port_url: str, true_maze, maze_spec: str = "", emulator=None) -> bool:
     """Open the TUI on the port if groundstation.tui exists; False when it does not (yet)."""
     if importlib.util.find_spec("groundstation.tui") is None:
         return False
@@ -102,7 +102,8 @@ def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
     from groundstation.link import LinkError
 
     try:
-        tui.run(port_url, true_maze=true_maze, title=tui_title(port_url, maze_spec))
+        tui.run(port_url, true_maze=true_maze, title=tui_title(port_url, maze_spec),
+                emulator=emulator)
     except LinkError as error:
         raise UserError(f"the TUI could not connect to the emulator on {port_url}: {error}") \
             from None
@@ -137,7 +138,8 @@ def run(args) -> int:
         if args.web:
             return serve_web(args, args.link or emulator.port.path)
         if not args.headless:
-            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze, args.maze):
+            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze, args.maze,
+                       emulator):
                 return 0
             print("gs emulate: the TUI is not installed yet; running headless "
                   "(Ctrl-C to stop)", file=sys.stderr, flush=True)

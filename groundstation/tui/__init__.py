@@ -3,7 +3,8 @@
 `run_tui(source, true_maze=None)` opens it on a `BoardSource` (groundstation/tui/source.py):
 `ClientSource(client)` for a live board or emulator, `ReplayBoardSource(replay)` for a recording.
 The header names what is shown (`title`: the port, "emulator on /dev/pts/N") and starts with a
-"● REC FILE" mark while the session is recorded (`recording`).
+"● REC FILE" mark while the session is recorded (`recording`). `run(..., emulator=)` hands
+`gs emulate`'s emulator to the source, so that the maze editor can switch its maze.
 """
 from __future__ import annotations
 
@@ -46,7 +47,7 @@ def run_tui(source, true_maze=None, width: int = 16, height: int = 16, goal=None
 
 
 def run(port: str, true_maze=None, baud: int = 115200, record_path=None,
-        title: str | None = None) -> int:
+        title: str | None = None, emulator=None) -> int:
     """Connect to a board (device, pty or URL) and open the TUI on it; LinkError if it fails."""
     from groundstation.link import BoardClient, Link
     from groundstation.tui.source import ClientSource
@@ -62,6 +63,7 @@ def run(port: str, true_maze=None, baud: int = 115200, record_path=None,
         client = BoardClient(link)
         hello = link.hello
         source = ClientSource(client, true_maze=true_maze)
+        source.emulator = emulator     # gs emulate's own: the maze editor can put a maze in it
         width = getattr(hello, "maze_width", 16) or 16
         height = getattr(hello, "maze_height", 16) or 16
         return run_tui(source, true_maze, width, height, title=title or port,

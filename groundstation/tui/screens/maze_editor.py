@@ -7,7 +7,8 @@ outer border stays closed); Tab goes to the file box and back; `S` makes the cur
 the goal; `c` checks the maze (`gs maze check`'s checks and the contest rules); `L` loads the map
 the robot has learned (sides never seen are open: the status line counts them), `T` the true
 maze (emulator, HIL), `N` a new empty maze of the view's size; `ctrl+s` saves to the file named
-in the box; `t` makes the cursor's cell the exploration's target and closes; Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
+in the box; `t` makes the cursor's cell the exploration's target and closes; `E` puts the maze
+in `gs emulate`'s emulator (the board reboots in it, `emulator_maze.py`); Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
 """
 from __future__ import annotations
 
@@ -115,6 +116,7 @@ class MazeEditorScreen(Screen):
         Binding("N", "new_maze", "New", show=False),
         Binding("ctrl+s", "save", "Save"),
         Binding("t", "use_as_target", "Target here"),
+        Binding("E", "put_in_emulator", "Into emulator"),
         Binding("escape", "close", "Close"),
     ]
 
@@ -227,6 +229,10 @@ class MazeEditorScreen(Screen):
 
     def action_close(self) -> None:
         self.app.pop_screen()
+
+    def action_put_in_emulator(self) -> None:
+        from groundstation.tui.emulator_maze import put_maze_in_emulator
+        self.say(put_maze_in_emulator(self.app, self.maze.copy()))
 
     def action_use_as_target(self) -> None:
         """The cursor's cell (picked with the arrows or a click) becomes the exploration's

@@ -1,0 +1,84 @@
+"""The maze editor puts a maze in the running emulator (`gs emulate`'s wiring: an emulator behind a
+pty, the TUI's link on the pty): the board reboots in it, the TUI draws its walls and reads the
+new size and goal from the board (pilot, real emulator and link)."""
+from __future__ import annotations
+
+import pytest
+
+from emulator.device.pty_port import PtyPort
+from emulator.device.server import Emulator, EmulatorOptions
+from emulator.maze import load_maze
+from emulator.maze.model import Maze
+from groundstation.link import BoardClient, Link
+from groundstation.tui import view_for_maze
+from groundstation.tui.app import GroundStationApp
+from groundstation.tui.screens.maze_editor import MazeEditorScreen
+from groundstation.tui.source import ClientSource
+from tests.tui_sources import wait_for
+
+pytestmark = pytest.mark.timeout(90)
+
+
+@pytest.fixture
+def emulated_board(tmp_path):
+    emulator = Emulator(EmulatorOptions(maze="paper-4x4", seed=4, speed=3,
+                                        eeprom=str(tmp_path / "eeprom.json")), PtyPort()).start()
+    link = Link(emulator.port.path)
+    link.open(wait=True)
+    client = BoardClient(link)
+    yield emulator, client
+    client.close()
+    link.close()
+    emulator.stop()
+
+
+def five_by_five() -> Maze:
+    maze = Maze.bordered(5, 5, goal=frozenset({(4, 4)}))
+    maze.set_wall(0, 0, maze.start_heading.right())      # (0,0) E: the start opens north only
+    maze.start_marked = maze.goal_marked = True
+    return maze
+
+
+async def test_the_editor_puts_a_new_maze_in_the_running_emulator(emulated_board):
+    emulator, client = emulated_board
+    paper = load_maze("paper-4x4")
+    source = ClientSource(client, true_maze=paper)
+    source.emulator = emulator
+    app = GroundStationApp(source, view_for_maze(paper))
+    async with app.run_test(size=(120, 40)) as pilot:
+        view = app.view
+        await wait_for(pilot, lambda: view.telemetry is not None and len(view.params) > 40, 20,
+                       "telemetry and the parameters")
+        boot_before = view.hello.boot_count
+        await pilot.press("ctrl+e")
+        await wait_for(pilot, lambda: isinstance(app.screen, MazeEditorScreen), 5, "the editor")
+        editor = app.screen
+        editor.set_maze(five_by_five(), "a 5x5")
+        await pilot.press("E")
+        assert "now runs in edited-in-the-tui (5x5)" in editor.last_message, editor.last_message
+        assert emulator.board.robot.maze == five_by_five()
+        assert emulator.board.maze_name == "edited-in-the-tui"
+        await wait_for(pilot, lambda: view.hello is not None and view.hello.boot_count > boot_before,
+                       10, "the board's new HELLO")
+        assert (view.hello.maze_width, view.hello.maze_height) == (5, 5)
+        await wait_for(pilot, lambda: {p.name: p.value for p in view.params.values()}.get(
+            "maze_width") == 5, 10, "the parameters read again")
+        assert (view.width, view.height) == (5, 5) and view.goal == frozenset({(4, 4)})
+        assert view.true_walls == [five_by_five().cell_walls(i % 5, i // 5) for i in range(25)]
+        assert sum(1 for b in view.walls if b & 0xF0) <= 1      # what was learned is forgotten
+        assert source.true_maze == five_by_five()
+
+
+async def test_a_maze_with_nothing_to_solve_is_not_put_in_the_emulator(emulated_board):
+    emulator, client = emulated_board
+    source = ClientSource(client, true_maze=load_maze("paper-4x4"))
+    source.emulator = emulator
+    app = GroundStationApp(source, view_for_maze(source.true_maze))
+    async with app.run_test(size=(120, 40)) as pilot:
+        editor = MazeEditorScreen(Maze.bordered(2, 2))         # the default goal covers the start
+        app.push_screen(editor)
+        await pilot.pause(0.2)
+        await pilot.press("E")
+        assert editor.last_message.startswith("not put in the emulator: the start (0,0) is "
+                                              "inside the goal"), editor.last_message
+        assert emulator.board.robot.maze == load_maze("paper-4x4")
