@@ -115,3 +115,12 @@ async def test_the_true_maze_loads_and_saves_as_the_same_maze(tmp_path):
         editor.query_one("#editor-file").value = str(tmp_path / "copy.txt")
         await pilot.press("ctrl+s")
         assert load_maze(str(tmp_path / "copy.txt")) == source.true_maze
+        editor.query_one("#editor-file").value = "corpus-07"      # a maze by name, then a file
+        await pilot.press("O")
+        assert editor.maze == load_maze("corpus-07") and "opened corpus-07" in editor.last_message
+        editor.query_one("#editor-file").value = str(tmp_path / "copy.txt")
+        await pilot.press("O")
+        assert editor.maze == source.true_maze
+        editor.query_one("#editor-file").value = str(tmp_path / "missing.txt")
+        await pilot.press("O")
+        assert editor.last_message.startswith("cannot open") and editor.maze == source.true_maze

@@ -6,8 +6,8 @@ shift+arrow toggles the wall on that side of the cursor's cell (the neighbour's 
 outer border stays closed); Tab goes to the file box and back; `S` makes the cursor's cell the start, `G` adds or removes it from
 the goal; `c` checks the maze (`gs maze check`'s checks and the contest rules); `L` loads the map
 the robot has learned (sides never seen are open: the status line counts them), `T` the true
-maze (emulator, HIL), `N` a new empty maze of the view's size; `ctrl+s` saves to the file named
-in the box; `t` makes the cursor's cell the exploration's target and closes; `E` puts the maze
+maze (emulator, HIL), `N` a new empty maze of the view's size, `O` the maze file (or maze name)
+in the box; `ctrl+s` saves to the file named in the box; `t` makes the cursor's cell the exploration's target and closes; `E` puts the maze
 in `gs emulate`'s emulator (the board reboots in it, `emulator_maze.py`); Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
 """
 from __future__ import annotations
@@ -114,6 +114,7 @@ class MazeEditorScreen(Screen):
         Binding("L", "load_learned", "Learned map"),
         Binding("T", "load_true", "True maze"),
         Binding("N", "new_maze", "New", show=False),
+        Binding("O", "open_file", "Open"),
         Binding("ctrl+s", "save", "Save"),
         Binding("t", "use_as_target", "Target here"),
         Binding("E", "put_in_emulator", "Into emulator"),
@@ -217,6 +218,19 @@ class MazeEditorScreen(Screen):
     def action_new_maze(self) -> None:
         view = self.app.view
         self.set_maze(Maze.bordered(view.width, view.height), "a new empty maze")
+
+    def action_open_file(self) -> None:
+        """The maze file (or built-in, corpus or mazefiles: name) in the file box."""
+        from emulator.maze import MazeError, load_maze
+
+        name = self.query_one("#editor-file", EstopInput).value.strip()
+        try:
+            maze = load_maze(str(Path(name).expanduser()) if Path(name).expanduser().is_file()
+                             else name)
+        except (MazeError, OSError) as error:
+            self.say(f"cannot open {name}: {error}")
+            return
+        self.set_maze(maze, f"opened {maze.name} ({maze.width}x{maze.height})")
 
     def action_save(self) -> None:
         path = Path(self.query_one("#editor-file", EstopInput).value).expanduser().absolute()
