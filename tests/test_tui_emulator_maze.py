@@ -1,6 +1,7 @@
 """The maze editor puts a maze in the running emulator (`gs emulate`'s wiring: an emulator behind a
-pty, the TUI's link on the pty): the board reboots in it, the TUI draws its walls and reads the
-new size and goal from the board (pilot, real emulator and link)."""
+pty, the TUI's link on the pty): a maze with nothing to solve is refused; a solvable one reboots
+the board in it, the TUI draws its walls and reads the new size and goal from the board (pilot,
+real emulator and link)."""
 from __future__ import annotations
 
 import pytest
@@ -39,7 +40,7 @@ def five_by_five() -> Maze:
     return maze
 
 
-async def test_the_editor_puts_a_new_maze_in_the_running_emulator(emulated_board):
+async def test_the_editor_puts_a_solvable_maze_in_the_running_emulator(emulated_board):
     emulator, client = emulated_board
     paper = load_maze("paper-4x4")
     source = ClientSource(client, true_maze=paper)
@@ -53,6 +54,11 @@ async def test_the_editor_puts_a_new_maze_in_the_running_emulator(emulated_board
         await pilot.press("ctrl+e")
         await wait_for(pilot, lambda: isinstance(app.screen, MazeEditorScreen), 5, "the editor")
         editor = app.screen
+        editor.set_maze(Maze.bordered(2, 2), "a 2x2")     # the default goal covers the start
+        await pilot.press("E")
+        assert editor.last_message.startswith("not put in the emulator: the start (0,0) is "
+                                              "inside the goal"), editor.last_message
+        assert emulator.board.robot.maze == paper
         editor.set_maze(five_by_five(), "a 5x5")
         await pilot.press("E")
         assert "now runs in edited-in-the-tui (5x5)" in editor.last_message, editor.last_message
@@ -67,18 +73,3 @@ async def test_the_editor_puts_a_new_maze_in_the_running_emulator(emulated_board
         assert view.true_walls == [five_by_five().cell_walls(i % 5, i // 5) for i in range(25)]
         assert sum(1 for b in view.walls if b & 0xF0) <= 1      # what was learned is forgotten
         assert source.true_maze == five_by_five()
-
-
-async def test_a_maze_with_nothing_to_solve_is_not_put_in_the_emulator(emulated_board):
-    emulator, client = emulated_board
-    source = ClientSource(client, true_maze=load_maze("paper-4x4"))
-    source.emulator = emulator
-    app = GroundStationApp(source, view_for_maze(source.true_maze))
-    async with app.run_test(size=(120, 40)) as pilot:
-        editor = MazeEditorScreen(Maze.bordered(2, 2))         # the default goal covers the start
-        app.push_screen(editor)
-        await pilot.pause(0.2)
-        await pilot.press("E")
-        assert editor.last_message.startswith("not put in the emulator: the start (0,0) is "
-                                              "inside the goal"), editor.last_message
-        assert emulator.board.robot.maze == load_maze("paper-4x4")

@@ -13,10 +13,16 @@ from tests.tui_sources import ScriptedSource, wait_for
 pytestmark = pytest.mark.timeout(60)
 
 
-async def test_calibration_files_are_named_by_their_full_path(tmp_path, monkeypatch):
+async def test_the_header_marks_a_recording_and_calibration_files_have_full_paths(tmp_path,
+                                                                               monkeypatch):
     monkeypatch.chdir(tmp_path)
     app = GroundStationApp(ScriptedSource(), view_for_maze(load_maze("paper-4x4")))
+    app.title = header_title(app.TITLE, "emu://paper-4x4", "/tmp/run.rec")
     async with app.run_test(size=(160, 60)) as pilot:
+        await pilot.pause(0.1)
+        shown = str(app.screen.query_one("HeaderTitle").render())
+        assert shown.startswith("● REC run.rec · emu://paper-4x4"), shown
+        assert "REC" not in header_title("gs", "/dev/ttyUSB0", None)
         await pilot.press("4")
         status = app.query_one("#cal-status")
         app.query_one("#cal-file").value = "bench-session.json"
@@ -27,17 +33,6 @@ async def test_calibration_files_are_named_by_their_full_path(tmp_path, monkeypa
         app.query_one("#calibration-pane").export_csv()
         await wait_for(pilot, lambda: "exported" in str(status.render()), 5, "the export")
         assert str(status.render()) == f"table exported to {tmp_path / 'bench-session.csv'}"
-
-
-async def test_the_header_names_the_port_and_marks_a_recording():
-    app = GroundStationApp(ScriptedSource(), view_for_maze(load_maze("paper-4x4")))
-    app.title = header_title(app.TITLE, "emu://paper-4x4", "/tmp/run.rec")
-    async with app.run_test(size=(120, 40)) as pilot:
-        await pilot.pause(0.2)
-        header = app.screen.query_one("HeaderTitle")
-        shown = str(header.render())
-        assert shown.startswith("● REC run.rec · emu://paper-4x4"), shown
-    assert "REC" not in header_title("gs", "/dev/ttyUSB0", None)
 
 
 def test_an_emu_port_brings_its_true_maze():

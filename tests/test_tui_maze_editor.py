@@ -42,7 +42,7 @@ def test_a_side_known_from_one_cell_only_is_not_unknown():
     assert unknown == 4 - 1                    # a 2x2 has 4 inner sides; one is known
 
 
-async def test_keys_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch):
+async def test_keys_and_clicks_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     app = GroundStationApp(ScriptedSource(), learned_view())
     async with app.run_test(size=(120, 40)) as pilot:
@@ -75,14 +75,11 @@ async def test_keys_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch)
         await pilot.press("escape")
         assert not isinstance(app.screen, MazeEditorScreen)
 
-
-async def test_a_click_on_a_wall_segment_toggles_it_and_a_click_in_a_cell_selects_it():
-    app = GroundStationApp(ScriptedSource(), view_for_maze(None, 4, 4))
-    async with app.run_test(size=(120, 40)) as pilot:
+        # the mouse, on a fresh bordered 4x4: rows of the text: 0 the north border, 1 cells y=3,
+        # 2 the boundary between y=3 and y=2, ...
         app.push_screen(MazeEditorScreen(Maze.bordered(4, 4)))
         await pilot.pause(0.2)
         editor = app.screen
-        # rows of the text: 0 the north border, 1 cells y=3, 2 the boundary between y=3 and y=2
         await pilot.click("#editor-grid", offset=(6, 2))     # the segment over cell (1,2)
         assert editor.maze.has_wall(1, 2, Direction.N) and editor.maze.has_wall(1, 3, Direction.S)
         await pilot.click("#editor-grid", offset=(8, 3))     # between (1,2) and (2,2)

@@ -1,6 +1,6 @@
 """The replay's timeline: the state at any position is what playing up to it gives, and the keys
-step by event and by cell, back and forth, with the map, the robot and the flood as they were
-(pilot, on the deterministic paper-4x4 recording of tests/tui_recording.py)."""
+step by event and by cell, back and forth, with the map, the robot and the flood as they were;
+the footer shows them instead of the robot's keys (pilot, on the deterministic paper-4x4 recording of tests/tui_recording.py)."""
 from __future__ import annotations
 
 import pytest
@@ -48,11 +48,27 @@ def test_a_seek_gives_what_playing_up_to_there_gives(recording, monkeypatch):
     assert timeline.previous_mark(timeline.event_marks, events[0]) is None
 
 
-async def test_keys_step_through_the_run_and_back(recording):
+async def test_the_replay_keys_are_in_the_footer_and_step_through_the_run_and_back(recording):
     app = build_replay_app(recording, load_maze("paper-4x4"), speed=1.0, paused=True)
-    async with app.run_test(size=(120, 45)) as pilot:
+    async with app.run_test(size=(160, 45)) as pilot:
         source, view = app.source, app.view
-        await pilot.pause(0.2)
+
+        def footer_text() -> str:
+            return " ".join(key.description for key in app.screen.query("FooterKey"))
+
+        await wait_for(pilot, lambda: "Quit" in footer_text(), 10, "the footer")
+        footer = footer_text()
+        for label in ("Play/Pause", "◀Event", "Event▶", "◀Cell", "Cell▶", "-5s", "+5s"):
+            assert label in footer, footer
+        for live_only in ("Explore FF", "ESTOP", "Speed run"):
+            assert live_only not in footer, footer
+        await pilot.press("e")                              # off in a replay: nothing happens
+        await pilot.pause(0.1)
+        assert "explore" not in app.sub_title
+        app.action_explore(0)                               # as the palette would
+        await wait_for(pilot, lambda: "recording" in app.sub_title, 5, "the refusal")
+        assert "Source" not in app.sub_title and "a replay cannot drive the robot" in \
+            app.sub_title, app.sub_title
         assert source.position == 0 and view.telemetry is None
         for _ in range(4):
             await pilot.press("full_stop")                  # the next event
@@ -81,27 +97,6 @@ async def test_keys_step_through_the_run_and_back(recording):
         await pilot.press("end")
         await pilot.pause(0.1)
         assert source.finished and "GOAL_REACHED" in app.sub_title
-
-
-async def test_the_footer_shows_the_replay_keys_not_the_robots(recording):
-    app = build_replay_app(recording, load_maze("paper-4x4"), paused=True)
-    async with app.run_test(size=(160, 45)) as pilot:
-        def footer_text() -> str:
-            return " ".join(key.description for key in app.screen.query("FooterKey"))
-
-        await wait_for(pilot, lambda: "Quit" in footer_text(), 10, "the footer")
-        footer = footer_text()
-        for label in ("Play/Pause", "◀Event", "Event▶", "◀Cell", "Cell▶", "-5s", "+5s"):
-            assert label in footer, footer
-        for live_only in ("Explore FF", "ESTOP", "Speed run"):
-            assert live_only not in footer, footer
-        await pilot.press("e")                              # off in a replay: nothing happens
-        await pilot.pause(0.1)
-        assert app.source.position == 0 and "explore" not in app.sub_title
-        app.action_explore(0)                               # as the palette would
-        await wait_for(pilot, lambda: "recording" in app.sub_title, 5, "the refusal")
-        assert "Source" not in app.sub_title and "a replay cannot drive the robot" in \
-            app.sub_title, app.sub_title
 
 
 async def test_playing_reaches_the_end_and_a_click_on_the_bar_seeks(recording):
