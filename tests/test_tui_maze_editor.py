@@ -42,7 +42,7 @@ def test_a_side_known_from_one_cell_only_is_not_unknown():
     assert unknown == 4 - 1                    # a 2x2 has 4 inner sides; one is known
 
 
-async def test_keys_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch):
+async def test_keys_and_clicks_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     app = GroundStationApp(ScriptedSource(), learned_view())
     async with app.run_test(size=(120, 40)) as pilot:
@@ -75,14 +75,11 @@ async def test_keys_draw_a_maze_that_is_checked_and_saved(tmp_path, monkeypatch)
         await pilot.press("escape")
         assert not isinstance(app.screen, MazeEditorScreen)
 
-
-async def test_a_click_on_a_wall_segment_toggles_it_and_a_click_in_a_cell_selects_it():
-    app = GroundStationApp(ScriptedSource(), view_for_maze(None, 4, 4))
-    async with app.run_test(size=(120, 40)) as pilot:
+        # the mouse, on a fresh bordered 4x4: rows of the text: 0 the north border, 1 cells y=3,
+        # 2 the boundary between y=3 and y=2, ...
         app.push_screen(MazeEditorScreen(Maze.bordered(4, 4)))
         await pilot.pause(0.2)
         editor = app.screen
-        # rows of the text: 0 the north border, 1 cells y=3, 2 the boundary between y=3 and y=2
         await pilot.click("#editor-grid", offset=(6, 2))     # the segment over cell (1,2)
         assert editor.maze.has_wall(1, 2, Direction.N) and editor.maze.has_wall(1, 3, Direction.S)
         await pilot.click("#editor-grid", offset=(8, 3))     # between (1,2) and (2,2)
@@ -91,6 +88,12 @@ async def test_a_click_on_a_wall_segment_toggles_it_and_a_click_in_a_cell_select
         assert editor.cursor == (3, 0)
         await pilot.click("#editor-grid", offset=(6, 8))     # the south border: stays closed
         assert editor.maze.has_wall(1, 0, Direction.S)
+        await pilot.click("#editor-grid", offset=(10, 3))    # inside cell (2,2)
+        await pilot.press("t")                               # the exploration's target
+        assert app.target == (2, 2) and not isinstance(app.screen, MazeEditorScreen)
+        await pilot.press("e")
+        await wait_for(pilot, lambda: app.source.calls, 5, "the explore command")
+        assert app.source.calls[-1] == ("explore", 0, (2, 2))
 
 
 async def test_the_true_maze_loads_and_saves_as_the_same_maze(tmp_path):
@@ -109,3 +112,12 @@ async def test_the_true_maze_loads_and_saves_as_the_same_maze(tmp_path):
         editor.query_one("#editor-file").value = str(tmp_path / "copy.txt")
         await pilot.press("ctrl+s")
         assert load_maze(str(tmp_path / "copy.txt")) == source.true_maze
+        editor.query_one("#editor-file").value = "corpus-07"      # a maze by name, then a file
+        await pilot.press("O")
+        assert editor.maze == load_maze("corpus-07") and "opened corpus-07" in editor.last_message
+        editor.query_one("#editor-file").value = str(tmp_path / "copy.txt")
+        await pilot.press("O")
+        assert editor.maze == source.true_maze
+        editor.query_one("#editor-file").value = str(tmp_path / "missing.txt")
+        await pilot.press("O")
+        assert editor.last_message.startswith("cannot open") and editor.maze == source.true_maze

@@ -5,7 +5,7 @@ time the port comes back after an unplug (`--faults unplug:...`) another `PTY ..
 Without `--headless` the TUI is opened on the pty (`groundstation.tui.run(port, true_maze=...)`);
 until the TUI exists it says so and runs headless. The TUI's header names the pty, so that
 another program can be pointed at it while the TUI has the screen. With `--web` the emulator
-runs here and the TUI is served to a browser (`--host`, `--port`; groundstation/tui/web.py): each
+runs here and the TUI is served to a browser (`--host`, `--port`; groundstation/commands/web_serve.py): each
 tab runs `gs connect PTY`. docs/EMULATOR.md has the details.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sys
 import threading
 
 from groundstation.cli import UserError
-from groundstation.tui.web import add_web_arguments
+from groundstation.commands.web_serve import add_web_arguments
 
 
 def register(subparsers) -> None:
@@ -94,7 +94,7 @@ def tui_title(port_url: str, maze_spec: str) -> str:
     return f"emulator on {port_url} (maze {maze_spec})"
 
 
-def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
+def run_tui(port_url: str, true_maze, maze_spec: str = "", emulator=None) -> bool:
     """Open the TUI on the port if groundstation.tui exists; False when it does not (yet)."""
     if importlib.util.find_spec("groundstation.tui") is None:
         return False
@@ -102,7 +102,8 @@ def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
     from groundstation.link import LinkError
 
     try:
-        tui.run(port_url, true_maze=true_maze, title=tui_title(port_url, maze_spec))
+        tui.run(port_url, true_maze=true_maze, title=tui_title(port_url, maze_spec),
+                emulator=emulator)
     except LinkError as error:
         raise UserError(f"the TUI could not connect to the emulator on {port_url}: {error}") \
             from None
@@ -111,7 +112,7 @@ def run_tui(port_url: str, true_maze, maze_spec: str = "") -> bool:
 
 def serve_web(args, port_url: str) -> int:
     """The TUI in a browser; the emulator keeps running here between tabs and reloads."""
-    from groundstation.tui.web import check_http_port, gs_command, serve
+    from groundstation.commands.web_serve import check_http_port, gs_command, serve
 
     check_http_port(args.http_port)
     title = tui_title(port_url, args.maze)
@@ -137,7 +138,8 @@ def run(args) -> int:
         if args.web:
             return serve_web(args, args.link or emulator.port.path)
         if not args.headless:
-            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze, args.maze):
+            if run_tui(args.link or emulator.port.path, emulator.board.robot.maze, args.maze,
+                       emulator):
                 return 0
             print("gs emulate: the TUI is not installed yet; running headless "
                   "(Ctrl-C to stop)", file=sys.stderr, flush=True)

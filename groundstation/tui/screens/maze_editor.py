@@ -6,8 +6,9 @@ shift+arrow toggles the wall on that side of the cursor's cell (the neighbour's 
 outer border stays closed); Tab goes to the file box and back; `S` makes the cursor's cell the start, `G` adds or removes it from
 the goal; `c` checks the maze (`gs maze check`'s checks and the contest rules); `L` loads the map
 the robot has learned (sides never seen are open: the status line counts them), `T` the true
-maze (emulator, HIL), `N` a new empty maze of the view's size; `ctrl+s` saves to the file named
-in the box; Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
+maze (emulator, HIL), `N` a new empty maze of the view's size, `O` the maze file (or maze name)
+in the box; `ctrl+s` saves to the file named in the box; `t` makes the cursor's cell the exploration's target and closes; `E` puts the maze
+in `gs emulate`'s emulator (the board reboots in it, `emulator_maze.py`); Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
 """
 from __future__ import annotations
 
@@ -113,7 +114,10 @@ class MazeEditorScreen(Screen):
         Binding("L", "load_learned", "Learned map"),
         Binding("T", "load_true", "True maze"),
         Binding("N", "new_maze", "New", show=False),
+        Binding("O", "open_file", "Open"),
         Binding("ctrl+s", "save", "Save"),
+        Binding("t", "use_as_target", "Target here"),
+        Binding("E", "put_in_emulator", "Into emulator"),
         Binding("escape", "close", "Close"),
     ]
 
@@ -215,6 +219,19 @@ class MazeEditorScreen(Screen):
         view = self.app.view
         self.set_maze(Maze.bordered(view.width, view.height), "a new empty maze")
 
+    def action_open_file(self) -> None:
+        """The maze file (or built-in, corpus or mazefiles: name) in the file box."""
+        from emulator.maze import MazeError, load_maze
+
+        name = self.query_one("#editor-file", EstopInput).value.strip()
+        try:
+            maze = load_maze(str(Path(name).expanduser()) if Path(name).expanduser().is_file()
+                             else name)
+        except (MazeError, OSError) as error:
+            self.say(f"cannot open {name}: {error}")
+            return
+        self.set_maze(maze, f"opened {maze.name} ({maze.width}x{maze.height})")
+
     def action_save(self) -> None:
         path = Path(self.query_one("#editor-file", EstopInput).value).expanduser().absolute()
         try:
@@ -226,6 +243,22 @@ class MazeEditorScreen(Screen):
 
     def action_close(self) -> None:
         self.app.pop_screen()
+
+    def action_put_in_emulator(self) -> None:
+        from groundstation.tui.emulator_maze import put_maze_in_emulator
+        self.say(put_maze_in_emulator(self.app, self.maze.copy()))
+
+    def action_use_as_target(self) -> None:
+        """The cursor's cell (picked with the arrows or a click) becomes the exploration's
+        target (`e`/`d` on the Run tab), as `t` there would set it."""
+        x, y = self.cursor
+        view = self.app.view
+        if not view.in_maze(x, y):
+            self.say(f"({x},{y}) is outside the board's {view.width}x{view.height} maze")
+            return
+        self.app.target = (x, y)
+        self.app.pop_screen()
+        self.app.status(f"target ({x}, {y}): e or d explores to it")
 
     def click_at(self, column: int, row: int) -> None:
         """A click on the grid's text: a wall segment toggles, a cell's inside moves the cursor."""
