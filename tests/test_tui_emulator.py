@@ -47,3 +47,69 @@ async def test_keys_run_the_emulated_robot_and_the_maze_fills_in(emulated_client
         assert "EMERGENCY STOP" in app.sub_title
         await pilot.press("s")
         await wait_for(pilot, lambda: not view.telemetry.flags & 0x08, 5, "stop to clear the estop")
+
+
+CELL_MM = 180.0
+HEADING_UNIT = ((0, 1), (1, 0), (0, -1), (-1, 0))       # N, E, S, W
+
+
+def offset_from_centre_mm(telemetry) -> float:
+    """How far the robot is ahead (+) or behind (-) the centre of the cell it is in, along its heading."""
+    dx, dy = HEADING_UNIT[telemetry.heading % 4]
+    centre_x, centre_y = (telemetry.cell_x + 0.5) * CELL_MM, (telemetry.cell_y + 0.5) * CELL_MM
+    return (telemetry.pose_x_mm - centre_x) * dx + (telemetry.pose_y_mm - centre_y) * dy
+
+
+def kinds_since(view, first: int) -> list[str]:
+    from groundstation.tui.model import EVENT_ENUM
+    return [EVENT_ENUM.name_of(event.kind) for event in list(view.events)[first:]]
+
+
+async def run_to_its_end(pilot, view, key: str) -> list[str]:
+    """Press `key` (a run), wait for its end; the events of the run, none a failure or a collision."""
+    first = len(view.events)
+    await pilot.press(key)
+    await wait_for(pilot, lambda: {"RUN_FINISHED", "RUN_FAILED"} & set(kinds_since(view, first)),
+                   40, f"the run of {key!r} to end")
+    kinds = kinds_since(view, first)
+    assert "RUN_FAILED" not in kinds and "COLLISION" not in kinds, kinds
+    return kinds
+
+
+async def test_stop_mid_move_then_return_and_speed_run_drive_from_the_cell_centre(tmp_path):
+    """Issue 20, defect 5: explore, `d`, space, `s`, `r`, `f` on paper-4x4. An emergency stop
+    between two cell centres left the robot off the centre the controller held; the return and the
+    speed run then started from there as if it stood square in the centre: collisions with walls,
+    failed runs, the robot pushing a wall. Now the next run first drives back to that centre."""
+    link = Link(f"emu://paper-4x4?seed=3&speed=5&eeprom={tmp_path / 'eeprom.json'}")
+    link.open(wait=True)
+    client = BoardClient(link)
+    maze = load_maze("paper-4x4")
+    app = GroundStationApp(ClientSource(client, true_maze=maze), view_for_maze(maze))
+    try:
+        async with app.run_test(size=(100, 40)) as pilot:
+            view = app.view
+            await wait_for(pilot, lambda: view.telemetry is not None, 10, "telemetry")
+            await pilot.press("e")                              # learn the maze: a path is proven
+            await wait_for(pilot, lambda: "RUN_FINISHED" in kinds_since(view, 0), 40,
+                           "the exploration to finish")
+            await pilot.press("d")
+            # the emergency stop while driving, well away from a cell centre
+            await wait_for(pilot, lambda: view.telemetry.state == 3
+                           and abs(offset_from_centre_mm(view.telemetry)) > 40, 20,
+                           "a forward move between two centres")
+            await pilot.press("space")
+            await wait_for(pilot, lambda: view.telemetry.flags & 0x08, 5, "the estop flag")
+            await pilot.press("s")
+            await wait_for(pilot, lambda: not view.telemetry.flags & 0x08, 5, "the stop")
+            kinds = await run_to_its_end(pilot, view, "r")
+            assert "START_REACHED" in kinds, kinds
+            await pilot.pause(0.3)
+            home = view.telemetry
+            assert (home.cell_x, home.cell_y) == (0, 0)
+            assert abs(home.pose_x_mm - 90) < 20 and abs(home.pose_y_mm - 90) < 20, home
+            kinds = await run_to_its_end(pilot, view, "f")
+            assert "GOAL_REACHED" in kinds, kinds
+    finally:
+        client.close()
+        link.close()

@@ -59,6 +59,10 @@ HEADING_THETA_RAD = (math.pi / 2, 0.0, -math.pi / 2, math.pi)  # N, E, S, W in t
 U16_MAX = 0xFFFF
 U32_MAX = 0xFFFFFFFF
 ALL_SIDE_WALLS = WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT
+# what the next run does first after a stop cut a move short (see _note_interrupted_move)
+RECENTRE_NONE = 0
+RECENTRE_FORWARD = 1  # drive back (or on) to the centre of the cell the controller holds
+RECENTRE_TURN = 2  # finish or undo the turn, onto the heading the controller holds
 
 
 def goal_cells_from_params(params, width: int, height: int) -> frozenset[tuple[int, int]]:
@@ -117,6 +121,7 @@ class Controller:
         self.cells_entered = 0  # of the current forward motion
         self.finish_at_goal = False
         self.return_requested = False
+        self.recentre = RECENTRE_NONE
         self.run_start_ms = 0
         self.run_moves = 0
         self.run_turns = 0
@@ -373,10 +378,49 @@ class Controller:
         self.run_moves = 0
         self.run_turns = 0
         self.run_floods_start = self.navigator.flood_count()
-        self.references_stale = True  # the robot stands square in a cell centre
         self.motion.kind = MOTION_NONE
         self.state = STATE_SENSE_UPDATE
+        if self.recentre == RECENTRE_NONE:
+            self.references_stale = True  # the robot stands square in a cell centre
+        else:
+            self._start_recentre()
         self._set_phase(phase)
+
+    def _note_interrupted_move(self) -> None:
+        """A stop or an emergency stop in the middle of a move leaves the robot off the centre of
+        the cell the controller holds, or between two headings: remember how to get back, so the
+        next run first moves there (and senses and plans from where it thinks it is) instead of
+        starting as if it stood square in the centre."""
+        motion = self.motion
+        if not motion.is_active():
+            return
+        if self.state == STATE_EXECUTE_FORWARD:
+            # the straight ends at the distance reference; the cells still ahead come off it, and
+            # the reference is now the centre of the cell held (recentre_init drives to it)
+            cells_ahead = self.pending_cells - self.cells_entered
+            motion.distance_reference_counts -= cells_ahead * self.geometry.cell_counts
+            self.recentre = RECENTRE_FORWARD
+        elif self.state == STATE_EXECUTE_TURN:
+            if motion.progress_counts >= 0.5 * motion.target_counts:
+                self.heading = (self.heading + self.pending_turn) & 3  # mostly turned: finish it
+            else:  # undo it: the reference goes back to the heading held
+                motion.heading_reference_counts -= \
+                    2.0 * self.pending_turn * self.geometry.quarter_turn_counts
+            self.recentre = RECENTRE_TURN
+
+    def _start_recentre(self) -> None:
+        """The first move of a run after an interrupted one (_note_interrupted_move)."""
+        self.pending_cells = 0
+        self.cells_entered = 0
+        self.pending_turn = 0
+        if self.recentre == RECENTRE_FORWARD:
+            self.motion.recentre_init(self.encoder_left, self.encoder_right, self.params)
+            self.state = STATE_EXECUTE_FORWARD
+        else:
+            self.motion.square_to_reference_init(self.encoder_left, self.encoder_right,
+                                                 self.params)
+            self.state = STATE_EXECUTE_TURN
+        self.recentre = RECENTRE_NONE
 
     def _finish_run(self) -> None:
         self._emit(EVENT_RUN_FINISHED, self.run_moves, self._run_duration_ms())
@@ -418,11 +462,13 @@ class Controller:
         return "OK", DETAIL_NONE
 
     def stop(self) -> tuple[str, int]:
+        self._note_interrupted_move()
         self.estop_latched = False
         self._end_run(RUN_PHASE_NONE)
         return "OK", DETAIL_NONE
 
     def estop(self) -> tuple[str, int]:
+        self._note_interrupted_move()
         self.estop_latched = True
         self.navigator.end_run()
         self.motion.kind = MOTION_NONE
@@ -480,6 +526,7 @@ class Controller:
         if self._run_active():
             return "BUSY", DETAIL_NONE
         self.cell_x, self.cell_y, self.heading = x, y, heading
+        self.recentre = RECENTRE_NONE  # placed by hand: square in that centre
         self.visited[y * self.width + x] = 1
         self.odometry.reset(*self._cell_centre_pose(x, y, heading))
         self.references_stale = True

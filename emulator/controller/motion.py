@@ -83,6 +83,7 @@ class Motion:
         self.target_counts = 0.0  # forward: mean counts to travel; turn: arc counts per wheel
         self.progress_counts = 0.0
         self.turn_sign = 1  # +1 clockwise (right), -1 counter-clockwise (left)
+        self.drive_sign = 1  # forward motions: +1 ahead, -1 backwards (recentre_init only)
         self.brake_ticks = 0
         self.still_ticks = 0
         self.stall_ms = 0
@@ -124,6 +125,7 @@ class Motion:
                      params, geometry) -> None:
         """Drive `cells` cells straight ahead (the paper's forward initialisation)."""
         self._begin(MOTION_FORWARD, encoder_left, encoder_right)
+        self.drive_sign = 1
         self.distance_reference_counts += cells * geometry.cell_counts
         self.target_counts = self.distance_reference_counts - 0.5 * (encoder_left + encoder_right)
         self.profile.init(self.target_counts, params["profile_start_pwm"], max_pwm,
@@ -138,6 +140,29 @@ class Motion:
         self.turn_sign = 1 if quarter_turns > 0 else -1
         difference_now = float(encoder_left - encoder_right)
         self.target_counts = 0.5 * self.turn_sign * (self.heading_reference_counts - difference_now)
+        self.profile.init(self.target_counts, params["profile_start_pwm"], params["turn_max_pwm"],
+                          params["profile_accel_pwm"], params["profile_decel_pwm"],
+                          params["profile_decel_counts"])
+
+    def recentre_init(self, encoder_left: int, encoder_right: int, params) -> None:
+        """Drive straight, ahead or backwards, at the profile's start speed until the mean count
+        is the distance reference: back to the cell centre a stopped forward move left behind or
+        ahead (the caller set the reference to it)."""
+        self._begin(MOTION_FORWARD, encoder_left, encoder_right)
+        error = self.distance_reference_counts - 0.5 * (encoder_left + encoder_right)
+        self.drive_sign = 1 if error >= 0.0 else -1
+        self.target_counts = self.drive_sign * error
+        start_pwm = params["profile_start_pwm"]
+        self.profile.init(self.target_counts, start_pwm, start_pwm, params["profile_accel_pwm"],
+                          params["profile_decel_pwm"], params["profile_decel_counts"])
+
+    def square_to_reference_init(self, encoder_left: int, encoder_right: int, params) -> None:
+        """Turn in place, whichever way is shorter, until the encoder difference is the heading
+        reference: a turn a stop cut short, finished or undone (the caller sets the reference)."""
+        self._begin(MOTION_TURN, encoder_left, encoder_right)
+        error = self.heading_reference_counts - float(encoder_left - encoder_right)
+        self.turn_sign = 1 if error >= 0.0 else -1
+        self.target_counts = 0.5 * self.turn_sign * error
         self.profile.init(self.target_counts, params["profile_start_pwm"], params["turn_max_pwm"],
                           params["profile_accel_pwm"], params["profile_decel_pwm"],
                           params["profile_decel_counts"])
@@ -185,9 +210,10 @@ class Motion:
             self.output_brake()
 
     def _forward(self, encoder_left, encoder_right, delta_left, delta_right, walls, params):
-        self.progress_counts = 0.5 * ((encoder_left - self.start_left)
-                                      + (encoder_right - self.start_right))
-        speed = 0.5 * (delta_left + delta_right)
+        sign = self.drive_sign
+        self.progress_counts = 0.5 * sign * ((encoder_left - self.start_left)
+                                             + (encoder_right - self.start_right))
+        speed = 0.5 * sign * (delta_left + delta_right)
         if speed < 0.0:
             speed = 0.0
         pwm = self.profile.update(self.progress_counts, speed, speed * BRAKE_LEAD_TICKS)
@@ -197,9 +223,9 @@ class Motion:
         error = float(encoder_left - encoder_right) - self.heading_reference_counts
         correction = self.pd.update(error, params["kp_straight"], params["kd_straight"])
         side_kp = params["side_kp"]
-        if side_kp > 0.0:
+        if side_kp > 0.0 and sign > 0:
             correction += side_kp * self._side_error_mm(walls)
-        self._output_drive(pwm - correction, pwm + correction)
+        self._output_drive(sign * pwm - correction, sign * pwm + correction)
 
     @staticmethod
     def _side_error_mm(walls) -> float:
