@@ -38,8 +38,10 @@ async def _settle(pilot) -> None:
     await pilot.pause(0.1)
 
 
-def test_run_view_after_replay(snap_compare, tmp_path):
-    assert snap_compare(replay_app(tmp_path), terminal_size=(100, 40), run_before=_settle)
+@pytest.mark.parametrize("size", [(100, 30), (120, 40), (200, 60)], ids=lambda s: f"{s[0]}x{s[1]}")
+def test_run_view_after_replay(snap_compare, tmp_path, size):
+    """The maze scales with the terminal (follows the robot at 100x30), the labels are whole."""
+    assert snap_compare(replay_app(tmp_path), terminal_size=size, run_before=_settle)
 
 
 def test_plots_after_replay(snap_compare, tmp_path):
@@ -58,3 +60,24 @@ def test_flood_toggle_after_replay(snap_compare, tmp_path):
         await pilot.pause(0.2)
 
     assert snap_compare(replay_app(tmp_path), terminal_size=(100, 40), run_before=flood)
+
+
+def test_flood_of_a_learned_16x16_maze(snap_compare):
+    """The host's flood of a whole 16x16 maze (generated-16x16-1, every wall known), readable at
+    120x40: the values, the goal, the robot at the start."""
+    import protocol
+    from tests.test_tui_live import deliver_learned_map
+    from tests.tui_sources import ScriptedSource
+
+    maze = load_maze("generated-16x16-1")
+    source = ScriptedSource()
+    app = GroundStationApp(source, view_for_maze(maze))
+
+    async def flood(pilot):
+        deliver_learned_map(source, maze)
+        source.deliver(protocol.Telemetry(time_ms=100, cell_x=0, cell_y=0, heading=0))
+        await pilot.pause(0.3)
+        await pilot.press("w")
+        await pilot.pause(0.2)
+
+    assert snap_compare(app, terminal_size=(120, 40), run_before=flood)

@@ -6,6 +6,7 @@ value the board reports back, and raises ParamError saying why a set failed.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 
@@ -15,6 +16,15 @@ from groundstation.link.errors import BoardRefused, ParamError
 
 INTEGER_TYPES = ("U8", "U16", "I16")
 LIST_TIMEOUT_S = 1.0
+
+
+def did_you_mean(name: str, names) -> str:
+    """'; did you mean kp_straight?' for a mistyped parameter name (close spellings, then the
+    names containing it), '' when nothing is close."""
+    names = list(names)
+    close = difflib.get_close_matches(name.lower(), names, n=4, cutoff=0.75)
+    close += [n for n in names if name.lower() in n.lower() and n not in close]
+    return f"; did you mean {', '.join(close[:4])}?" if close else ""
 
 
 @dataclass(frozen=True)
@@ -65,9 +75,7 @@ class Params:
             self.list()
         info = self._table.get(name)
         if info is None:
-            close = [n for n in self._table if name.lower() in n.lower()]
-            hint = f"; did you mean {', '.join(close[:4])}?" if close else \
-                " (gs params PORT list shows them)"
+            hint = did_you_mean(name, self._table) or " (gs params PORT list shows them)"
             raise ParamError(f"unknown parameter {name!r}{hint}")
         return info
 

@@ -14,16 +14,19 @@ from collections import deque
 from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
-from textual.command import Hit, Hits, Provider
-from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.command import DiscoveryHit, Hit, Hits, Provider
+from textual.containers import Horizontal, Vertical
 from textual.widgets import Footer, Header, Log, TabbedContent, TabPane
 
 from groundstation.tui.model import RobotView, event_text, log_text
-from groundstation.tui.refusals import refusal_text
+from groundstation.tui.plan import plan_for
+from groundstation.tui.refusals import estop_latched, refusal_text
 from groundstation.tui.source import BoardSource
+from groundstation.tui.widgets.alert_banner import AlertBanner, alert_text
 from groundstation.tui.widgets.ir_bars import IrBars
 from groundstation.tui.widgets.maze_view import MazeView
 from groundstation.tui.widgets.plot import Plot
+from groundstation.tui.widgets.run_status import RunStatus
 from groundstation.tui.widgets.state_panel import StatePanel
 from groundstation.tui.widgets.telemetry_panel import TelemetryPanel
 
@@ -51,20 +54,35 @@ COMMANDS = (
     ("Replay: step one frame", "deliver the next recorded frame", "replay('step')"),
     ("Replay: faster", "double the replay speed", "replay('faster')"),
     ("Replay: slower", "halve the replay speed", "replay('slower')"),
+    ("Help: keys and commands", "every key and command of the ground station", "help"),
 )
 
 
-class BoardCommands(Provider):
-    """Every control of the TUI, in the command palette."""
+LINK_CHECK_EVERY = 5          # refreshes between two looks at the link state (4 a second)
+
+
+class PaletteCommands(Provider):
+    """The command palette (ctrl+p): the app's own commands first, then Textual's (theme, keys,
+    screenshot, quit). One provider for both, so that the order is fixed (two providers' hits
+    arrive in whatever order their tasks run)."""
+
+    def _entries(self):
+        app = self.app
+        for text, help_text, action in COMMANDS:
+            yield text, help_text, (lambda action=action: app.run_action(action))
+        for command in sorted(App.get_system_commands(app, self.screen), key=lambda c: c.title):
+            yield command.title, command.help, command.callback
+
+    async def discover(self) -> Hits:
+        for text, help_text, callback in self._entries():
+            yield DiscoveryHit(text, callback, help=help_text)
 
     async def search(self, query: str) -> Hits:
         matcher = self.matcher(query)
-        app = self.app
-        for text, help_text, action in COMMANDS:
+        for text, help_text, callback in self._entries():
             score = matcher.match(text)
             if score > 0:
-                yield Hit(score, matcher.highlight(text),
-                          lambda action=action: app.run_action(action), help=help_text)
+                yield Hit(score, matcher.highlight(text), callback, help=help_text)
 
 
 # actions that start or change a run: never from the parameter editor (see check_action)
@@ -73,10 +91,11 @@ MOVING_ACTIONS = frozenset({"explore", "return_to_start", "speed_run", "reset_ma
 
 class GroundStationApp(App):
     TITLE = "micromouse ground station"
-    COMMANDS = App.COMMANDS | {BoardCommands}
+    COMMANDS = {PaletteCommands}
     CSS = """
-    #run-left { width: auto; }
-    #run-right { width: 1fr; min-width: 34; }
+    Screen { overflow: hidden; }
+    TabbedContent { height: 1fr; }
+    #run-right { width: 40%; min-width: 40; max-width: 60; }
     #events { height: 1fr; border: round $primary; }
     #plots Plot { height: 1fr; }
     """
@@ -101,6 +120,8 @@ class GroundStationApp(App):
         Binding("n", "replay('step')", "Step", show=False),
         Binding("right_square_bracket", "replay('faster')", "Faster", show=False),
         Binding("left_square_bracket", "replay('slower')", "Slower", show=False),
+        Binding("question_mark", "help", "Help"),
+        Binding("f1", "help", "Help", show=False),
         Binding("q", "quit", "Quit"),
     ]
 
@@ -111,6 +132,9 @@ class GroundStationApp(App):
         self.view = view or RobotView()
         self.refresh_hz = refresh_hz
         self.target: tuple[int, int] | None = None
+        self.explore_target: tuple[int, int] | None = None   # the last exploration's target
+        self.link_state = ""
+        self._refreshes = 0
         self._inbox: deque = deque()
         self._seen_versions: dict[str, int] = {}
         self.messages_applied = 0
@@ -127,11 +151,12 @@ class GroundStationApp(App):
 
         view = self.view
         yield Header(show_clock=False)
+        yield AlertBanner(id="alert")
+        yield RunStatus(view, id="run-status")
         with TabbedContent(initial="run"):
             with TabPane("Run", id="run"):
                 with Horizontal():
-                    with VerticalScroll(id="run-left"):
-                        yield MazeView(view, id="maze")
+                    yield MazeView(view, id="maze")
                     with Vertical(id="run-right"):
                         yield StatePanel(view, id="state")
                         yield TelemetryPanel(view, self.source.link_status, id="telemetry")
@@ -159,6 +184,8 @@ class GroundStationApp(App):
         self._tabs = self.query_one(TabbedContent)
         self._events_log = self.query_one("#events", Log)
         self._events_log.border_title = "Events"
+        self._run_status = self.query_one(RunStatus)
+        self._alert = self.query_one(AlertBanner)
         self.source.start(self.on_message)
         self.set_interval(1.0 / self.refresh_hz, self.drain_inbox)
 
@@ -192,9 +219,16 @@ class GroundStationApp(App):
     def _refresh_changed(self) -> None:
         view = self.view
         telemetry_version = view.version_telemetry
-        if self._changed("map", view.version_map) | self._changed("cell", self._robot_cell()):
-            self._maze_view.refresh(layout=True)
+        self._refreshes += 1
+        if self._refreshes % LINK_CHECK_EVERY == 0:
+            self._check_alerts()
+        if self._changed("map", view.version_map) | self._changed("cell", self._robot_cell()) \
+                | self._changed("phase", view.phase_name()):
+            view.plan = plan_for(view, self.explore_target)
+            view.path = view.plan.path
+            self._maze_view.refresh()
         if self._changed("telemetry", telemetry_version):
+            self._run_status.refresh()
             for panel in self._panels:
                 panel.refresh()
             if self._tabs.active == "plots":
@@ -206,6 +240,7 @@ class GroundStationApp(App):
                 if self._events_shown else list(view.events)
             for event in events[-50:]:
                 log.write_line(event_text(event))
+            self._run_status.refresh()
             self._events_shown = len(view.events)
             new_logs = list(view.logs)[self._logs_shown - len(view.logs):] \
                 if self._logs_shown else list(view.logs)
@@ -225,18 +260,29 @@ class GroundStationApp(App):
     def status(self, text: str) -> None:
         self.last_status = text
         self.sub_title = text
+        self._run_status.set_reply(text)
+
+    def _check_alerts(self) -> None:
+        """The banner for a lost link or a latched emergency stop; a change of the link state
+        is logged in the events too."""
+        state, _ = self.source.link_status()
+        if state != self.link_state:
+            if self.link_state:
+                self._events_log.write_line(f"{time.strftime('%H:%M:%S')} link {self.link_state}"
+                                            f" -> {state}")
+            self.link_state = state
+        self._alert.show(alert_text(state, estop_latched(self.view)))
 
     @work(thread=True, exclusive=False, group="commands")
     def _run_command(self, label: str, function, *args) -> None:
-        started = time.monotonic()
         try:
             result = function(*args)
         except Exception as error:  # a failed command is reported, never fatal
             self.call_from_thread(self.status, refusal_text(label, error, self.view))
             return
-        elapsed_ms = (time.monotonic() - started) * 1000
+        # the reply only: the run's own progress and end are on the status line (RunStatus)
         text = f"{label}: {result}" if result not in (None, True) else f"{label}: ok"
-        self.call_from_thread(self.status, f"{text} ({elapsed_ms:.0f} ms)")
+        self.call_from_thread(self.status, text)
 
     def action_estop(self) -> None:
         # the one key that must always work: sent from its own thread at once
@@ -254,6 +300,7 @@ class GroundStationApp(App):
         name = "flood fill" if algorithm == 0 else "DFS"
         target = self.target
         label = f"explore ({name}" + (f", target {target})" if target else ")")
+        self.explore_target = target
         self._run_command(label, self.source.explore, algorithm, target)
 
     def action_stop(self) -> None:
@@ -298,6 +345,11 @@ class GroundStationApp(App):
         if action in MOVING_ACTIONS and self.query_one(TabbedContent).active == "params":
             return False
         return True
+
+    def action_help(self) -> None:
+        from groundstation.tui.screens.help import HelpScreen
+        if not isinstance(self.screen, HelpScreen):
+            self.push_screen(HelpScreen(self.BINDINGS, COMMANDS))
 
     def action_show_tab(self, tab: str) -> None:
         self.query_one(TabbedContent).active = tab

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import protocol
 from protocol.schema import ENUM_BY_NAME
+from groundstation.tui.run_progress import RunProgress
 
 PLOT_WINDOW_S = 10.0
 MAX_PLOT_POINTS = 2000
@@ -49,7 +50,9 @@ class RobotView:
     walls: bytearray = field(default_factory=lambda: bytearray(256))
     flood: list = field(default_factory=lambda: [255] * 256)
     visited: bytearray = field(default_factory=lambda: bytearray(256))
-    path: list = field(default_factory=list)
+    path: list = field(default_factory=list)       # the planned path (the app fills it: plan.py)
+    plan: object = None                             # plan.Plan: the host's flood of the target
+    run: RunProgress = field(default_factory=RunProgress)
     trail: deque = field(default_factory=lambda: deque(maxlen=5000))
     events: deque = field(default_factory=lambda: deque(maxlen=200))
     logs: deque = field(default_factory=lambda: deque(maxlen=200))
@@ -159,6 +162,7 @@ class RobotView:
 
     def _on_event(self, m) -> None:
         self.events.append(m)
+        self.run.apply(m)
         if m.kind == EVENT_ENUM.value("CELL_ENTERED") and self.in_maze(m.cell_x, m.cell_y):
             self.visited[m.cell_y * self.width + m.cell_x] = 1
             self.version_map += 1
@@ -188,6 +192,15 @@ class RobotView:
             self.set_goal(*(int(by_name[f"goal_{k}"]) for k in ("x", "y", "width", "height")))
 
     # -- queries -----------------------------------------------------------------------------
+
+    def known_cells(self) -> int:
+        """Cells whose four sides are known."""
+        return sum(1 for byte in self.walls if byte & 0xF0 == 0xF0)
+
+    def run_text(self) -> str:
+        """The status line: the run's phase, time and progress, or how it ended."""
+        now_ms = self.telemetry.time_ms if self.telemetry is not None else None
+        return self.run.text(now_ms, self.known_cells(), self.width * self.height)
 
     def in_maze(self, x: int, y: int) -> bool:
         return 0 <= x < self.width and 0 <= y < self.height

@@ -138,7 +138,7 @@ class ClientSource(BoardSource):
         """An ACK, or a long command's Operation (runs: accepted now, finished later)."""
         from groundstation.link.client import result_text
         if hasattr(reply, "done"):
-            return "running" if not reply.done else result_text(reply.ack)
+            return "started" if not reply.done else result_text(reply.ack)
         return result_text(reply)
 
     def explore(self, algorithm: int, target):

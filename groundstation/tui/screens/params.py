@@ -15,6 +15,7 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, DataTable, Input, Label
 
+from groundstation.link.params import did_you_mean
 from groundstation.tui.widgets.estop_input import EstopInput
 
 from protocol.schema import PARAMS
@@ -51,7 +52,8 @@ class ParamsPane(Vertical):
     ParamsPane DataTable { height: 1fr; }
     ParamsPane #param-edit { height: 3; }
     ParamsPane #param-edit Input { width: 1fr; }
-    ParamsPane #param-buttons { height: 3; }
+    ParamsPane #param-buttons, ParamsPane #param-files { height: 3; }
+    ParamsPane #param-files Input { width: 1fr; }
     ParamsPane #param-status { height: 1; }
     """
 
@@ -73,6 +75,7 @@ class ParamsPane(Vertical):
             yield Button("Read all", id="param-read")
             yield Button("Save to EEPROM", id="param-save")
             yield Button("Reset defaults", id="param-reset")
+        with Horizontal(id="param-files"):       # its own row: visible at every width
             yield EstopInput(value="params.json", id="param-file")
             yield Button("Save file", id="param-save-file")
             yield Button("Load file", id="param-load-file")
@@ -232,7 +235,7 @@ class ParamsPane(Vertical):
         problems, checked = [], {}
         for name, value in values.items():
             if name not in metadata:
-                problems.append(f"unknown parameter {name!r}")
+                problems.append(f"unknown parameter {name!r}{did_you_mean(name, metadata)}")
                 continue
             try:
                 checked[name] = check_value(metadata[name], str(value))

@@ -1,9 +1,14 @@
-"""The maze as the robot has learned it, drawn with box characters.
+"""The maze as the robot has learned it, drawn with box characters, scaled to the space it has.
 
 Known walls are bold, walls known to be absent are blank, unknown walls are dotted; with the
 true maze shown (emulator and HIL runs) its walls the robot has not seen yet are drawn faintly.
-Cells show the robot (an arrow for its heading), the goal, the planned path, visited cells and,
-when toggled, the flood values. Each cell is 4 columns by 2 rows: 16x16 takes 65x33.
+Cells show the robot (an arrow for its heading), the goal (G, green), the target the board is
+flooding towards when it is not the goal (T, blue: the start while returning, a `t` target), the
+planned path (•), visited cells (shaded) and, when toggled, the flood values of that target
+(host-computed, `groundstation/tui/plan.py`).
+
+A cell at scale k is 4k columns by 2k rows (k = 1: 16x16 takes 65x33); the largest k that fits
+is used, and when even k = 1 does not fit, a window of the maze that follows the robot.
 """
 from __future__ import annotations
 
@@ -15,14 +20,35 @@ from groundstation.tui.model import RobotView
 
 ARROWS = "▲▶▼◀"
 KNOWN_STYLE = "bold bright_white"
-TRUTH_STYLE = "grey35"
-UNKNOWN_STYLE = "grey23"
+TRUTH_STYLE = "grey50"
+UNKNOWN_STYLE = "grey30"
 POST_STYLE = "grey50"
+VISITED_BACKGROUND = "on grey30"
+GOAL_BACKGROUND = "on dark_green"
+TARGET_BACKGROUND = "on dark_blue"
+FLOOD_STYLE = "bold bright_cyan"
+MAX_SCALE = 4
+
+
+def fitting_scale(width_cells: int, height_cells: int, columns: int, rows: int) -> int:
+    """The largest scale k (1..MAX_SCALE) at which the maze fits; 1 when none does."""
+    for k in range(MAX_SCALE, 0, -1):
+        if width_cells * 4 * k + 1 <= columns and height_cells * 2 * k + 1 <= rows:
+            return k
+    return 1
+
+
+def window_around(centre: int, count: int, visible: int) -> tuple[int, int]:
+    """The first and one-past-last index of `visible` of `count` cells, `centre` in the middle."""
+    if visible >= count:
+        return 0, count
+    first = min(max(centre - visible // 2, 0), count - visible)
+    return first, first + visible
 
 
 class MazeView(Widget):
     DEFAULT_CSS = """
-    MazeView { width: auto; height: auto; padding: 0 1; }
+    MazeView { width: 1fr; height: 1fr; padding: 0 1; border: round $primary-darken-2; }
     """
     show_flood: reactive[bool] = reactive(False)
     show_truth: reactive[bool] = reactive(True)
@@ -31,14 +57,26 @@ class MazeView(Widget):
         super().__init__(**kwargs)
         self.view = view
 
-    def get_content_width(self, container, viewport) -> int:
-        return self.view.width * 4 + 1
-
-    def get_content_height(self, container, viewport, width) -> int:
-        return self.view.height * 2 + 1
-
     def render(self) -> Text:
-        return render_maze(self.view, self.show_flood, self.show_truth)
+        view = self.view
+        columns, rows = self.content_size.width, self.content_size.height
+        scale = fitting_scale(view.width, view.height, columns, rows)
+        robot = view.telemetry
+        robot_x, robot_y = (robot.cell_x, robot.cell_y) if robot is not None else (0, 0)
+        xs = window_around(robot_x, view.width, max(1, (columns - 1) // (4 * scale)))
+        ys = window_around(robot_y, view.height, max(1, (rows - 1) // (2 * scale)))
+        self.border_title = self.title_text(xs, ys)
+        return render_maze(view, self.show_flood, self.show_truth, scale, xs, ys)
+
+    def title_text(self, xs, ys) -> str:
+        view = self.view
+        title = f"Maze {view.width}x{view.height}"
+        if (xs[1] - xs[0], ys[1] - ys[0]) != (view.width, view.height):   # follows the robot
+            title += f" x{xs[0]}-{xs[1] - 1} y{ys[0]}-{ys[1] - 1}"
+        if view.plan is not None:
+            title += f", flood to {view.plan.target.label}" if self.show_flood \
+                else f", path to {view.plan.target.label}"
+        return title
 
 
 def _wall(view: RobotView, x: int, y: int, side: int, show_truth: bool) -> str:
@@ -53,8 +91,8 @@ def _wall(view: RobotView, x: int, y: int, side: int, show_truth: bool) -> str:
     return "unknown"
 
 
-HORIZONTAL_GLYPHS = {"known": ("━━━", KNOWN_STYLE), "open": ("   ", ""),
-                     "truth": ("───", TRUTH_STYLE), "unknown": ("┄┄┄", UNKNOWN_STYLE)}
+HORIZONTAL_GLYPHS = {"known": ("━", KNOWN_STYLE), "open": (" ", ""),
+                     "truth": ("─", TRUTH_STYLE), "unknown": ("┄", UNKNOWN_STYLE)}
 VERTICAL_GLYPHS = {"known": ("┃", KNOWN_STYLE), "open": (" ", ""),
                    "truth": ("│", TRUTH_STYLE), "unknown": ("┆", UNKNOWN_STYLE)}
 WALL_PRECEDENCE = ("known", "open", "truth", "unknown")
@@ -76,45 +114,79 @@ def _vertical(view, x_left, x_right, y, show_truth) -> tuple[str, str]:
     return _shared_wall(view, (x_left, y), 1, (x_right, y), 3, show_truth, VERTICAL_GLYPHS)
 
 
-def _cell(view: RobotView, x: int, y: int, robot, path: set, show_flood: bool) -> tuple[str, str]:
+def _flood_values(view: RobotView) -> tuple[list, int]:
+    """The host's flood of the current target (plan.py), else the values the board sent."""
+    if view.plan is not None:
+        return view.plan.flood, view.plan.unreachable
+    return view.flood, 255
+
+
+def _cell(view: RobotView, x: int, y: int, robot, path: set, targets: frozenset, flood,
+          show_flood: bool) -> tuple[str, str]:
+    """The 3 characters at the middle of the cell and their style."""
     index = y * view.width + x
     if robot is not None and (x, y) == robot[:2]:
         return f" {ARROWS[robot[2] % 4]} ", "bold black on bright_yellow"
     background = ""
     if (x, y) in view.goal:
-        background = "on dark_green"
+        background = GOAL_BACKGROUND
+    elif (x, y) in targets:
+        background = TARGET_BACKGROUND
     elif view.visited[index]:
-        background = "on grey15"
-    if show_flood:
-        value = view.flood[index]
-        text = "  ·" if value >= 255 else f"{value:>3}"
-        return text, f"cyan {background}".strip()
-    if (x, y) in path:
-        return " • ", f"bright_magenta {background}".strip()
+        background = VISITED_BACKGROUND
+    if show_flood and flood is not None:
+        values, unreachable = flood
+        value = values[index]
+        text = "  ·" if value >= unreachable else f"{value:>3}"
+        return text, f"{FLOOD_STYLE} {background}".strip()
     if (x, y) in view.goal:
         return " G ", f"bold bright_white {background}"
+    if (x, y) in targets:
+        return " T ", f"bold bright_white {background}"
+    if (x, y) in path:
+        return " • ", f"bold bright_magenta {background}".strip()
     return "   ", background
 
 
-def render_maze(view: RobotView, show_flood: bool = False, show_truth: bool = True) -> Text:
+def render_maze(view: RobotView, show_flood: bool = False, show_truth: bool = True,
+                scale: int = 1, xs: tuple[int, int] | None = None,
+                ys: tuple[int, int] | None = None) -> Text:
+    """The maze (or the window xs x ys of it) at `scale`: 4*scale columns, 2*scale rows a cell."""
     text = Text(no_wrap=True, overflow="crop")
+    x_first, x_end = xs or (0, view.width)
+    y_first, y_end = ys or (0, view.height)
+    inner_columns, inner_rows = 4 * scale - 1, 2 * scale - 1
+    pad = (inner_columns - 3) // 2
     robot = None
     telemetry = view.telemetry
     if telemetry is not None and view.in_maze(telemetry.cell_x, telemetry.cell_y):
         robot = (telemetry.cell_x, telemetry.cell_y, telemetry.heading)
     path = set(view.path)
-    for y in range(view.height - 1, -2, -1):
-        # the horizontal walls on the north side of row y (y = -1: the south border)
-        for x in range(view.width):
+    targets = view.plan.target.cells if view.plan is not None else frozenset()
+    flood = _flood_values(view) if show_flood else None
+    for y in range(y_end - 1, y_first - 2, -1):
+        # the horizontal walls on the north side of row y (y = y_first - 1: the south edge)
+        for x in range(x_first, x_end):
             text.append("·", POST_STYLE)
-            text.append(*_horizontal(view, x, y, y + 1, show_truth))
+            glyph, style = _horizontal(view, x, y, y + 1, show_truth)
+            text.append(glyph * inner_columns, style)
         text.append("·\n", POST_STYLE)
-        if y < 0:
+        if y < y_first:
             break
-        for x in range(view.width + 1):
-            text.append(*_vertical(view, x - 1, x, y, show_truth))
-            if x < view.width:
-                text.append(*_cell(view, x, y, robot, path, show_flood))
-        text.append("\n")
+        for row in range(inner_rows):
+            middle = row == inner_rows // 2
+            for x in range(x_first, x_end + 1):
+                text.append(*_vertical(view, x - 1, x, y, show_truth))
+                if x == x_end:
+                    break
+                centre, style = _cell(view, x, y, robot, path, targets, flood, show_flood)
+                background = style[style.find("on "):] if "on " in style else ""
+                if middle:
+                    text.append(" " * pad, background)
+                    text.append(centre, style)
+                    text.append(" " * pad, background)
+                else:
+                    text.append(" " * inner_columns, background)
+            text.append("\n")
     text.rstrip()
     return text

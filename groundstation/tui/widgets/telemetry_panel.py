@@ -24,34 +24,35 @@ class TelemetryPanel(Widget):
         self.border_title = "Telemetry"
 
     def get_content_height(self, container, viewport, width) -> int:
-        return 9
+        return 11
 
     def render(self) -> Table:
         table = Table.grid(padding=(0, 1))
-        table.add_column(style="grey62", no_wrap=True)
-        table.add_column(no_wrap=True)
+        table.add_column(style="grey62", no_wrap=True, min_width=8)
+        table.add_column(no_wrap=True, overflow="ellipsis")
         state, stats = self.link_status()
         link = Text(state, "bold green" if state == "CONNECTED" else "bold red")
-        if stats:
-            link.append(f" {stats.get('frames', 0)} fr, loss {stats.get('loss_pct', 0.0):.1f}%,"
-                        f" crc {stats.get('crc_errors', 0)}", "grey70")
+        table.add_row("link", link)
+        if stats:      # on a line of its own, so that the labels keep their width
+            line = Text(f"{stats.get('frames', 0)} fr, loss {stats.get('loss_pct', 0.0):.1f}%, "
+                        f"crc {stats.get('crc_errors', 0)}", "grey70")
             if stats.get("bytes_per_s") is not None:
-                link.append(f", {stats['bytes_per_s']:.0f} B/s", "grey70")
+                line.append(f", {stats['bytes_per_s']:.0f} B/s", "grey70")
             rtt = stats.get("rtt_ms")
             if rtt is not None:
-                link.append(f", rtt {rtt:.1f} ms", "grey70")
-        table.add_row("link", link)
+                line.append(f", rtt {rtt:.1f} ms", "grey70")
+            table.add_row("", line)
         m = self.view.telemetry
         if m is None:
             table.add_row("board", "waiting for telemetry")
             return table
         table.add_row("cell", f"({m.cell_x}, {m.cell_y}) facing {HEADINGS[m.heading % 4]}")
-        table.add_row("pose", f"x {m.pose_x_mm:7.1f} mm  y {m.pose_y_mm:7.1f} mm  "
+        table.add_row("pose", f"x {m.pose_x_mm:6.1f} y {m.pose_y_mm:6.1f} mm "
                               f"θ {math.degrees(m.pose_theta_rad):6.1f}°")
-        table.add_row("encoders", f"L {m.encoder_left:>8}  R {m.encoder_right:>8} counts")
-        table.add_row("speed", f"L {m.speed_left_mm_s:>5}  R {m.speed_right_mm_s:>5} mm/s")
-        table.add_row("pwm", f"L {m.pwm_left:>4}  R {m.pwm_right:>4}  profile {m.profile_pwm:>4}"
-                             f"  PD err {m.pd_error:>4}")
+        table.add_row("encoders", f"L {m.encoder_left:>8} R {m.encoder_right:>8} counts")
+        table.add_row("speed", f"L {m.speed_left_mm_s:>5} R {m.speed_right_mm_s:>5} mm/s")
+        table.add_row("pwm", f"L {m.pwm_left:>4} R {m.pwm_right:>4}")
+        table.add_row("profile", f"{m.profile_pwm:>4} pwm, PD error {m.pd_error:>4} counts")
         battery = Text(f"{m.battery_mv / 1000:.2f} V")
         table.add_row("battery", battery)
         table.add_row("loop", f"{m.loop_time_us} us   t {m.time_ms / 1000:.2f} s")
