@@ -76,7 +76,8 @@ ENUMS: tuple[Enum, ...] = (
         ("BAD_LENGTH", 2, "payload length does not match the message type"),
         ("UNKNOWN_TYPE", 3, "no such message type"),
         ("OUT_OF_RANGE", 4, "a value is outside its range (detail = field or parameter index)"),
-        ("BAD_STATE", 5, "not possible in the current state (e.g. a speed run before exploring)"),
+        ("BAD_STATE", 5, "not possible in the current state (e.g. a speed run from the goal or with no "
+                           "explored path; a return or speed run while the emergency stop is latched)"),
         ("UNKNOWN_PARAM", 6, "no parameter with that index"),
         ("NOT_IN_HIL", 7, "a HIL frame while the board is not in HIL mode"),
         ("BUSY", 8, "another long command is running"),

@@ -65,6 +65,23 @@ def kinds_since(view, first: int) -> list[str]:
     return [EVENT_ENUM.name_of(event.kind) for event in list(view.events)[first:]]
 
 
+def check_flood_after_the_run(view, maze) -> None:
+    """The overlay after a paper-4x4 run: the goal 0, every pair of cells with a side not known
+    to be a wall between them 1 apart (the grid is bipartite), the robot's cell aside."""
+    from tests.test_tui_live import shown_flood
+    values = shown_flood(view)
+    robot = (view.telemetry.cell_x, view.telemetry.cell_y)
+    for goal in maze.goal:
+        assert values[goal] == 0 or goal == robot, values
+    for (x, y), value in values.items():
+        for side, (dx, dy) in enumerate(((0, 1), (1, 0))):       # N and E of each cell
+            other = (x + dx, y + dy)
+            if other not in values or robot in ((x, y), other):
+                continue
+            if not view.cell_byte(x, y) & (1 << side):
+                assert abs(values[other] - value) == 1, ((x, y), other, values)
+
+
 async def run_to_its_end(pilot, view, key: str) -> list[str]:
     """Press `key` (a run), wait for its end; the events of the run, none a failure or a collision."""
     first = len(view.events)
@@ -93,6 +110,10 @@ async def test_stop_mid_move_then_return_and_speed_run_drive_from_the_cell_centr
             await pilot.press("e")                              # learn the maze: a path is proven
             await wait_for(pilot, lambda: "RUN_FINISHED" in kinds_since(view, 0), 40,
                            "the exploration to finish")
+            await pilot.pause(0.3)
+            await pilot.press("w")                              # defect 3: the current flood
+            check_flood_after_the_run(view, maze)
+            await pilot.press("w")
             await pilot.press("d")
             # the emergency stop while driving, well away from a cell centre
             await wait_for(pilot, lambda: view.telemetry.state == 3

@@ -147,7 +147,7 @@ async def test_a_lost_link_and_an_emergency_stop_show_a_banner():
     app = GroundStationApp(source, four_by_four_view())
     async with app.run_test(size=(100, 30)) as pilot:
         banner = app.query_one("#alert")
-        await pilot.pause(0.5)
+        await settle(pilot, app, lambda: app.link_state == "CONNECTED", 10)
         assert not banner.display
         source.state = "LOST"
         await settle(pilot, app, lambda: banner.display)
@@ -231,3 +231,30 @@ async def test_palette_lists_the_apps_commands_first():
         options = app.screen.query_one("CommandList")
         first = [str(options.get_option_at_index(i).prompt) for i in range(3)]
         assert first[0].startswith(COMMANDS[0][0]), first
+
+
+class GoalBoard(ScriptedSource):
+    """A board whose robot stands in the goal after a speed run: a second one is BAD_STATE."""
+
+    def speed_run(self):
+        from groundstation.link import BoardRefused
+        self._record("speed_run")
+        ack = protocol.Ack(acked_type=0, acked_seq=1, result=5, progress_pct=0, detail=-1)
+        raise BoardRefused("the board refused COMMAND SPEED_RUN: BAD_STATE", ack)
+
+
+@pytest.mark.parametrize("cell, expected", [
+    ((3, 3), "speed run: refused, the robot is in the goal: press r to return to the start first"),
+    ((0, 0), "speed run: refused, no explored path from here to the goal: explore first (e or d), "
+             "or r to return to the start")])
+async def test_a_refused_speed_run_says_why_and_what_to_press(cell, expected):
+    """Defect 6: the hint "e.g. a speed run before exploring" was wrong for a second speed run
+    at the goal."""
+    source = GoalBoard()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=(100, 30)) as pilot:
+        source.deliver(protocol.Telemetry(time_ms=100, cell_x=cell[0], cell_y=cell[1], phase=6))
+        await settle(pilot, app, lambda: app.view.telemetry is not None)
+        await pilot.press("f")
+        await settle(pilot, app, lambda: "refused" in app.last_status)
+        assert app.last_status == expected

@@ -116,7 +116,8 @@ class LatchedBoard(ScriptedSource):
         self._record("return_to_start")
         ack = protocol.Ack(acked_type=0, acked_seq=1, result=5, progress_pct=0, detail=-1)
         raise BoardRefused("the board refused RETURN: BAD_STATE (not possible in the current "
-                           "state (e.g. a speed run before exploring))", ack)
+                           "state (e.g. a speed run from the goal or with no explored path; a "
+                           "return or speed run while the emergency stop is latched))", ack)
 
 
 async def test_a_refusal_after_an_emergency_stop_says_what_to_press():

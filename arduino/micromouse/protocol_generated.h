@@ -128,7 +128,7 @@ typedef uint8_t Result;
 #define RESULT_BAD_LENGTH 2  /* payload length does not match the message type */
 #define RESULT_UNKNOWN_TYPE 3  /* no such message type */
 #define RESULT_OUT_OF_RANGE 4  /* a value is outside its range (detail = field or parameter index) */
-#define RESULT_BAD_STATE 5  /* not possible in the current state (e.g. a speed run before exploring) */
+#define RESULT_BAD_STATE 5  /* not possible in the current state (e.g. a speed run from the goal or with no explored path; a return or speed run while the emergency stop is latched) */
 #define RESULT_UNKNOWN_PARAM 6  /* no parameter with that index */
 #define RESULT_NOT_IN_HIL 7  /* a HIL frame while the board is not in HIL mode */
 #define RESULT_BUSY 8  /* another long command is running */

@@ -20,6 +20,18 @@ def refusal_text(label: str, error: Exception, view) -> str:
     if getattr(error, "result_name", None) == "BAD_STATE":
         if estop_latched(view):
             return f"{label}: refused, the emergency stop is latched: press s to clear it"
+        if label == "speed run":
+            return speed_run_refusal(view)
         return (f"{label}: refused in {view.state_name()} / {view.phase_name()}: "
                 f"not possible now (s stops the run)")
     return f"{label}: {error}"
+
+
+def speed_run_refusal(view) -> str:
+    """A speed run needs an explored maze and a known path from the robot's cell to the goal:
+    from the goal itself there is none (a second speed run after the first)."""
+    telemetry = view.telemetry
+    if telemetry is not None and (telemetry.cell_x, telemetry.cell_y) in view.goal:
+        return "speed run: refused, the robot is in the goal: press r to return to the start first"
+    return ("speed run: refused, no explored path from here to the goal: explore first (e or d), "
+            "or r to return to the start")
