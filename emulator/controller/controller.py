@@ -490,8 +490,8 @@ class Controller:
             if navigator.mode == RUN_RETURN:
                 return "OK", DETAIL_NONE
             return "BUSY", DETAIL_NONE
-        if self.cell_x == START_X and self.cell_y == START_Y:
-            self._emit(EVENT_START_REACHED, 0, 0)
+        if self.cell_x == START_X and self.cell_y == START_Y and self.recentre == RECENTRE_NONE:
+            self._emit(EVENT_START_REACHED, 0, 0)  # (off its centre after a stop: a return run)
             return "OK", DETAIL_NONE
         navigator.begin_return()
         self._begin_run(RUN_PHASE_RETURN)
