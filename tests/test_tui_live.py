@@ -258,3 +258,30 @@ async def test_a_refused_speed_run_says_why_and_what_to_press(cell, expected):
         await pilot.press("f")
         await settle(pilot, app, lambda: "refused" in app.last_status)
         assert app.last_status == expected
+
+
+@pytest.mark.parametrize("size", [(100, 30), (200, 60)])
+async def test_maze_view_scales_with_the_terminal_and_follows_the_robot(size):
+    """Layout: the 16x16 view stayed 65 columns whatever the terminal; when it cannot fit (100x30:
+    33 rows needed) the window follows the robot, here in the far corner (14, 13)."""
+    maze, view = learned_view("generated-16x16-1")
+    small_maze, small_view = learned_view("paper-4x4")
+    for chosen in (view, small_view):
+        source = ScriptedSource()
+        app = GroundStationApp(source, chosen)
+        async with app.run_test(size=size) as pilot:
+            robot = (14, 13) if chosen is view else (3, 3)
+            source.deliver(protocol.Telemetry(time_ms=100, cell_x=robot[0], cell_y=robot[1],
+                                              heading=0))
+            await settle(pilot, app, lambda: app.view.telemetry is not None)
+            await pilot.pause(0.2)
+            maze_view = app.query_one("#maze")
+            lines = str(maze_view.render()).splitlines()
+            assert any("▲" in line for line in lines), lines
+            widest = max(len(line) for line in lines)
+            assert widest <= maze_view.content_size.width and len(lines) <= maze_view.content_size.height
+            if chosen is small_view:
+                # 4x4 takes a good part of the space: wider cells than 4 columns a cell
+                assert widest >= 0.5 * maze_view.content_size.width, (widest, maze_view.content_size)
+            elif size == (100, 30):
+                assert " x" in str(maze_view.border_title) and "y" in str(maze_view.border_title)

@@ -27,7 +27,7 @@ VISITED_BACKGROUND = "on grey30"
 GOAL_BACKGROUND = "on dark_green"
 TARGET_BACKGROUND = "on dark_blue"
 FLOOD_STYLE = "bold bright_cyan"
-MAX_SCALE = 4
+MAX_SCALE = 8
 
 
 def fitting_scale(width_cells: int, height_cells: int, columns: int, rows: int) -> int:
