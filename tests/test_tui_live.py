@@ -214,6 +214,8 @@ async def test_help_lists_every_key_and_command():
             text = console.export_text()
             for binding in app.BINDINGS:
                 assert binding.description in text, binding
+            for key in ("ctrl+q", "tab", "ctrl+p"):            # Textual's own keys too
+                assert key in text, key
             for title, _help, _action in COMMANDS:
                 assert title in text, title
             await pilot.press("escape")

@@ -17,6 +17,14 @@ def key_text(key: str) -> str:
     return KEY_NAMES.get(key, key)
 
 
+def textual_keys() -> list:
+    """Textual's own keys (quit, focus, copy), those with a description."""
+    from textual.app import App
+    from textual.screen import Screen
+    return [binding for binding in (*App.BINDINGS, *Screen.BINDINGS)
+            if getattr(binding, "description", "")]
+
+
 def help_table(bindings, commands) -> Table:
     """Keys (what they do, where they work) and the palette's commands, one table."""
     table = Table(box=None, padding=(0, 2), show_header=True, header_style="bold")
@@ -24,6 +32,8 @@ def help_table(bindings, commands) -> Table:
     table.add_column("does")
     for binding in bindings:
         table.add_row(key_text(binding.key), binding.description)
+    for binding in textual_keys():
+        table.add_row(binding.key, binding.description)
     table.add_row(PALETTE_KEY, "the command palette: every command below, by name")
     table.add_row("Esc", "close this help; on the Params tab, leave the editor")
     table.add_row("", "")
