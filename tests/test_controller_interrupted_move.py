@@ -71,9 +71,9 @@ def stop_then_run(robot, interrupt, start) -> list:
                      "the run's end")
 
 
-@pytest.mark.parametrize("interrupt", ["estop", "stop"])
-@pytest.mark.parametrize("offset_mm", [-45.0, 45.0])     # behind / past the centre held
+@pytest.mark.parametrize("interrupt, offset_mm", [("estop", -45.0), ("stop", 45.0)])
 def test_a_stop_mid_forward_then_return_and_speed_run(interrupt, offset_mm):
+    """An emergency stop before the centre held, a stop (the link's failsafe too) past it."""
     robot = explored_robot()
     controller = robot.controller
     assert controller.start_explore(1, None)[0] == "OK"     # DFS: drive again

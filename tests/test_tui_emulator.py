@@ -60,9 +60,21 @@ def offset_from_centre_mm(telemetry) -> float:
     return (telemetry.pose_x_mm - centre_x) * dx + (telemetry.pose_y_mm - centre_y) * dy
 
 
-def kinds_since(view, first: int) -> list[str]:
+def last_event(view):
+    """A mark in the view's events (a bounded deque: indices shift once it is full)."""
+    return view.events[-1] if view.events else None
+
+
+def kinds_since(view, mark) -> list[str]:
+    """The kinds of the events after `mark` (last_event's answer; None: all of them)."""
     from groundstation.tui.model import EVENT_ENUM
-    return [EVENT_ENUM.name_of(event.kind) for event in list(view.events)[first:]]
+    events = list(view.events)
+    start = 0
+    for i in range(len(events) - 1, -1, -1):
+        if events[i] is mark:
+            start = i + 1
+            break
+    return [EVENT_ENUM.name_of(event.kind) for event in events[start:]]
 
 
 def check_flood_after_the_run(view, maze) -> None:
@@ -84,7 +96,7 @@ def check_flood_after_the_run(view, maze) -> None:
 
 async def run_to_its_end(pilot, view, key: str) -> list[str]:
     """Press `key` (a run), wait for its end; the events of the run, none a failure or a collision."""
-    first = len(view.events)
+    first = last_event(view)
     await pilot.press(key)
     await wait_for(pilot, lambda: {"RUN_FINISHED", "RUN_FAILED"} & set(kinds_since(view, first)),
                    40, f"the run of {key!r} to end")
@@ -108,7 +120,7 @@ async def test_stop_mid_move_then_return_and_speed_run_drive_from_the_cell_centr
             view = app.view
             await wait_for(pilot, lambda: view.telemetry is not None, 10, "telemetry")
             await pilot.press("e")                              # learn the maze: a path is proven
-            await wait_for(pilot, lambda: "RUN_FINISHED" in kinds_since(view, 0), 40,
+            await wait_for(pilot, lambda: "RUN_FINISHED" in kinds_since(view, None), 40,
                            "the exploration to finish")
             await pilot.pause(0.3)
             await pilot.press("w")                              # defect 3: the current flood
