@@ -103,14 +103,11 @@ class NativeFirmware:
         return self.lib.mm_param(index)
 
     # -- pure modules --------------------------------------------------------------------
-    def queue_capacity(self) -> int:
-        return self.lib.mm_queue_capacity()
-
     def flood(self, cells: bytes, width: int, height: int, goal_rect, unknown_is_wall=False):
-        """(distances, overflows)."""
+        """The distances, indexed y * width + x."""
         out = (ctypes.c_uint8 * (width * height))()
-        overflows = self.lib.mm_flood(_buffer(cells), width, height, *goal_rect, int(unknown_is_wall), out)
-        return list(out), overflows
+        self.lib.mm_flood(_buffer(cells), width, height, *goal_rect, int(unknown_is_wall), out)
+        return list(out)
 
     def choose_next_direction(self, cells: bytes, width, height, dist, x, y, heading, unknown_is_wall=False):
         d = (ctypes.c_uint8 * len(dist))(*dist)
@@ -180,8 +177,12 @@ class NativeFirmware:
     def crc16(self, data: bytes) -> int:
         return self.lib.mm_crc16(_buffer(data), len(data))
 
+    def decoder_kept_bytes(self) -> int:
+        return self.lib.mm_decoder_kept_bytes()
+
     def frame_decode(self, data: bytes):
-        """(result codes, raw bytes of the last good frame)."""
+        """(result codes, the kept raw bytes of the last good frame: its first
+        decoder_kept_bytes())."""
         results = (ctypes.c_uint8 * 256)()
         raw = (ctypes.c_uint8 * 80)()
         raw_length = ctypes.c_int(0)

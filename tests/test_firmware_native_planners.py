@@ -1,7 +1,7 @@
 """Differential tests: the firmware's C++ planners (native build) against the Python planners.
 
-Flood distances on hypothesis-generated wall maps (including the repair path of the firmware's
-smaller BFS queue), and move-by-move equality of the contest strategy (flood fill and DFS,
+Flood distances on hypothesis-generated wall maps and for every goal area size on the maps with
+the largest BFS frontiers, and move-by-move equality of the contest strategy (flood fill and DFS,
 with and without exploration) on generated mazes, on the corpus and, when the real maze tier is
 there (tests/maze_tiers.py), on contest mazes."""
 from __future__ import annotations
@@ -68,7 +68,7 @@ def test_flood_distances_equal_python(fw, seed, width, height, wall_density, kno
     goal_cells = [y * width + x for y in range(gy, gy + gh) for x in range(gx, gx + gw)]
     python = FloodFill(width, height)
     python.flood(known, goal_cells, unknown_is_wall)
-    native_dist, _ = fw.flood(bytes(known.cells), width, height, (gx, gy, gw, gh), unknown_is_wall)
+    native_dist = fw.flood(bytes(known.cells), width, height, (gx, gy, gw, gh), unknown_is_wall)
     assert native_dist == python.dist
     for _ in range(8):
         x, y, heading = rng.randrange(width), rng.randrange(height), rng.randrange(4)
@@ -77,22 +77,42 @@ def test_flood_distances_equal_python(fw, seed, width, height, wall_density, kno
             choose_next_direction(known, python.dist, x, y, heading, unknown_is_wall)
 
 
-def test_flood_repair_path_gives_bfs_distances(fw):
-    """A goal area larger than the firmware's BFS queue (and a comb of corridors) overflows it:
-    the repair pass must still give exactly the BFS distances."""
-    width = height = 16
+def comb_map(width: int, height: int) -> KnownMap:
+    """Vertical corridors joined only along the south row, every side known: long, wide BFS
+    frontiers (the old 64-slot queue overflowed here)."""
     known = KnownMap(width, height)
-    for y in range(1, height):  # vertical corridors joined only along the south row
-        for x in range(width - 1):
-            known.set_wall(x, y, 1, True)
-    for goal in ([0], [7], list(range(16)), list(range(16 * 8))):
-        rect = goal_rect_of(goal, width)
-        python = FloodFill(width, height)
-        python.flood(known, goal)
-        native_dist, overflows = fw.flood(bytes(known.cells), width, height, rect)
-        assert native_dist == python.dist
-    assert overflows >= 1, "a 128-cell goal must overflow the queue (else this tests nothing)"
-    assert fw.queue_capacity() < 16 * 16
+    for y in range(height):
+        for x in range(width):
+            for d in (0, 1):  # N and E; set_wall writes the twin
+                if known.in_bounds(x + DX[d], y + DY[d]):
+                    known.set_wall(x, y, d, d == 1 and y >= 1)
+    return known
+
+
+@pytest.mark.parametrize("unknown_is_wall", [False, True])
+def test_flood_of_every_goal_area_equals_python(fw, unknown_is_wall):
+    """Every goal rectangle the parameters allow on a 16x16 maze (1x1 to 16x16, at the corners
+    and in the middle), on the unknown maze and on the comb: the firmware queues each cell once
+    (256 slots, the goal rectangle's edge cells as sources) and must give exactly Python's
+    distances."""
+    width = height = 16
+    maps = {"unknown": KnownMap(width, height), "comb": comb_map(width, height)}
+    areas = [(x, y, w, h) for w in (1, 2, 3, 8, 15, 16) for h in (1, 2, 7, 16)
+             for x, y in ((0, 0), (width - w, height - h), ((width - w) // 2, (height - h) // 2))]
+    longest = 0
+    for name, known in maps.items():
+        for gx, gy, gw, gh in areas:
+            goal = [y * width + x for y in range(gy, gy + gh) for x in range(gx, gx + gw)]
+            python = FloodFill(width, height)
+            python.flood(known, goal, unknown_is_wall)
+            native = fw.flood(bytes(known.cells), width, height, (gx, gy, gw, gh), unknown_is_wall)
+            assert native == python.dist, f"{name} maze, goal {(gx, gy, gw, gh)}"
+            longest = max(longest, max(value for value in python.dist if value != python.unreachable))
+    assert longest >= 30, "the comb's floods must reach far beyond the goal (else this tests little)"
+    # an empty goal (the parameters' goal outside a smaller maze) reaches nothing, as in Python
+    python = FloodFill(width, height)
+    python.flood(maps["unknown"], [], unknown_is_wall)
+    assert fw.flood(bytes(maps["unknown"].cells), width, height, (3, 0, 0, 0), unknown_is_wall) == python.dist
 
 
 def run_both(fw, maze, algorithm: int, explore: bool, target=None, start_heading=None):

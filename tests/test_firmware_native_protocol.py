@@ -84,8 +84,12 @@ def test_golden_vectors_encode_and_decode_byte_for_byte(lib):
         frame = bytes.fromhex(vector["frame_hex"])
         assert lib.frame_encode(vector["type"], vector["seq"], payload) == frame, vector["name"]
         results, raw = lib.frame_decode(frame)
-        assert results == [1], vector["name"]
-        assert raw[:2] == bytes((vector["type"], vector["seq"])) and raw[2:-2] == payload
+        assert results == [1], vector["name"]  # every frame checked whole, CRC included
+        whole = bytes((vector["type"], vector["seq"])) + payload
+        whole += struct.pack("<H", protocol.codec.crc16(whole))
+        assert raw == whole[:lib.decoder_kept_bytes()], vector["name"]
+    # the decoder keeps a whole request (HIL_SENSOR, the largest) and less than the longest frame
+    assert lib.decoder_kept_bytes() == 2 + protocol.HilSensor.PAYLOAD_BYTES + 2 < protocol.codec.MAX_RAW_FRAME_BYTES
 
 
 def test_decoder_rejects_bad_frames_and_resyncs(lib):

@@ -1,8 +1,9 @@
 """Issue 7's timing and stack budgets, cycle-exact, on the real firmware ELF in simavr
 (groundstation.sim.SimAvr). The firmware marks its regions on the debug pin (docs/SIM.md: region 1
-control tick, region 2 flood fill); the harness counts the cycles between the edges and scans the
-stack paint. Budgets: tick <= 8,000 cycles, flood <= 48,000 cycles, >= 256 B of SRAM never used
-(groundstation/commands/firmware.py). Two runs:
+control tick, region 2 flood fill; region 3, the planning on entering a cell, on the GPIOR1
+channel); the harness counts the cycles between the edges and scans the stack paint. Budgets: tick
+<= 8,000 cycles, flood <= 20,000 cycles for every goal area the parameters allow, >= 256 B of SRAM
+never used (groundstation/commands/firmware.py). Three runs:
 
 - the moving robot (`moving_run`): the pin-level co-simulation of paper-4x4 (groundstation.hil
   PinCosim: the physics drives the ADC and encoder pins, the firmware's own IR sampling, encoder
@@ -16,6 +17,10 @@ stack paint. Budgets: tick <= 8,000 cycles, flood <= 48,000 cycles, >= 256 B of 
   control ticks, DIAGNOSTICS, STOP. The encoders never change and the IR reads 0, so its ticks are
   a stalled forward motion and then idle ones: cheap ticks, not the moving-robot budget. It is the
   run for the worst flood (every cell unknown) and checks DIAGNOSTICS.flood_cycles.
+- the goal areas (`goal_area_floods`): the same free-running ELF, and for each goal rectangle the
+  parameters allow (1x1 in a corner, the default 2x2, 8x8, 16x15, a 1x16 column, all 16x16) the
+  goal set over PARAM_SET, then START_EXPLORE in the unknown 16x16 maze and STOP: the floods of
+  each (all over the unknown maze) within the flood budget.
 
 The figures go to docs/BENCHMARKS.md (## Firmware (issue 7))."""
 from __future__ import annotations
@@ -35,7 +40,7 @@ from tests.sim_support import require_sim_tools
 # with `--dist loadgroup` the module's tests (and its runs) stay on one pytest-xdist worker
 pytestmark = [pytest.mark.timeout(300), pytest.mark.xdist_group("firmware-sim-timing")]
 
-REGION_TICK, REGION_FLOOD = 1, 2
+REGION_TICK, REGION_FLOOD, REGION_PLAN = 1, 2, 3
 RUN_WALL_S = 3.0  # the simulator runs at about 3x real time here: ~1 s of simulated ticks
 # the firmware's own figures read the board clock (64-cycle steps) around the region
 CLOCK_SLACK_CYCLES = 256
@@ -110,7 +115,54 @@ def test_moving_robot_control_tick_within_8000_cycles(moving_run, record_propert
     assert abs(reported - tick["max_cycles"]) <= CLOCK_SLACK_CYCLES, (reported, tick)
 
 
-def test_full_flood_fill_within_48000_cycles(stalled_run, record_property):
+# (goal_x, goal_y, goal_width, goal_height): small, the default, large, extreme
+GOAL_AREAS = [(15, 15, 1, 1), (7, 7, 2, 2), (4, 4, 8, 8), (0, 1, 16, 15), (3, 0, 1, 16), (0, 0, 16, 16)]
+GOAL_AREA_RUN_S = 0.4
+
+
+@pytest.fixture(scope="module")
+def goal_area_floods():
+    """One free-running simavr run: per goal area, the harness's flood statistics (region 2)
+    of a START_EXPLORE in the unknown maze with that goal."""
+    from groundstation.sim import SimAvr
+    sim = SimAvr(_firmware_elf(), reset_on_open=True)
+    link = None
+    floods = {}
+    try:
+        sim.start()
+        link = Link(sim.pty_path, hello_timeout_s=20.0)
+        link.open()
+        client = BoardClient(link)
+        params = Params(client)
+        for area in GOAL_AREAS:
+            before = sim.stats().regions.get(REGION_FLOOD)
+            for name, value in zip(("goal_x", "goal_y", "goal_width", "goal_height"), area):
+                params.set(name, value)
+            started = client.long_command("START_EXPLORE", 0, 255, 255)
+            assert started.ack.result in (0, 1), (area, started.ack)
+            time.sleep(GOAL_AREA_RUN_S)
+            client.command("STOP")
+            after = sim.stats().regions[REGION_FLOOD]
+            floods[area] = (after.count - (before.count if before else 0), after.max_cycles, after.last_cycles)
+        yield floods
+    finally:
+        if link is not None:
+            link.close()
+        sim.stop()
+
+
+def test_full_flood_within_20000_cycles_for_every_goal_area(goal_area_floods, record_property):
+    """Issue 15: the flood's cost does not depend on the goal area (every goal cell a source,
+    each cell queued once, no repair path): 1x1 to 16x16, each flooded over the unknown maze."""
+    for area, (count, max_cycles, last_cycles) in goal_area_floods.items():
+        print(f"goal {area}: {count} floods, last {last_cycles} cycles (session max {max_cycles})")
+        record_property(f"flood_cycles_goal_{area[2]}x{area[3]}", last_cycles)
+        assert count >= 1, f"goal {area}: START_EXPLORE flooded nothing"
+        assert last_cycles <= FLOOD_BUDGET_CYCLES, (area, last_cycles)
+        assert max_cycles <= FLOOD_BUDGET_CYCLES, (area, max_cycles)
+
+
+def test_full_flood_fill_within_20000_cycles(stalled_run, record_property):
     """The flood of the unknown 16x16 maze (all 256 cells), the worst a flood gets."""
     stats, diagnostics = stalled_run
     flood = stats.regions.get(REGION_FLOOD)

@@ -3,7 +3,7 @@
  * NORMAL mode: when a control period has passed the loop starts the IR acquisition (interrupt-
  * driven, ir_sensors.h); when it is complete the tick runs on those readings (measured region 1:
  * encoders, the controller's tick, the motors, telemetry queuing), then the pose update and the
- * plan (outside the region; the flood is region 2). HIL mode: the same for each HIL_SENSOR frame,
+ * plan (outside the region; on entering a cell region 3, and each flood region 2). HIL mode: the same for each HIL_SENSOR frame,
  * the readings taken from the frame and the outputs answered in HIL_ACTUATOR. */
 #include "app.h"
 #include <stddef.h>
@@ -40,9 +40,17 @@ static void record_tick_cycles(uint32_t start_cycles) {
   app_stats.loop_time_us = (uint16_t)(cycles / 16 > 65535 ? 65535 : cycles / 16);
 }
 
+/* The pose update, and on entering a cell the plan (measured region 3, an inner region: its
+ * floods are region 2 on the pin; the wall sensing, every flood and decision, the events). */
 static void after_tick() {
+  if (!controller.needs_plan()) {
+    controller.after_tick();
+    return;
+  }
+  MEASURE_INNER_BEGIN(MEASURE_REGION_PLAN);
   controller.after_tick();
-  if (controller.needs_plan()) controller.plan();
+  controller.plan();
+  MEASURE_INNER_END();
 }
 
 void measure_flood_done(uint32_t start_cycles) { app_stats.flood_cycles = board_cycles() - start_cycles; }

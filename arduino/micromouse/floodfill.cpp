@@ -1,7 +1,17 @@
-/* floodfill.cpp: BFS flood fill and the lowest-neighbour move (see floodfill.h). The inner loop
- * is written for the AVR: byte indices and map coordinates (the border walls keep every
- * neighbour inside the maze, so arithmetic modulo 256 is exact), one byte per queue slot, no
- * bounds checks. */
+/* floodfill.cpp: BFS flood fill and the lowest-neighbour move (see floodfill.h).
+ *
+ * The flood (docs/PLANNERS.md, "The firmware's flood"): a queue BFS over the stored map
+ * (known_map.h: each side once, a "wall" and a "closed" bit; a guard row and walls around the
+ * maze, so no bounds checks). Sources: every goal cell at distance 0; only the cells on the
+ * rectangle's edge are queued (an inner goal cell's neighbours are goal cells, already at 0).
+ * Each cell enters the queue once, when it is first reached, so MAZE_MAX_CELLS one-byte slots
+ * (on the stack during the flood) never overflow: no repair pass, no wrapping.
+ *
+ * The BFS loop exists twice, with the same steps: in C++ (every build but the AVR: the native
+ * test build, which the differential tests compare with Python) and in AVR assembly (the
+ * firmware: about 65 cycles per cell against about 100 for what avr-gcc makes of the C++, whose
+ * four live pointers do not fit the AVR's three pointer registers). The AVR build is compared
+ * with Python by the replays and HIL runs under simavr (docs/FIRMWARE.md). */
 #include "floodfill.h"
 #include <string.h>
 #include "board.h"
@@ -10,95 +20,176 @@
 void FloodFill::init(uint8_t *storage) {
   dist = storage;
   flood_count = 0;
-  queue_overflows = 0;
   memset(dist, UNREACHABLE_U8, MAZE_MAX_CELLS);
 }
 
-#define QUEUE_MASK (FLOOD_QUEUE_CAPACITY - 1)
+/* The BFS proper: queue[0 .. *tail) holds the sources; each dequeued cell c relaxes its open
+ * sides, a neighbour not reached yet getting d[c] + 1 and joining the queue. Per cell three
+ * stored bytes (known_map.h): its own (N, E), the one 8 back (the cell below: its N is our S)
+ * and, for an even cell, the one before (the odd cell to the left: its E is our W; an odd
+ * cell's W is the even cell's E in its own byte). With unknown_is_wall the "closed" nibble is
+ * read (a nibble swap), else the "wall" nibble. */
+#if defined(__AVR__)
 
-/* Queue map coordinate `cell`, or, when the queue is full, leave it for the repair pass. head
- * and tail run freely modulo 256 (a multiple of the capacity): tail - head is the count. */
-#define ENQUEUE(cell)                                                       \
-  if ((uint8_t)(tail - head) < FLOOD_QUEUE_CAPACITY) {                      \
-    queue[tail & QUEUE_MASK] = (cell);                                      \
-    tail++;                                                                 \
-  } else {                                                                  \
-    overflowed = true;                                                      \
-  }
+/* One side: skip when blocked (bit `bit` of `byte` set) or when the neighbour, at displacement
+ * `offset` from Y (= d + c - 16), is already reached; else its distance becomes next and its
+ * map coordinate c + step goes to the queue (X). Label 3 is local to each use. */
+#define BFS_RELAX(byte, bit, offset, step)                                             \
+  "  sbrc %[" byte "], " #bit "\n"                                                     \
+  "  rjmp 3f\n"                                                                        \
+  "  ldd __tmp_reg__, Y+" #offset "\n"                                                 \
+  "  inc __tmp_reg__\n" /* 255 (unreached) + 1 = 0 */                                  \
+  "  brne 3f\n"                                                                        \
+  "  std Y+" #offset ", %[next]\n"                                                     \
+  "  mov %[t], %[c]\n"                                                                 \
+  "  subi %[t], lo8(-(" #step "))\n"                                                   \
+  "  st X+, %[t]\n"                                                                    \
+  "3:\n"
 
-/* Relax one side of the cell at map coordinate c: a neighbour whose value exceeds current + 1
- * gets it and is queued. The border walls keep every open neighbour inside the maze, so it is
- * c +- 16 or c +- 1 (known_map.h), in the map and in dist alike. */
-#define RELAX(side_bit, neighbour_expression)                               \
-  if (!(byte & (side_bit))) {                                               \
-    uint8_t neighbour = (uint8_t)(neighbour_expression);                    \
-    if (d[neighbour] > next_value) {                                        \
-      d[neighbour] = next_value;                                            \
-      ENQUEUE(neighbour)                                                    \
-    }                                                                       \
+/* The loop for one mode: the side bits are those of the "wall" nibble (closed = 0) or of the
+ * "closed" nibble (closed = 4). Numeric labels are local: 1 the loop, 9 its end. */
+#define BFS_LOOP(closed)                                                               \
+  "1:\n"                                                                               \
+  "  cp %A[head], r26\n" /* head == tail (X): done */                                  \
+  "  cpc %B[head], r27\n"                                                              \
+  "  brne 2f\n"                                                                        \
+  "  rjmp 9f\n"                                                                        \
+  "2:\n"                                                                               \
+  "  movw r30, %[head]\n" /* c = *head++ */                                            \
+  "  ld %[c], Z+\n"                                                                    \
+  "  movw %[head], r30\n"                                                              \
+  "  mov %[t], %[c]\n" /* Z = sides + c / 2: [0] the pair below, [7] left, [8] own */  \
+  "  lsr %[t]\n"                                                                       \
+  "  movw r30, %[sides]\n"                                                             \
+  "  add r30, %[t]\n"                                                                  \
+  "  adc r31, __zero_reg__\n"                                                          \
+  "  ldd %[own], Z+8\n"                                                                \
+  "  ld %[below], Z\n"                                                                 \
+  "  movw r28, %[below_d]\n" /* Y = d + c - 16 */                                      \
+  "  add r28, %[c]\n"                                                                  \
+  "  adc r29, __zero_reg__\n"                                                          \
+  "  ldd %[next], Y+16\n"                                                              \
+  "  inc %[next]\n"                                                                    \
+  "  sbrc %[c], 0\n"                                                                   \
+  "  rjmp 5f\n"                                                                        \
+  /* even cell: W = left's bit 3 (the byte in t, tested before t is reused), N own.0,  \
+   * E own.1, S below.0 (the order of the sides does not change the distances) */     \
+  "  ldd %[t], Z+7\n"                                                                  \
+  BFS_RELAX("t", 3 + closed, 15, -1)                                                   \
+  BFS_RELAX("own", 0 + closed, 32, 16)                                                 \
+  BFS_RELAX("own", 1 + closed, 17, 1)                                                  \
+  BFS_RELAX("below", 0 + closed, 0, -16)                                               \
+  "  rjmp 1b\n"                                                                        \
+  /* odd cell: N own.2, E own.3, S below.2, W own.1 (the even cell's E) */             \
+  "5:\n"                                                                               \
+  BFS_RELAX("own", 2 + closed, 32, 16)                                                 \
+  BFS_RELAX("own", 3 + closed, 17, 1)                                                  \
+  BFS_RELAX("below", 2 + closed, 0, -16)                                               \
+  BFS_RELAX("own", 1 + closed, 15, -1)                                                 \
+  "  rjmp 1b\n"                                                                        \
+  "9:\n"
+
+static __attribute__((noinline)) void breadth_first(const uint8_t *sides, uint8_t *d, const uint8_t *head,
+                                                     uint8_t *tail, bool unknown_is_wall) {
+  uint8_t *below_d = (uint8_t *)((uintptr_t)d - MAP_COORD_NORTH); /* Y's base: S at 0, N at 32 */
+  uint8_t c, own, below, next, t;
+  /* Y is the compiler's frame pointer when a function needs a frame: this one needs none (its
+   * operands are registers), so Y can be named as clobbered; the pin-level and replay runs
+   * under simavr would crash at once otherwise. */
+  __asm__ __volatile__(
+      "  tst %[closed]\n"
+      "  brne 6f\n"
+      "  rjmp 8f\n"
+      "6:\n"
+      BFS_LOOP(4)
+      "  rjmp 7f\n"
+      "8:\n"
+      BFS_LOOP(0)
+      "7:\n"
+      : [head] "+r"(head), [tail] "+x"(tail), [c] "=&r"(c), [own] "=&r"(own), [below] "=&r"(below),
+        [next] "=&r"(next), [t] "=&d"(t)
+      : [sides] "r"(sides), [below_d] "r"(below_d), [closed] "r"(unknown_is_wall)
+      : "r28", "r29", "r30", "r31", "memory");
+}
+
+/* Distances: every cell unreached (255), four stores per turn. */
+static void fill_unreached(uint8_t *d) {
+  uint8_t turns = MAZE_MAX_CELLS / 4, value = UNREACHABLE_U8;
+  __asm__ __volatile__(
+      "1:\n"
+      "  st Z+, %[value]\n"
+      "  st Z+, %[value]\n"
+      "  st Z+, %[value]\n"
+      "  st Z+, %[value]\n"
+      "  dec %[turns]\n"
+      "  brne 1b\n"
+      : [d] "+z"(d), [turns] "+r"(turns)
+      : [value] "r"(value)
+      : "memory");
+}
+
+#else
+
+static void breadth_first(const uint8_t *sides, uint8_t *d, const uint8_t *head, uint8_t *tail,
+                          bool unknown_is_wall) {
+  while (head != tail) {
+    uint8_t c = *head++;
+    const uint8_t *stored = sides + (c >> 1);
+    uint8_t own = stored[MAP_GUARD_BYTES], below = stored[0], left = stored[MAP_GUARD_BYTES - 1];
+    if (unknown_is_wall) { /* the nibble swap */
+      own = (uint8_t)(own >> 4 | own << 4);
+      below = (uint8_t)(below >> 4 | below << 4);
+      left = (uint8_t)(left >> 4 | left << 4);
+    }
+    bool open[4]; /* N, E, S, W */
+    if (c & 1) {
+      open[0] = !(own & 4);
+      open[1] = !(own & 8);
+      open[2] = !(below & 4);
+      open[3] = !(own & 2);
+    } else {
+      open[0] = !(own & 1);
+      open[1] = !(own & 2);
+      open[2] = !(below & 1);
+      open[3] = !(left & 8);
+    }
+    uint8_t next = (uint8_t)(d[c] + 1);
+    for (uint8_t side = 0; side < 4; side++) {
+      uint8_t neighbour = (uint8_t)(c + coord_step(side)); /* inside whenever the side is open */
+      if (open[side] && d[neighbour] == UNREACHABLE_U8) {
+        d[neighbour] = next;
+        *tail++ = neighbour;
+      }
+    }
   }
+}
+
+static void fill_unreached(uint8_t *d) { memset(d, UNREACHABLE_U8, MAZE_MAX_CELLS); }
+
+#endif
 
 void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall) {
   MEASURE_BEGIN(MEASURE_REGION_FLOOD);
   uint32_t start_cycles = board_cycles();
   flood_count++;
-  uint8_t queue[FLOOD_QUEUE_CAPACITY]; /* circular, map coordinates */
+  uint8_t queue[MAZE_MAX_CELLS];
+  uint8_t *tail = queue;
   uint8_t *d = dist;
-  memset(d, UNREACHABLE_U8, MAZE_MAX_CELLS);
-  uint8_t head = 0, tail = 0;
-  bool overflowed = false;
-  const uint8_t unknown_mask = unknown_is_wall ? 0x0F : 0x00;
-  uint8_t x_end = (uint8_t)(goals.x + goals.width), y_end = (uint8_t)(goals.y + goals.height);
-  for (uint8_t gy = goals.y; gy < y_end; gy++) {
-    for (uint8_t gx = goals.x; gx < x_end; gx++) { /* a rectangle: each cell once, none yet at 0 */
-      uint8_t goal = map_coord(gx, gy);
-      d[goal] = 0;
-      ENQUEUE(goal)
+  fill_unreached(d);
+  /* every goal cell at 0, row by row; only the rectangle's edge cells are queued (each once):
+   * an inner goal cell's neighbours are goal cells, already at 0. An empty goal (the
+   * parameters' goal outside a smaller maze) leaves every cell unreachable, as in Python. */
+  uint8_t row_start = map_coord(goals.x, goals.y);
+  uint8_t last_row = (uint8_t)(goals.height - 1), last_column = (uint8_t)(goals.width - 1);
+  for (uint8_t row = 0; row < goals.height; row++, row_start = (uint8_t)(row_start + MAP_COORD_NORTH)) {
+    bool edge_row = row == 0 || row == last_row;
+    for (uint8_t column = 0; column < goals.width; column++) {
+      uint8_t cell = (uint8_t)(row_start + column);
+      d[cell] = 0;
+      if (edge_row || column == 0 || column == last_column) *tail++ = cell;
     }
   }
-  /* After an overflow, repair passes: each reached cell in turn is queued again (into the then
-   * empty queue) and relaxed, with whatever that lowers, until a whole pass overflows nothing
-   * (Bellman-Ford on the same graph; one relaxation site for both). That is enough: a side can
-   * only become too long when a distance is lowered, and a lowered cell is queued (so its sides
-   * are relaxed) unless the queue overflows. */
-  bool repairing = false;
-  uint8_t repair_x = 0, repair_y = 0;
-  for (;;) {
-    while (head != tail) {
-      uint8_t c = queue[head & QUEUE_MASK];
-      head++;
-      uint8_t byte = known_map.cell_byte(c);
-      byte |= (uint8_t)(~(byte >> 4)) & unknown_mask; /* unknown sides become walls */
-      uint8_t next_value = (uint8_t)(d[c] + 1);
-      RELAX(1, c + MAP_COORD_NORTH) /* N */
-      RELAX(2, c + MAP_COORD_EAST)  /* E */
-      RELAX(4, c - MAP_COORD_NORTH) /* S */
-      RELAX(8, c - MAP_COORD_EAST)  /* W */
-    }
-    if (repairing) {
-      bool queued = false;
-      while (!queued && repair_y < known_map.height) { /* the next reached cell of this pass */
-        uint8_t c = map_coord(repair_x, repair_y);
-        if (d[c] != UNREACHABLE_U8) {
-          queue[tail & QUEUE_MASK] = c; /* the queue is empty here */
-          tail++;
-          queued = true;
-        }
-        if (++repair_x == known_map.width) {
-          repair_x = 0;
-          repair_y++;
-        }
-      }
-      if (queued) continue;
-    }
-    if (!overflowed) break; /* the BFS, or a whole repair pass, overflowed nothing: done */
-    if (!repairing) {
-      queue_overflows++;
-      repairing = true;
-    }
-    repair_x = repair_y = 0; /* a (new) pass */
-    overflowed = false;
-  }
+  breadth_first(known_map.sides, d, queue, tail, unknown_is_wall);
   measure_flood_done(start_cycles);
   MEASURE_END();
 }

@@ -1,13 +1,14 @@
 /* floodfill.h: flood fill (the paper's section E; mirror of emulator/planners/floodfill.py):
- * BFS distances to a goal area over the known map, with a circular queue. Distances are u8,
- * 255 = unreachable (mazes up to 16x16).
+ * BFS distances to a goal area over the known map. Distances are u8, 255 = unreachable (mazes up
+ * to 16x16).
  *
- * Memory (docs/FIRMWARE.md): the Python queue has one slot per cell; the firmware's has
- * FLOOD_QUEUE_CAPACITY (64) one-byte slots, on the stack during the flood, which holds the BFS frontier (two adjacent distance
- * levels) of every real maze: 192 bytes of SRAM saved. Should a frontier ever be larger, the
- * cell that does not fit keeps its (correct, upper-bound) distance and a repair pass re-relaxes
- * every cell until nothing changes (Bellman-Ford on the same graph), so the distances are
- * always exactly the BFS distances, only slower (queue_overflows counts such floods).
+ * The design (docs/PLANNERS.md, "The firmware's flood"): every goal cell is a source at 0 (only
+ * the rectangle's edge cells are queued); each cell enters the queue once, when it is first
+ * reached, so a queue of MAZE_MAX_CELLS one-byte slots (on the stack during the flood) never
+ * overflows, for every goal area (no repair pass); the sides are read from the stored map
+ * (known_map.h: one bit test per side in either mode, no bounds checks). On the AVR the BFS
+ * loop is assembly: a full 16x16 flood of the unknown maze costs about 17,000 cycles
+ * (docs/FIRMWARE.md).
  *
  * The distances are indexed by map coordinate, y * 16 + x (known_map.h), not Python's
  * y * width + x: the flood then walks one index for the map and the distances alike
@@ -19,23 +20,20 @@
 #include "known_map.h"
 
 #define UNREACHABLE_U8 255
-#ifndef FLOOD_QUEUE_CAPACITY
-#define FLOOD_QUEUE_CAPACITY 64 /* a power of two */
-#endif
 
 /* Python's width, height and cell_count are not kept: the map passed to flood() has them. */
 class FloodFill {
  public:
   uint16_t flood_count;     /* how many times flood() ran */
-  uint16_t queue_overflows; /* floods that needed the repair pass */
   /* The distances live in the owner's storage (MAZE_MAX_CELLS bytes): the navigator's three
    * floods (strategy, home, speed run) share one array, as only one is in use at a time
    * (docs/FIRMWARE.md). The BFS queue is a local array of flood() (on the stack). */
   uint8_t *dist;
 
   void init(uint8_t *storage);
-  /* BFS from every cell of `goals` through sides that are not blocked: known walls, and with
-   * unknown_is_wall also unknown sides. Marked as measured region 2 (measure.h). */
+  /* BFS from every cell of `goals` (a rectangle of at least one cell) through sides that are not
+   * blocked: known walls, and with unknown_is_wall also unknown sides. Marked as measured
+   * region 2 (measure.h). */
   void flood(const KnownMap &known_map, const GoalArea &goals, bool unknown_is_wall);
   uint8_t distance(uint8_t x, uint8_t y) const { return dist[map_coord(x, y)]; }
 };

@@ -58,6 +58,7 @@ uint8_t frame_encode(uint8_t *buffer, uint8_t type, uint8_t seq, uint8_t payload
 __attribute__((noinline)) void FrameDecoder::reset() {
   length = frame_bytes = block_remaining = block_code = 0;
   discarding = false;
+  crc = 0xFFFF;
 }
 
 uint8_t FrameDecoder::bad(uint8_t reason) {
@@ -76,8 +77,7 @@ uint8_t FrameDecoder::feed(uint8_t byte) {
     if (frame_bytes == 0) return FRAME_NONE; /* the leading delimiter, or idle */
     if (block_remaining != 0) return bad(FRAME_BAD_COBS);
     if (length < 4) return bad(FRAME_TOO_SHORT);
-    uint16_t crc = crc16(raw, (uint16_t)(length - 2));
-    if ((uint8_t)crc != raw[length - 2] || (uint8_t)(crc >> 8) != raw[length - 1]) return bad(FRAME_BAD_CRC);
+    if (crc != received_crc()) return bad(FRAME_BAD_CRC);
     frames_ok++;
     uint8_t kept_length = length;
     reset();
@@ -88,7 +88,7 @@ uint8_t FrameDecoder::feed(uint8_t byte) {
     bytes_dropped++;
     return FRAME_NONE;
   }
-  if (frame_bytes == 0) length = 0; /* a new frame: forget the last one */
+  if (frame_bytes == 0) reset(); /* a new frame: forget the last one */
   frame_bytes++;
   bool append_zero = false;
   if (block_remaining == 0) { /* a code byte */
@@ -105,6 +105,10 @@ uint8_t FrameDecoder::feed(uint8_t byte) {
     discarding = true;
     return reason;
   }
-  raw[length++] = byte;
+  if (length >= 2) crc = crc16_update(crc, last[0]); /* the byte two back is not the CRC */
+  last[0] = last[1];
+  last[1] = byte;
+  if (length < DECODER_KEPT_BYTES) raw[length] = byte;
+  length++;
   return FRAME_NONE;
 }

@@ -10,26 +10,43 @@ void KnownMap::init(uint8_t width_cells, uint8_t height_cells) {
   reset();
 }
 
+void KnownMap::fill_walls() {
+  for (uint8_t i = 0; i < sizeof sides; i++) sides[i] = 0xFF;
+}
+
+/* Python's bits of one cell's north and east sides (wall N 1, E 2, known N 16, E 32) as stored:
+ * the walls stay, closed = wall or not known. */
+static uint8_t stored_sides(uint8_t python_bits) {
+  uint8_t walls = (uint8_t)(python_bits & (SIDE_WALL_N | SIDE_WALL_E));
+  uint8_t closed = (uint8_t)(((uint8_t)~(python_bits >> 4) | walls) & (SIDE_WALL_N | SIDE_WALL_E));
+  return (uint8_t)(walls | (uint8_t)(closed << 4));
+}
+
 void KnownMap::reset() {
-  for (uint8_t i = 0; i < sizeof sides; i++) sides[i] = 0;
-  /* the north and east border; the south and west border are implied (known_map.h) */
-  for (uint8_t x = 0; x < width; x++) write_side_bits(map_coord(x, (uint8_t)(height - 1)), SIDE_WALL_N | SIDE_KNOWN_N, SIDE_WALL_N | SIDE_KNOWN_N);
-  for (uint8_t y = 0; y < height; y++) write_side_bits(map_coord((uint8_t)(width - 1), y), SIDE_WALL_E | SIDE_KNOWN_E, SIDE_WALL_E | SIDE_KNOWN_E);
+  fill_walls();
+  /* inside: every side unknown (closed, no wall), except the north and east border (walls) */
+  for (uint8_t y = 0; y < height; y++) {
+    for (uint8_t x = 0; x < width; x++) {
+      uint8_t python_bits = (uint8_t)((y == height - 1 ? SIDE_WALL_N | SIDE_KNOWN_N_PYTHON : 0) |
+                                      (x == width - 1 ? SIDE_WALL_E | SIDE_KNOWN_E_PYTHON : 0));
+      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, stored_sides(python_bits));
+    }
+  }
 }
 
 void KnownMap::load_cells(const uint8_t *bytes) {
-  for (uint8_t i = 0; i < sizeof sides; i++) sides[i] = 0;
+  fill_walls();
   for (uint8_t y = 0; y < height; y++) {
     for (uint8_t x = 0; x < width; x++) {
       uint8_t byte = bytes[(uint16_t)y * width + x];
-      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, byte); /* its N and E: the same bits */
+      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, stored_sides(byte)); /* its N and E */
     }
   }
 }
 
 bool KnownMap::write_side_bits(uint8_t c, uint8_t mask, uint8_t value) {
   uint8_t shift = (uint8_t)((c & 1) ? 2 : 0);
-  uint8_t *pair = &sides[c >> 1];
+  uint8_t *pair = &sides[MAP_GUARD_BYTES + (c >> 1)];
   uint8_t before = *pair;
   uint8_t after = (uint8_t)((before & ~(mask << shift)) | ((value & mask) << shift));
   *pair = after;
@@ -43,8 +60,9 @@ bool KnownMap::set_wall(uint8_t x, uint8_t y, uint8_t d, bool present) {
   /* The side is stored once, as the north or east side of one of the two cells (known_map.h);
    * Python writes both twins, which change together: the same "changed". */
   uint8_t owner = d == DIR_N || d == DIR_E ? map_coord(x, y) : map_coord(nx, ny);
-  uint8_t mask = d == DIR_N || d == DIR_S ? (uint8_t)(SIDE_WALL_N | SIDE_KNOWN_N) : (uint8_t)(SIDE_WALL_E | SIDE_KNOWN_E);
-  return write_side_bits(owner, mask, present ? mask : (uint8_t)(mask & (SIDE_KNOWN_N | SIDE_KNOWN_E)));
+  uint8_t mask = d == DIR_N || d == DIR_S ? (uint8_t)(SIDE_WALL_N | SIDE_CLOSED_N) : (uint8_t)(SIDE_WALL_E | SIDE_CLOSED_E);
+  /* a wall: both bits; seen open: neither (known, not closed) */
+  return write_side_bits(owner, mask, present ? mask : (uint8_t)0);
 }
 
 uint8_t KnownMap::record_walls(uint8_t x, uint8_t y, uint8_t seen_mask, uint8_t walls_mask) {

@@ -3,16 +3,22 @@
  * "known" bits in the high nibble (16 << side); the outer border is known and closed and can
  * never be opened, so the flood needs no bounds checks.
  *
- * Difference from Python, for SRAM (docs/FIRMWARE.md): Python writes every side into both cells
- * that share it (one byte per cell, 256 B); the firmware stores each side once, 4 bits per cell
- * (128 B): a cell keeps its north and east sides, its south side is the north side of the cell
- * below and its west side the east side of the cell to the left; the south side of row 0 and the
- * west side of column 0 are the border (closed, known) and are not stored. Cells are addressed
- * by a map coordinate, y * 16 + x (MAZE_MAX_WIDTH), so finding a neighbour needs no division.
- * Byte c / 2 holds the even cell c & ~1 in bits 0, 1, 4, 5 (wall N, wall E, known N, known E:
- * where Python's byte has them) and the odd cell in bits 2, 3, 6, 7 (the same shifted left by 2),
- * so cell_byte() rebuilds Python's byte with masks and one shift per part: the cell below has
- * the same parity (its north bits move to the south ones), the cell to the left the other. */
+ * Difference from Python, for SRAM and for the flood (docs/FIRMWARE.md): Python writes every side
+ * into both cells that share it (one byte per cell, 256 B); the firmware stores each side once,
+ * 4 bits per cell (128 B): a cell keeps its north and east sides, its south side is the north
+ * side of the cell below and its west side the east side of the cell to the left. Cells are
+ * addressed by a map coordinate, y * 16 + x (MAZE_MAX_WIDTH), so finding a neighbour needs no
+ * division. Byte c / 2 of the rows holds the even cell c & ~1 in bits 0, 1, 4, 5 and the odd cell
+ * in bits 2, 3, 6, 7; per side two bits: "wall" (bit 0 N, 1 E) and "closed" (bit 4 N, 5 E), which
+ * is set when the side is a wall or still unknown. So the low nibble is what blocks a flood that
+ * takes unknown sides as open and the high nibble what blocks one that takes them as closed: the
+ * flood reads a side with one bit test in either mode (Python's byte: known = !closed | wall).
+ * A guard row of 8 bytes before row 0 and the sides of the cells outside a smaller maze are
+ * walls, as is the border: the south side of row 0 and the west side of column 0 read as walls
+ * from the guard row (the west side of (0, y) is the east side of (15, y - 1): a wall), so the
+ * flood needs no bounds checks. cell_byte() rebuilds Python's byte with masks and one shift per
+ * part (the cell below has the same parity: its north bits move to the south ones; the cell to
+ * the left the other). */
 #ifndef MICROMOUSE_KNOWN_MAP_H
 #define MICROMOUSE_KNOWN_MAP_H
 
@@ -60,9 +66,12 @@ struct GoalArea {
 /* A cell's stored sides, as the even cell of a byte holds them (the odd cell: << 2). */
 #define SIDE_WALL_N 0x01
 #define SIDE_WALL_E 0x02
-#define SIDE_KNOWN_N 0x10
-#define SIDE_KNOWN_E 0x20
+#define SIDE_CLOSED_N 0x10 /* wall or unknown */
+#define SIDE_CLOSED_E 0x20
 #define SIDES_OF_EVEN 0x33
+#define SIDE_KNOWN_N_PYTHON 0x10 /* Python's known bits of N and E */
+#define SIDE_KNOWN_E_PYTHON 0x20
+#define MAP_GUARD_BYTES 8 /* the guard row before row 0: one row of 16 cells */
 
 /* Map coordinate of (x, y): its row stride is MAZE_MAX_WIDTH (16) whatever the maze's width. */
 static inline uint8_t map_coord(uint8_t x, uint8_t y) {
@@ -81,7 +90,9 @@ class KnownMap {
  public:
   uint8_t width;
   uint8_t height;
-  uint8_t sides[MAZE_MAX_CELLS / 2]; /* the sides of coordinates c and c + 1 (c even): byte c / 2 */
+  /* The guard row (MAP_GUARD_BYTES, all walls), then the rows: the sides of coordinates c and
+   * c + 1 (c even) in byte MAP_GUARD_BYTES + c / 2. */
+  uint8_t sides[MAP_GUARD_BYTES + MAZE_MAX_CELLS / 2];
 
   void init(uint8_t width_cells, uint8_t height_cells);
   /* Forget everything except the outer border (known, closed). */
@@ -90,17 +101,17 @@ class KnownMap {
   /* Python's cell byte of map coordinate c (see the file comment). Inline: the flood's inner
    * loop; about 20 instructions. */
   uint8_t cell_byte(uint8_t c) const {
-    const uint8_t *pair = &sides[c >> 1];
-    uint8_t byte;
+    const uint8_t *pair = &sides[MAP_GUARD_BYTES + (c >> 1)];
+    uint8_t stored; /* the four sides as stored: wall bits N E S W, closed bits above them */
     if (c & 1) {
-      byte = (uint8_t)(((pair[0] & 0xCC) >> 2) | ((pair[0] & 0x22) << 2)); /* own; W = left's E */
-      byte |= c >= MAP_COORD_NORTH ? (uint8_t)(pair[-8] & 0x44) : (uint8_t)0x44; /* S = below's N */
+      stored = (uint8_t)(((pair[0] & 0xCC) >> 2) | ((pair[0] & 0x22) << 2)); /* own; W = left's E */
     } else {
-      byte = (uint8_t)(pair[0] & 0x33);
-      byte |= (c & 15) ? (uint8_t)(pair[-1] & 0x88) : (uint8_t)0x88;
-      byte |= c >= MAP_COORD_NORTH ? (uint8_t)((pair[-8] & 0x11) << 2) : (uint8_t)0x44;
+      stored = (uint8_t)((pair[0] & 0x33) | (pair[-1] & 0x88)); /* own; W = left's E (odd) */
     }
-    return byte;
+    stored |= (uint8_t)((c & 1) ? (pair[-8] & 0x44) : ((pair[-8] & 0x11) << 2)); /* S = below's N */
+    uint8_t walls = (uint8_t)(stored & 0x0F);
+    uint8_t known = (uint8_t)((uint8_t)~(stored >> 4) | walls) & 0x0F;
+    return (uint8_t)(walls | (uint8_t)(known << 4));
   }
   uint8_t cell(uint8_t x, uint8_t y) const { return cell_byte(map_coord(x, y)); }
   /* The byte of cell index y * width + x (Python's cells[index]: the protocol's MAP and WALLS). */
@@ -123,9 +134,12 @@ class KnownMap {
   uint16_t known_cell_count() const;
 
  private:
-  /* Write the bits of `mask` (SIDE_*, as for an even cell) of coordinate c to `value`; true if
-   * they changed. */
+  /* Write the stored bits of `mask` (SIDE_*, as for an even cell) of coordinate c to `value`;
+   * true if they changed. */
   bool write_side_bits(uint8_t c, uint8_t mask, uint8_t value);
+  /* Every side a wall: the guard row, the cells outside the maze and (until they are set) the
+   * cells inside. */
+  void fill_walls();
 };
 
 #endif /* MICROMOUSE_KNOWN_MAP_H */

@@ -600,6 +600,15 @@ static uint8_t request_kind(uint8_t type) {
   return 0;
 }
 
+static_assert(MSG_HEARTBEAT_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES && MSG_PING_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_HELLO_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_MAP_REQUEST_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_PARAM_GET_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_PARAM_SET_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_COMMAND_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES &&
+                  MSG_HIL_SENSOR_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES,
+              "every request the board takes fits the decoder's kept bytes");
+
 static NOINLINE void handle_hil_sensor(const uint8_t *payload) {
   if (app_mode() != BOARD_MODE_HIL) { reply(RESULT_NOT_IN_HIL, -1); return; }
   /* a reading above 1023 has a high byte above 3 (little-endian u16 on the wire) */
@@ -614,7 +623,7 @@ static void handle_frame() {
   const uint8_t *payload = raw + 2;
   link_state.request.type = type;
   link_state.request.seq = raw[1];
-  link_state.request.crc = pg_get_u16(raw + decoder.length - 2); /* little-endian */
+  link_state.request.crc = decoder.received_crc();
   link_stats.host_seen = true;
   uint8_t kind = request_kind(type);
   if (!kind) {

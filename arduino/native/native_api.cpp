@@ -87,9 +87,7 @@ static void load_map(const uint8_t *cells, int width, int height) {
   pure_map.load_cells(cells);
 }
 
-API int mm_queue_capacity() { return FLOOD_QUEUE_CAPACITY; }
-
-API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int goal_y, int goal_width,
+API void mm_flood(const uint8_t *cells, int width, int height, int goal_x, int goal_y, int goal_width,
                  int goal_height, int unknown_is_wall, uint8_t *dist_out) {
   load_map(cells, width, height);
   pure_flood.init(pure_flood_dist);
@@ -97,7 +95,6 @@ API int mm_flood(const uint8_t *cells, int width, int height, int goal_x, int go
   pure_flood.flood(pure_map, goals, unknown_is_wall != 0);
   for (int y = 0; y < height; y++) /* the firmware's dist is indexed by map coordinate (floodfill.h) */
     for (int x = 0; x < width; x++) dist_out[y * width + x] = pure_flood.distance((uint8_t)x, (uint8_t)y);
-  return pure_flood.queue_overflows;
 }
 
 API int mm_choose_next_direction(const uint8_t *cells, int width, int height, const uint8_t *dist,
@@ -169,6 +166,7 @@ API int mm_frame_encode(int type, int seq, const uint8_t *payload, int length, u
   memcpy(buffer + FRAME_HEADER_BYTES, payload, (size_t)length);
   return frame_encode(buffer, (uint8_t)type, (uint8_t)seq, (uint8_t)length, out);
 }
+API int mm_decoder_kept_bytes() { return DECODER_KEPT_BYTES; }
 API int mm_crc16(const uint8_t *data, int length) { return crc16(data, (uint16_t)length); }
 
 /* Feed bytes to a fresh decoder; each complete frame's result code goes to results (FRAME_*),
@@ -182,9 +180,10 @@ API int mm_frame_decode(const uint8_t *data, int length, uint8_t *results, int c
     uint8_t r = decoder.feed(data[i]);
     if (r != FRAME_NONE && n < capacity) {
       results[n++] = r;
-      if (r == FRAME_OK) {
-        memcpy(raw_out, decoder.raw, decoder.length);
-        *raw_length = decoder.length;
+      if (r == FRAME_OK) { /* the kept bytes (a longer frame's first DECODER_KEPT_BYTES) */
+        uint8_t kept = decoder.length < DECODER_KEPT_BYTES ? decoder.length : (uint8_t)DECODER_KEPT_BYTES;
+        memcpy(raw_out, decoder.raw, kept);
+        *raw_length = kept;
       }
     }
   }

@@ -1,8 +1,12 @@
 """Flood fill (the paper's section E): BFS distances to the goal over the known map.
 
-Mirrors the firmware: a flat distance array, a circular queue of fixed capacity (one slot per
-cell, enough because BFS enqueues each cell at most once), every cell starts UNREACHABLE and
-each goal cell at 0. A neighbour is updated when its value exceeds the current value plus one.
+Mirrors the firmware: a flat distance array, a queue with one slot per cell (each cell enters it
+once, when it is first reached: its distance is final then, so the queue never overflows and
+needs no wrapping), every cell starts UNREACHABLE and each goal cell at 0 (all goal cells are
+sources). A neighbour not reached yet gets the current value plus one and joins the queue.
+The firmware queues only the goal rectangle's edge cells (an inner goal cell's neighbours are
+goal cells, already at 0) and reads the sides from its packed map (docs/PLANNERS.md); the
+distances are the same (tests/test_firmware_native_planners.py).
 """
 from __future__ import annotations
 
@@ -35,7 +39,7 @@ class FloodFill:
         self.cell_count = width * height
         self.unreachable = unreachable_for(self.cell_count)
         self.dist = [self.unreachable] * self.cell_count
-        self.queue = [0] * self.cell_count  # circular; capacity = cell count
+        self.queue = [0] * self.cell_count  # each cell enters once: no wrapping
         self.flood_count = 0  # how many times flood() ran (the simulator reports it per phase)
 
     def flood(self, known_map: KnownMap, goal_cells, unknown_is_wall: bool = False) -> None:
@@ -45,22 +49,21 @@ class FloodFill:
         shortest path and the speed run use `unknown_is_wall=True` (known-open sides only).
         """
         self.flood_count += 1
-        width, capacity, unreachable = self.width, self.cell_count, self.unreachable
+        width, unreachable = self.width, self.unreachable
         cells, dist, queue = known_map.cells, self.dist, self.queue
         step = (width, 1, -width, -1)  # index offset of the N, E, S, W neighbour
-        for i in range(capacity):
+        for i in range(self.cell_count):
             dist[i] = unreachable
-        head = tail = count = 0
+        tail = 0
         for goal in goal_cells:
             if dist[goal] != 0:
                 dist[goal] = 0
                 queue[tail] = goal
-                tail = (tail + 1) % capacity
-                count += 1
-        while count:
+                tail += 1
+        head = 0
+        while head != tail:
             current = queue[head]
-            head = (head + 1) % capacity
-            count -= 1
+            head += 1
             byte = cells[current]
             if unknown_is_wall:
                 byte = (byte & 0x0F) | ((~byte >> 4) & 0x0F)  # unknown sides become walls
@@ -69,11 +72,10 @@ class FloodFill:
                 if byte & WALL_BITS[d]:
                     continue
                 neighbour = current + step[d]
-                if dist[neighbour] > next_value:
+                if dist[neighbour] == unreachable:
                     dist[neighbour] = next_value
                     queue[tail] = neighbour
-                    tail = (tail + 1) % capacity
-                    count += 1
+                    tail += 1
 
     def distance(self, x: int, y: int) -> int:
         return self.dist[y * self.width + x]

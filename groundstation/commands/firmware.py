@@ -22,9 +22,10 @@ ELF_PATH = ARDUINO_DIR / "build" / "micromouse.elf"
 HEX_PATH = ARDUINO_DIR / "build" / "micromouse.hex"
 FLASH_BUDGET_BYTES = 24_576
 RAM_BUDGET_BYTES = 1_280
-# issue 7's timing budgets, in 16 MHz cycles (simavr debug-pin regions, docs/SIM.md; DIAGNOSTICS)
+# the timing budgets (issue 7, the flood and the plan issue 15), in 16 MHz cycles (simavr debug-pin regions, docs/SIM.md; DIAGNOSTICS)
 TICK_BUDGET_CYCLES = 8_000           # one control tick (region 1), NORMAL and HIL mode
-FLOOD_BUDGET_CYCLES = 48_000         # one full 16x16 flood fill (region 2)
+FLOOD_BUDGET_CYCLES = 20_000         # one full 16x16 flood fill (region 2), any goal area (issue 15)
+PLAN_BUDGET_CYCLES = 32_000          # the planning on entering a cell (region 3; issue 15)
 STACK_UNUSED_BUDGET_BYTES = 256      # SRAM never used at the stack's deepest
 SRAM_BYTES = 2_048
 BOOTLOADER_BAUDS = (115_200, 57_600)

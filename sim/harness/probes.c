@@ -5,11 +5,39 @@
 #include <string.h>
 
 #define REG_GPIOR0 0x3E
+#define REG_GPIOR1 0x4A /* data address: the inner-region channel */
 
 /* An address-dependent pattern: a stack byte that happens to equal its pattern is rare. */
 static uint8_t paint_byte(uint16_t address)
 {
 	return (uint8_t)(0xA5 ^ (address & 0xFF) ^ (address >> 8));
+}
+
+static void record(region_stats_t *region, uint64_t cycles)
+{
+	if (region->count == 0 || cycles < region->min_cycles)
+		region->min_cycles = cycles;
+	if (cycles > region->max_cycles)
+		region->max_cycles = cycles;
+	region->last_cycles = cycles;
+	region->total_cycles += cycles;
+	region->count++;
+}
+
+/* GPIOR1: a write of a region id opens an inner region, a write of 0 ends it (a new id ends the
+ * open one first). Independent of the pin, so it may contain pin regions or lie inside one. */
+static void on_gpior1_write(struct avr_t *avr, avr_io_addr_t addr, uint8_t value, void *param)
+{
+	probes_t *probes = param;
+	avr->data[addr] = value;
+	if (probes->inner_open_id) {
+		record(&probes->regions[probes->inner_open_id], avr->cycle - probes->inner_open_cycle);
+		probes->inner_open_id = 0;
+	}
+	if (value) {
+		probes->inner_open_id = value;
+		probes->inner_open_cycle = avr->cycle;
+	}
 }
 
 static void on_debug_pin(struct avr_irq_t *irq, uint32_t value, void *param)
@@ -26,15 +54,7 @@ static void on_debug_pin(struct avr_irq_t *irq, uint32_t value, void *param)
 		probes->open_cycle = avr->cycle;
 		return;
 	}
-	uint64_t cycles = avr->cycle - probes->open_cycle;
-	region_stats_t *region = &probes->regions[probes->open_region_id];
-	if (region->count == 0 || cycles < region->min_cycles)
-		region->min_cycles = cycles;
-	if (cycles > region->max_cycles)
-		region->max_cycles = cycles;
-	region->last_cycles = cycles;
-	region->total_cycles += cycles;
-	region->count++;
+	record(&probes->regions[probes->open_region_id], avr->cycle - probes->open_cycle);
 }
 
 void probes_init(probes_t *probes, avr_t *avr, char debug_port, int debug_bit, uint16_t static_end)
@@ -46,6 +66,7 @@ void probes_init(probes_t *probes, avr_t *avr, char debug_port, int debug_bit, u
 	avr_irq_t *pin = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(debug_port), debug_bit);
 	if (pin)
 		avr_irq_register_notify(pin, on_debug_pin, probes);
+	avr_register_io_write(avr, REG_GPIOR1, on_gpior1_write, probes);
 }
 
 void probes_paint_stack(probes_t *probes)
@@ -55,6 +76,7 @@ void probes_paint_stack(probes_t *probes)
 	for (uint32_t address = probes->static_end; address <= avr->ramend; address++)
 		avr->data[address] = paint_byte((uint16_t)address);
 	probes->pin_high = 0;
+	probes->inner_open_id = 0;
 }
 
 void probes_scan_stack(probes_t *probes)

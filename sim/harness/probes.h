@@ -1,5 +1,6 @@
 /* probes.h: cycle-exact measurements the firmware asks for: regions marked by the debug pin
- * (cycles from its rising to its falling edge, per region id taken from GPIOR0), and the stack
+ * (cycles from its rising to its falling edge, per region id taken from GPIOR0), inner regions
+ * marked by writes to GPIOR1 (an id opens one, 0 ends it; they may contain pin regions), and the stack
  * high-water mark (SRAM between the end of static data and the stack that was never written). */
 #ifndef MMSIM_PROBES_H
 #define MMSIM_PROBES_H
@@ -21,6 +22,9 @@ typedef struct probes_t {
 	int pin_high;
 	uint8_t open_region_id;
 	avr_cycle_count_t open_cycle;
+	/* GPIOR1 channel */
+	uint8_t inner_open_id; /* 0: none open */
+	avr_cycle_count_t inner_open_cycle;
 	region_stats_t regions[PROBES_REGION_COUNT];
 	/* stack */
 	uint16_t static_end;        /* first SRAM byte after .data/.bss/.noinit (symbol _end) */
