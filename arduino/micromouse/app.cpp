@@ -19,11 +19,11 @@
 #include "params.h"
 
 Controller controller;
-AppStats app_stats;
-ActuatorFrame app_actuators;
-SensorFrame app_sensors;
+BoardStats board_stats;
+ActuatorFrame tick_actuators;
+SensorFrame tick_sensors;
 
-static uint8_t mode = BOARD_MODE_NORMAL;
+uint8_t board_mode = BOARD_MODE_NORMAL;
 static uint32_t last_tick_ms;
 /* The low 16 bits of the clock at the last HIL_SENSOR frame (or mode change): compared with the
  * clock at every loop until the failsafe acts (hil_timeout_ms <= 5000), never after. */
@@ -31,13 +31,13 @@ static uint16_t last_hil_ms;
 static bool hil_failsafe_done;
 static bool acquiring; /* NORMAL mode: the IR acquisition of the due tick is running */
 
-uint8_t app_mode() { return mode; }
+uint8_t app_mode() { return board_mode; }
 
 static void record_tick_cycles(uint32_t start_cycles) {
   uint32_t cycles = board_cycles() - start_cycles;
-  app_stats.tick_cycles_last = cycles;
-  if (cycles > app_stats.tick_cycles_max) app_stats.tick_cycles_max = cycles;
-  app_stats.loop_time_us = (uint16_t)(cycles / 16 > 65535 ? 65535 : cycles / 16);
+  board_stats.tick_cycles_last = cycles;
+  if (cycles > board_stats.tick_cycles_max) board_stats.tick_cycles_max = cycles;
+  board_stats.loop_time_us = (uint16_t)(cycles / 16 > 65535 ? 65535 : cycles / 16);
 }
 
 /* The pose update, and on entering a cell the plan (measured region 3, an inner region: its
@@ -53,23 +53,25 @@ static void after_tick() {
   MEASURE_INNER_END();
 }
 
-void measure_flood_done(uint32_t start_cycles) { app_stats.flood_cycles = board_cycles() - start_cycles; }
+void measure_flood_done(uint32_t start_cycles) { board_stats.flood_cycles = board_cycles() - start_cycles; }
 
 /* NORMAL mode: the real sensors (acquired in the background) and motors. */
 static void normal_tick() {
   MEASURE_BEGIN(MEASURE_REGION_TICK);
   uint32_t start = board_cycles();
-  app_sensors.time_ms = last_tick_ms;
-  ir_results(app_sensors.ir_raw, &app_sensors.battery_mv);
-  encoders_read(&app_sensors.encoder_left, &app_sensors.encoder_right);
-  controller.tick(app_sensors, app_actuators);
-  motors_apply(app_actuators);
-  link_tick(app_sensors);
+  tick_sensors.time_ms = last_tick_ms;
+  ir_results(tick_sensors.ir_raw, &tick_sensors.battery_mv);
+  encoders_read(&tick_sensors.encoder_left, &tick_sensors.encoder_right);
+  controller.tick(tick_sensors, tick_actuators);
+  motors_apply(tick_actuators);
+  link_tick(tick_sensors);
   MEASURE_END();
   record_tick_cycles(start);
 }
 
-void app_hil_sensor(const uint8_t *payload) {
+/* LinkHandlers::hil_sensor: one control tick on the readings of this HIL_SENSOR payload (checked:
+ * every ir_raw <= 1023), answered with HIL_ACTUATOR. */
+static void hil_sensor(const uint8_t *payload) {
   last_hil_ms = (uint16_t)board_millis();
   hil_failsafe_done = false;
   MEASURE_BEGIN(MEASURE_REGION_TICK);
@@ -82,11 +84,11 @@ void app_hil_sensor(const uint8_t *payload) {
                         offsetof(SensorFrame, encoder_right) &&
                     HIL_SENSOR_OFFSET_BATTERY_MV - HIL_SENSOR_OFFSET_TIME_MS == offsetof(SensorFrame, battery_mv) &&
                     MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS ==
-                        offsetof(SensorFrame, battery_mv) + sizeof app_sensors.battery_mv,
+                        offsetof(SensorFrame, battery_mv) + sizeof tick_sensors.battery_mv,
                 "HIL_SENSOR from time_ms is laid out as SensorFrame");
-  memcpy(&app_sensors, payload + HIL_SENSOR_OFFSET_TIME_MS, MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS);
-  controller.tick(app_sensors, app_actuators);
-  link_tick(app_sensors);
+  memcpy(&tick_sensors, payload + HIL_SENSOR_OFFSET_TIME_MS, MSG_HIL_SENSOR_PAYLOAD_BYTES - HIL_SENSOR_OFFSET_TIME_MS);
+  controller.tick(tick_sensors, tick_actuators);
+  link_tick(tick_sensors);
   MEASURE_END();
   record_tick_cycles(start);
   after_tick();
@@ -94,11 +96,12 @@ void app_hil_sensor(const uint8_t *payload) {
   link_flush_events();
 }
 
-uint8_t app_set_mode(uint8_t new_mode) {
+/* LinkHandlers::set_mode. */
+static uint8_t set_mode(uint8_t new_mode) {
   if (new_mode > BOARD_MODE_HIL) return RESULT_OUT_OF_RANGE;
-  if (new_mode == mode) return RESULT_OK;
+  if (new_mode == board_mode) return RESULT_OK;
   if (controller.run_active()) return RESULT_BUSY;
-  mode = new_mode;
+  board_mode = new_mode;
   motors_brake();
   controller.init(); /* a fresh controller in either direction, as the emulator */
   last_tick_ms = board_millis();
@@ -108,39 +111,37 @@ uint8_t app_set_mode(uint8_t new_mode) {
   return RESULT_OK;
 }
 
-/* Both motors short-braked now (not at the next tick), and app_actuators says so. */
+/* Both motors short-braked now (not at the next tick), and tick_actuators says so. */
 static __attribute__((noinline)) void brake_outputs() {
-  app_actuators.pwm_left = app_actuators.pwm_right = 0;
-  app_actuators.mode_left = app_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
+  tick_actuators.pwm_left = tick_actuators.pwm_right = 0;
+  tick_actuators.mode_left = tick_actuators.mode_right = MOTOR_MODE_SHORT_BRAKE;
   motors_brake();
 }
 
-void app_estop() {
+/* LinkHandlers::estop: the motors brake at once, not at the next tick. */
+static void estop() {
   controller.estop();
   brake_outputs();
 }
 
-void app_maze_params_changed() {
-  controller.init();
-}
 
 void app_setup() {
   board_init();
-  app_stats = AppStats();
-  app_stats.reset_cause = board_reset_cause();
+  board_stats = BoardStats();
+  board_stats.reset_cause = board_reset_cause();
   motors_init();
   encoders_init();
   ir_init();
-  app_stats.params_status = params_init();
-  app_stats.boot_count = boot_count_increment();
+  board_stats.params_status = params_init();
+  board_stats.boot_count = boot_count_increment();
   controller.init();
   brake_outputs(); /* motors_init braked them already: the same pins again */
-  app_sensors = SensorFrame();
-  mode = BOARD_MODE_NORMAL;
+  tick_sensors = SensorFrame();
+  board_mode = BOARD_MODE_NORMAL;
   acquiring = false;
-  link_init();
+  link_init({set_mode, hil_sensor, estop});
   link_send_hello();
-  if (app_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
+  if (board_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
   last_hil_ms = (uint16_t)last_tick_ms;
   hil_failsafe_done = false;
@@ -149,7 +150,7 @@ void app_setup() {
 
 void app_loop() {
   uint32_t now = board_millis();
-  if (mode == BOARD_MODE_NORMAL) {
+  if (board_mode == BOARD_MODE_NORMAL) {
     if (!acquiring) {
       uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
       /* 16 bits: the loop comes round well within the watchdog's 500 ms (and last_tick_ms is
@@ -157,7 +158,7 @@ void app_loop() {
       uint16_t since = (uint16_t)((uint16_t)now - (uint16_t)last_tick_ms);
       if (since >= period_ms) {
         if (since >= 2u * period_ms) {
-          app_stats.ticks_overrun++;
+          board_stats.ticks_overrun++;
           last_tick_ms = now; /* late: do not try to catch up */
         } else {
           last_tick_ms += period_ms;

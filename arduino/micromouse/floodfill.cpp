@@ -9,7 +9,7 @@
  *
  * The BFS loop exists twice, with the same steps: in C++ (every build but the AVR: the native
  * test build, which the differential tests compare with Python) and in AVR assembly (the
- * firmware: about 65 cycles per cell against about 100 for what avr-gcc makes of the C++, whose
+ * firmware: about 70 cycles per cell against about 100 for what avr-gcc makes of the C++, whose
  * four live pointers do not fit the AVR's three pointer registers). The AVR build is compared
  * with Python by the replays and HIL runs under simavr (docs/FIRMWARE.md). */
 #include "floodfill.h"
@@ -46,9 +46,10 @@ void FloodFill::init(uint8_t *storage) {
   "  st X+, %[t]\n"                                                                    \
   "3:\n"
 
-/* The loop for one mode: the side bits are those of the "wall" nibble (closed = 0) or of the
- * "closed" nibble (closed = 4). Numeric labels are local: 1 the loop, 9 its end. */
-#define BFS_LOOP(closed)                                                               \
+/* The loop: the side bits are those of the "wall" nibble, or, with unknown_is_wall, of the
+ * "closed" nibble swapped into its place (one swap per byte read). Numeric labels are local:
+ * 1 the loop, 9 its end. */
+#define BFS_LOOP                                                                       \
   "1:\n"                                                                               \
   "  cp %A[head], r26\n" /* head == tail (X): done */                                  \
   "  cpc %B[head], r27\n"                                                              \
@@ -65,6 +66,10 @@ void FloodFill::init(uint8_t *storage) {
   "  adc r31, __zero_reg__\n"                                                          \
   "  ldd %[own], Z+8\n"                                                                \
   "  ld %[below], Z\n"                                                                 \
+  "  sbrc %[closed], 0\n"                                                              \
+  "  swap %[own]\n"                                                                    \
+  "  sbrc %[closed], 0\n"                                                              \
+  "  swap %[below]\n"                                                                  \
   "  movw r28, %[below_d]\n" /* Y = d + c - 16 */                                      \
   "  add r28, %[c]\n"                                                                  \
   "  adc r29, __zero_reg__\n"                                                          \
@@ -75,17 +80,19 @@ void FloodFill::init(uint8_t *storage) {
   /* even cell: W = left's bit 3 (the byte in t, tested before t is reused), N own.0,  \
    * E own.1, S below.0 (the order of the sides does not change the distances) */     \
   "  ldd %[t], Z+7\n"                                                                  \
-  BFS_RELAX("t", 3 + closed, 15, -1)                                                   \
-  BFS_RELAX("own", 0 + closed, 32, 16)                                                 \
-  BFS_RELAX("own", 1 + closed, 17, 1)                                                  \
-  BFS_RELAX("below", 0 + closed, 0, -16)                                               \
+  "  sbrc %[closed], 0\n"                                                              \
+  "  swap %[t]\n"                                                                      \
+  BFS_RELAX("t", 3, 15, -1)                                                   \
+  BFS_RELAX("own", 0, 32, 16)                                                 \
+  BFS_RELAX("own", 1, 17, 1)                                                  \
+  BFS_RELAX("below", 0, 0, -16)                                               \
   "  rjmp 1b\n"                                                                        \
   /* odd cell: N own.2, E own.3, S below.2, W own.1 (the even cell's E) */             \
   "5:\n"                                                                               \
-  BFS_RELAX("own", 2 + closed, 32, 16)                                                 \
-  BFS_RELAX("own", 3 + closed, 17, 1)                                                  \
-  BFS_RELAX("below", 2 + closed, 0, -16)                                               \
-  BFS_RELAX("own", 1 + closed, 15, -1)                                                 \
+  BFS_RELAX("own", 2, 32, 16)                                                 \
+  BFS_RELAX("own", 3, 17, 1)                                                  \
+  BFS_RELAX("below", 2, 0, -16)                                               \
+  BFS_RELAX("own", 1, 15, -1)                                                 \
   "  rjmp 1b\n"                                                                        \
   "9:\n"
 
@@ -97,15 +104,7 @@ static __attribute__((noinline)) void breadth_first(const uint8_t *sides, uint8_
    * operands are registers), so Y can be named as clobbered; the pin-level and replay runs
    * under simavr would crash at once otherwise. */
   __asm__ __volatile__(
-      "  tst %[closed]\n"
-      "  brne 6f\n"
-      "  rjmp 8f\n"
-      "6:\n"
-      BFS_LOOP(4)
-      "  rjmp 7f\n"
-      "8:\n"
-      BFS_LOOP(0)
-      "7:\n"
+      BFS_LOOP
       : [head] "+r"(head), [tail] "+x"(tail), [c] "=&r"(c), [own] "=&r"(own), [below] "=&r"(below),
         [next] "=&r"(next), [t] "=&d"(t)
       : [sides] "r"(sides), [below_d] "r"(below_d), [closed] "r"(unknown_is_wall)

@@ -27,9 +27,9 @@ void KnownMap::reset() {
   /* inside: every side unknown (closed, no wall), except the north and east border (walls) */
   for (uint8_t y = 0; y < height; y++) {
     for (uint8_t x = 0; x < width; x++) {
-      uint8_t python_bits = (uint8_t)((y == height - 1 ? SIDE_WALL_N | SIDE_KNOWN_N_PYTHON : 0) |
-                                      (x == width - 1 ? SIDE_WALL_E | SIDE_KNOWN_E_PYTHON : 0));
-      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, stored_sides(python_bits));
+      uint8_t stored = (uint8_t)(SIDE_CLOSED_N | SIDE_CLOSED_E | (y == height - 1 ? SIDE_WALL_N : 0) |
+                                 (x == width - 1 ? SIDE_WALL_E : 0));
+      write_side_bits(map_coord(x, y), SIDES_OF_EVEN, stored);
     }
   }
 }

@@ -69,8 +69,6 @@ struct GoalArea {
 #define SIDE_CLOSED_N 0x10 /* wall or unknown */
 #define SIDE_CLOSED_E 0x20
 #define SIDES_OF_EVEN 0x33
-#define SIDE_KNOWN_N_PYTHON 0x10 /* Python's known bits of N and E */
-#define SIDE_KNOWN_E_PYTHON 0x20
 #define MAP_GUARD_BYTES 8 /* the guard row before row 0: one row of 16 cells */
 
 /* Map coordinate of (x, y): its row stride is MAZE_MAX_WIDTH (16) whatever the maze's width. */

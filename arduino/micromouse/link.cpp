@@ -5,12 +5,12 @@
  * AVR's 63-byte displacement and every access to it costs extra instructions. */
 #include "link.h"
 #include <string.h>
-#include "app.h"
 #include "board.h"
 #include "config.h"
 #include "frame_codec.h"
 #include "params.h"
 #include "protocol_generated.h"
+#include "robot_state.h"
 
 LinkStats link_stats;
 
@@ -37,7 +37,7 @@ static struct {
    * either goes out within a few ms of being due), so their differences never pass 65535 ms */
   uint16_t last_heartbeat_ms, last_hello_ms;
   uint32_t next_telemetry_ms;
-  bool telemetry_pending;    /* due, sent by link_poll when it fits (app_sensors) */
+  bool telemetry_pending;    /* due, sent by link_poll when it fits (tick_sensors) */
   bool defaults_log_pending; /* the boot warning, waiting for TX space */
   bool failsafe_log_pending; /* the HIL link-loss warning, waiting for TX space */
   bool calibration_due;      /* a tick's readings wait to be sent as the next sample */
@@ -67,6 +67,7 @@ static struct {
    * walls_pending (walls_x/y are read only while a bit is set). */
   uint8_t walls_x, walls_y;
   uint8_t walls_pending;
+  LinkHandlers handlers; /* registered at link_init */
   /* The request handle_frame is answering: reply() and answer() go to it. */
   struct {
     uint8_t type, seq;
@@ -76,10 +77,11 @@ static struct {
 
 #define NOINLINE __attribute__((noinline))
 
-void link_init() {
+void link_init(const LinkHandlers &handlers) {
   memset(&decoder, 0, sizeof decoder); /* FrameDecoder::reset() and zero counters */
   memset(&link_stats, 0, sizeof link_stats);
   memset(&link_state, 0, sizeof link_state);
+  link_state.handlers = handlers;
 }
 
 uint32_t link_rx_frames_ok() { return decoder.frames_ok; }
@@ -259,12 +261,12 @@ void link_send_hello() {
   m.firmware_minor = FIRMWARE_MINOR;
   m.firmware_patch = FIRMWARE_PATCH;
   m.board_kind = BOARD_KIND_FIRMWARE;
-  m.mode = app_mode();
+  m.mode = board_mode;
   m.maze_width = MAZE_MAX_WIDTH;
   m.maze_height = MAZE_MAX_HEIGHT;
   m.param_count = PARAM_COUNT;
-  m.boot_count = app_stats.boot_count;
-  m.reset_cause = app_stats.reset_cause;
+  m.boot_count = board_stats.boot_count;
+  m.reset_cause = board_stats.reset_cause;
   send_message(MSG_HELLO, m, hello_pack);
 }
 
@@ -276,17 +278,17 @@ void link_log(uint8_t severity, const char *text_P) {
 }
 
 static NOINLINE void send_heartbeat(uint32_t now) {
-  HeartbeatMsg m = {now, controller.state, controller.phase, app_mode()};
+  HeartbeatMsg m = {now, controller.state, controller.phase, board_mode};
   send_message(MSG_HEARTBEAT, m, heartbeat_pack);
 }
 
 /* The readings as the protocol carries them: 0..1023 (TELEMETRY, CALIBRATION). */
 static NOINLINE void copy_ir_raw(uint16_t *out) {
-  for (uint8_t i = 0; i < 4; i++) out[i] = app_sensors.ir_raw[i] > 1023 ? 1023 : app_sensors.ir_raw[i];
+  for (uint8_t i = 0; i < 4; i++) out[i] = tick_sensors.ir_raw[i] > 1023 ? 1023 : tick_sensors.ir_raw[i];
 }
 
 static NOINLINE void send_telemetry() {
-  const SensorFrame &s = app_sensors;
+  const SensorFrame &s = tick_sensors;
   TelemetryMsg m;
   const Controller &c = controller;
   m.time_ms = board_millis(); /* the board's clock, also in HIL mode (as the emulator) */
@@ -295,7 +297,7 @@ static NOINLINE void send_telemetry() {
   m.cell_x = c.cell_x;
   m.cell_y = c.cell_y;
   m.heading = c.heading;
-  m.flags = (uint8_t)(c.wall_flags() | (c.estop_latched ? 8 : 0) | (app_mode() == BOARD_MODE_HIL ? 16 : 0) |
+  m.flags = (uint8_t)(c.wall_flags() | (c.estop_latched ? 8 : 0) | (board_mode == BOARD_MODE_HIL ? 16 : 0) |
                       (c.motion_active() ? 32 : 0));
   /* x, y, theta and the two encoder counts are runs of equal fields on both sides: one copy
    * loop each instead of a load and a store per byte (the asserts keep the layouts in step) */
@@ -312,17 +314,17 @@ static NOINLINE void send_telemetry() {
   memcpy(&m.encoder_left, &s.encoder_left, 2 * sizeof(int32_t));
   m.speed_left_mm_s = round_to_i16(c.odometry.speed_left_mm_s);
   m.speed_right_mm_s = round_to_i16(c.odometry.speed_right_mm_s);
-  m.pwm_left = app_actuators.pwm_left;
-  m.pwm_right = app_actuators.pwm_right;
+  m.pwm_left = tick_actuators.pwm_left;
+  m.pwm_right = tick_actuators.pwm_right;
   m.profile_pwm = c.profile_pwm();
   m.pd_error = c.pd_error();
   copy_ir_raw(m.ir_raw);
   m.battery_mv = s.battery_mv;
-  m.loop_time_us = app_stats.loop_time_us;
+  m.loop_time_us = board_stats.loop_time_us;
   send_message(MSG_TELEMETRY, m, telemetry_pack);
 }
 
-/* The next sample of app_sensors (the last tick's readings). */
+/* The next sample of tick_sensors (the last tick's readings). */
 static NOINLINE void send_calibration_sample() {
   CalibrationMsg m;
   m.sample_index = link_state.calibration.index;
@@ -359,7 +361,7 @@ void link_send_hil_actuator(uint32_t tick) {
                     offsetof(HilActuatorMsg, mode_right) - offsetof(HilActuatorMsg, pwm_left) ==
                         offsetof(ActuatorFrame, mode_right),
                 "HIL_ACTUATOR pwm_left .. mode_right is laid out as ActuatorFrame");
-  memcpy(&m.pwm_left, &app_actuators, offsetof(ActuatorFrame, mode_right) + 1);
+  memcpy(&m.pwm_left, &tick_actuators, offsetof(ActuatorFrame, mode_right) + 1);
   m.ir_emitters = 0;
   m.state = controller.state;
   send_message(MSG_HIL_ACTUATOR, m, hil_actuator_pack);
@@ -474,7 +476,7 @@ static void handle_param_set(const uint8_t *payload) {
   uint16_t before = param_whole(m.index); /* maze width and height are integers (U8) */
   if (shapes_run && controller.run_active()) result = RESULT_BUSY;
   else result = param_set(m.index, m.value);
-  if (result == RESULT_OK && shapes_maze && param_whole(m.index) != before) app_maze_params_changed();
+  if (result == RESULT_OK && shapes_maze && param_whole(m.index) != before) controller.init(); /* the maze changed: a fresh controller */
   remember_answer(result, m.index);
   /* PARAM_VALUE (the value now in force), then the ACK, paced by the TX space */
   if (!start_transfer(TRANSFER_PARAMS, m.index, (uint16_t)(m.index + 1), result, m.index)) reply(result, m.index);
@@ -484,11 +486,11 @@ static void send_diagnostics() {
   DiagnosticsMsg d;
   /* two runs of fields laid out alike on both sides: one copy each (asserted) */
   static_assert(offsetof(DiagnosticsMsg, tick_cycles_max) - offsetof(DiagnosticsMsg, flood_cycles) ==
-                        offsetof(AppStats, tick_cycles_max) - offsetof(AppStats, flood_cycles) &&
+                        offsetof(BoardStats, tick_cycles_max) - offsetof(BoardStats, flood_cycles) &&
                     offsetof(DiagnosticsMsg, tick_cycles_last) - offsetof(DiagnosticsMsg, flood_cycles) ==
-                        offsetof(AppStats, tick_cycles_last) - offsetof(AppStats, flood_cycles),
-                "AppStats: the cycle counts in DIAGNOSTICS' order");
-  memcpy(&d.flood_cycles, &app_stats.flood_cycles, 3 * sizeof(uint32_t));
+                        offsetof(BoardStats, tick_cycles_last) - offsetof(BoardStats, flood_cycles),
+                "BoardStats: the cycle counts in DIAGNOSTICS' order");
+  memcpy(&d.flood_cycles, &board_stats.flood_cycles, 3 * sizeof(uint32_t));
   d.stack_free_bytes = board_stack_free_bytes();
   static_assert(offsetof(DiagnosticsMsg, rx_frames_bad) - offsetof(DiagnosticsMsg, rx_frames_ok) ==
                         offsetof(FrameDecoder, frames_bad) - offsetof(FrameDecoder, frames_ok) &&
@@ -497,7 +499,7 @@ static void send_diagnostics() {
                 "FrameDecoder: the counters in DIAGNOSTICS' order");
   memcpy(&d.rx_frames_ok, &decoder.frames_ok, sizeof(uint32_t) + 2 * sizeof(uint16_t));
   d.tx_frames_dropped = link_stats.tx_frames_dropped;
-  d.ticks_overrun = app_stats.ticks_overrun;
+  d.ticks_overrun = board_stats.ticks_overrun;
   send_message(MSG_DIAGNOSTICS, d, diagnostics_pack);
 }
 
@@ -529,7 +531,7 @@ static void handle_command(const uint8_t *payload) {
       finish_long_command(RESULT_FAILED);
       break;
     case COMMAND_ESTOP:
-      app_estop();
+      link_state.handlers.estop();
       finish_long_command(RESULT_FAILED);
       result = RESULT_OK;
       break;
@@ -549,7 +551,7 @@ static void handle_command(const uint8_t *payload) {
       result = param_set(PARAM_TELEMETRY_RATE_HZ, (float)m.arg_value);
       link_state.next_telemetry_ms = 0;
       break;
-    case COMMAND_SET_MODE: result = app_set_mode(m.arg_a); if (result == RESULT_OUT_OF_RANGE) detail = 1; break;
+    case COMMAND_SET_MODE: result = link_state.handlers.set_mode(m.arg_a); if (result == RESULT_OUT_OF_RANGE) detail = 1; break;
     case COMMAND_SET_POSE: result = controller.set_pose(m.arg_a, m.arg_b, m.arg_c, &detail); break;
     case COMMAND_REQUEST_DIAGNOSTICS: send_diagnostics(); break;
     default:
@@ -610,11 +612,11 @@ static_assert(MSG_HEARTBEAT_PAYLOAD_BYTES <= DECODER_KEPT_PAYLOAD_BYTES && MSG_P
               "every request the board takes fits the decoder's kept bytes");
 
 static NOINLINE void handle_hil_sensor(const uint8_t *payload) {
-  if (app_mode() != BOARD_MODE_HIL) { reply(RESULT_NOT_IN_HIL, -1); return; }
+  if (board_mode != BOARD_MODE_HIL) { reply(RESULT_NOT_IN_HIL, -1); return; }
   /* a reading above 1023 has a high byte above 3 (little-endian u16 on the wire) */
   for (uint8_t i = 0; i < 4; i++)
     if (payload[HIL_SENSOR_OFFSET_IR_RAW + 2 * i + 1] > 3) { reply(RESULT_OUT_OF_RANGE, 2); return; }
-  app_hil_sensor(payload);
+  link_state.handlers.hil_sensor(payload);
 }
 
 static void handle_frame() {
@@ -667,7 +669,7 @@ static void handle_frame() {
     case MSG_PARAM_RESET: {
       if (controller.run_active()) { answer(RESULT_BUSY, -1); break; }
       params_reset_defaults();
-      app_maze_params_changed();
+      controller.init(); /* the maze changed: a fresh controller */
       answer(RESULT_OK, -1);
       break;
     }

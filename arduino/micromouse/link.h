@@ -3,12 +3,22 @@
  * NaN values get an error result and change nothing), retried requests deduplicated by
  * (type, seq, CRC), HELLO at boot, heartbeats, telemetry, events, parameter and map transfers
  * paced by the free TX space, calibration sampling. Never blocks: a frame that does not fit the
- * serial TX buffer is dropped and counted (DIAGNOSTICS.tx_frames_dropped). */
+ * serial TX buffer is dropped and counted (DIAGNOSTICS.tx_frames_dropped). It reports the board
+ * state of robot_state.h and commands the controller; what only the app can do it hands to the
+ * LinkHandlers the app registered. */
 #ifndef MICROMOUSE_LINK_H
 #define MICROMOUSE_LINK_H
 
 #include <stdint.h>
 #include "tick_io.h"
+
+/* What the link asks of the layer above it (the app), registered at link_init: the link
+ * decodes a request and delivers it here, never naming the app. */
+struct LinkHandlers {
+  uint8_t (*set_mode)(uint8_t mode);          /* SET_MODE: a Result */
+  void (*hil_sensor)(const uint8_t *payload); /* a checked HIL_SENSOR payload: one lock-stepped tick */
+  void (*estop)();                            /* ESTOP: brake now */
+};
 
 struct LinkStats {
   uint16_t tx_frames_dropped;
@@ -17,7 +27,7 @@ struct LinkStats {
 
 extern LinkStats link_stats;
 
-void link_init();
+void link_init(const LinkHandlers &handlers);
 /* Read and handle every waiting byte, continue transfers, send heartbeats and queued events. */
 void link_poll();
 void link_send_hello();
@@ -25,7 +35,7 @@ void link_send_hello();
 void link_report_defaults_restored();
 /* HIL link lost while a run was active: a LOG warning goes out when there is room. */
 void link_report_failsafe();
-/* The HIL_ACTUATOR answer to the HIL_SENSOR frame `tick` (app_actuators). */
+/* The HIL_ACTUATOR answer to the HIL_SENSOR frame `tick` (tick_actuators). */
 void link_send_hil_actuator(uint32_t tick);
 /* Called from the control tick: queues telemetry when due and the next calibration sample
  * (link_poll sends them). */
