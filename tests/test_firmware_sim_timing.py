@@ -104,6 +104,13 @@ def test_moving_robot_control_tick_within_8000_cycles(moving_run, record_propert
     assert tick is not None and tick["count"] >= MOVING_RUN_MIN_TICKS, \
         f"too few control ticks were measured (region 1): {tick}"
     assert flood is not None, "no flood fill was measured (region 2)"
+    # the planning on entering a cell (region 3, an inner region on GPIOR1 around the floods):
+    # once per cell entered at least (exploration, return, speed run)
+    plan = regions.get(REGION_PLAN)
+    assert plan is not None and plan["count"] >= outcome.expected_exploration_moves, \
+        f"the planning on entering a cell was not measured (region 3): {plan}"
+    assert plan["max_cycles"] >= flood["min_cycles"], (plan, flood)  # it contains floods
+    record_property("moving_plan_cycles_max", plan["max_cycles"])
     record_property("moving_tick_cycles_max", tick["max_cycles"])
     record_property("moving_flood_cycles_max", flood["max_cycles"])
     assert tick["max_cycles"] <= TICK_BUDGET_CYCLES, \

@@ -14,7 +14,8 @@ from pathlib import Path
 
 from groundstation.cli import UserError
 
-REGION_NAMES = {1: "control tick (region 1)", 2: "flood fill (region 2)"}
+REGION_NAMES = {1: "control tick (region 1)", 2: "flood fill (region 2)",
+                3: "planning on entering a cell (region 3)"}
 
 
 def register(subparsers) -> None:

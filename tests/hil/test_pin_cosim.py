@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from groundstation.commands.firmware import FLOOD_BUDGET_CYCLES, TICK_BUDGET_CYCLES
+from groundstation.commands.firmware import FLOOD_BUDGET_CYCLES, PLAN_BUDGET_CYCLES, TICK_BUDGET_CYCLES
 from groundstation.hil.expected import first_difference
 from hil.groups import per_maze
 from hil.mazes import HIL_MAZES
@@ -18,7 +18,7 @@ from hil.test_maze_runs import assert_solved
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(300)]
 
 
-REGION_TICK, REGION_FLOOD = 1, 2
+REGION_TICK, REGION_FLOOD, REGION_PLAN = 1, 2, 3
 
 
 @pytest.mark.parametrize("name", per_maze(HIL_MAZES))
@@ -38,6 +38,8 @@ def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_p
     regions = pin_runs(name).simulator["regions"]
     assert REGION_TICK in regions, "the firmware marked no control tick on the debug pin (region 1)"
     assert REGION_FLOOD in regions, "the firmware marked no flood fill on the debug pin (region 2)"
+    assert REGION_PLAN in regions and regions[REGION_PLAN]["count"] >= 1, \
+        "the firmware marked no planning on entering a cell (region 3, GPIOR1)"
     tick, flood = regions[REGION_TICK], regions[REGION_FLOOD]
     record_property("tick_cycles_max", tick["max_cycles"])
     record_property("flood_cycles_max", flood["max_cycles"])
@@ -46,6 +48,23 @@ def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_p
         f"control tick over budget ({TICK_BUDGET_CYCLES} cycles): {tick}"
     assert flood["max_cycles"] <= FLOOD_BUDGET_CYCLES, \
         f"flood fill over budget ({FLOOD_BUDGET_CYCLES} cycles): {flood}"
+
+
+@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
+@pytest.mark.xfail(strict=True, reason="issue 15: the planning on entering a cell is up to 87,635 cycles (corpus-01), "
+                   "most of it the float wall sensing and pose of part A's controller and up to three "
+                   "18,000-cycle floods a cell; strict: passes once it fits, then drop this mark")
+def test_pin_level_planning_on_entering_a_cell_within_budget(pin_runs, name, record_property):
+    """Issue 15: the planning on entering a cell (region 3, the GPIOR1 channel: the pose update,
+    the wall sensing, every flood and decision, the events) at most PLAN_BUDGET_CYCLES (2 ms)
+    over the whole run, where the robot moves."""
+    regions = pin_runs(name).simulator["regions"]
+    assert REGION_PLAN in regions, "the firmware marked no planning (region 3, GPIOR1)"
+    plan = regions[REGION_PLAN]
+    record_property("plan_cycles_max", plan["max_cycles"])
+    print(f"{name}: planning on entering a cell {plan}")
+    assert plan["max_cycles"] <= PLAN_BUDGET_CYCLES, \
+        f"planning on entering a cell over budget ({PLAN_BUDGET_CYCLES} cycles): {plan}"
 
 
 @pytest.mark.parametrize("name", per_maze(HIL_MAZES[:2]))
