@@ -40,17 +40,28 @@ static void record_tick_cycles(uint32_t start_cycles) {
   board_stats.loop_time_us = (uint16_t)(cycles / 16 > 65535 ? 65535 : cycles / 16);
 }
 
+static bool planning; /* after_tick() is in controller.plan() */
+static void plan_between_floods();
+
 /* The pose update, and on entering a cell the plan (measured region 3, an inner region: its
- * floods are region 2 on the pin; the wall sensing, every flood and decision, the events). */
+ * floods are region 2 on the pin; the wall sensing, every flood and decision, the events). In
+ * NORMAL mode a control tick that falls due during the plan runs between two of its floods
+ * (plan_between_floods): region 3 is then measured in pieces, each up to the next tick. */
 static void after_tick() {
   if (!controller.needs_plan()) {
     controller.after_tick();
     return;
   }
   MEASURE_INNER_BEGIN(MEASURE_REGION_PLAN);
+  planning = true;
   controller.after_tick();
   controller.plan();
+  planning = false;
   MEASURE_INNER_END();
+  /* a tick run during the plan, still in SENSE_UPDATE or REACHED_GOAL then, asked for the plan
+   * just made; if the plan moved on, that request is void (else the next tick repeats it, as a
+   * plan without ticks inside would have it) */
+  if (controller.state != STATE_SENSE_UPDATE && controller.state != STATE_REACHED_GOAL) controller.plan_pending = false;
 }
 
 void measure_flood_done(uint32_t start_cycles) { board_stats.flood_cycles = board_cycles() - start_cycles; }
@@ -140,6 +151,7 @@ void app_setup() {
   board_mode = BOARD_MODE_NORMAL;
   acquiring = false;
   link_init({set_mode, hil_sensor, estop});
+  between_floods = plan_between_floods;
   link_send_hello();
   if (board_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
@@ -148,30 +160,48 @@ void app_setup() {
   board_watchdog_enable();
 }
 
+/* NORMAL mode's scheduling, from the loop and, during a plan, between its floods: the IR
+ * acquisition of the next tick starts when a control period has passed (a tick late by a whole
+ * period is counted as overrun), and the tick runs once the acquisition is complete. Within a
+ * plan the tick gets only its pose update (the plan running is that tick's) and region 3 pauses
+ * for it. */
+static void service_normal_mode(uint32_t now) {
+  if (!acquiring) {
+    uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
+    /* 16 bits: the loop comes round well within the watchdog's 500 ms (and last_tick_ms is set
+     * when NORMAL mode begins), so the time since the last tick is far below 65536 ms */
+    uint16_t since = (uint16_t)((uint16_t)now - (uint16_t)last_tick_ms);
+    if (since < period_ms) return;
+    if (since >= 2u * period_ms) {
+      board_stats.ticks_overrun++;
+      last_tick_ms = now; /* late: do not try to catch up */
+    } else {
+      last_tick_ms += period_ms;
+    }
+    ir_start();
+    acquiring = true;
+  }
+  if (!ir_done()) return;
+  acquiring = false;
+  if (planning) MEASURE_INNER_END();
+  normal_tick();
+  if (!planning) {
+    after_tick();
+    return;
+  }
+  controller.after_tick();
+  MEASURE_INNER_BEGIN(MEASURE_REGION_PLAN);
+}
+
+/* between_floods (floodfill.h): a control tick that fell due during a plan (NORMAL mode). */
+static void plan_between_floods() {
+  if (planning && board_mode == BOARD_MODE_NORMAL) service_normal_mode(board_millis());
+}
+
 void app_loop() {
   uint32_t now = board_millis();
   if (board_mode == BOARD_MODE_NORMAL) {
-    if (!acquiring) {
-      uint8_t period_ms = (uint8_t)param_whole(PARAM_CONTROL_PERIOD_MS); /* U8 */
-      /* 16 bits: the loop comes round well within the watchdog's 500 ms (and last_tick_ms is
-       * set when NORMAL mode begins), so the time since the last tick is far below 65536 ms */
-      uint16_t since = (uint16_t)((uint16_t)now - (uint16_t)last_tick_ms);
-      if (since >= period_ms) {
-        if (since >= 2u * period_ms) {
-          board_stats.ticks_overrun++;
-          last_tick_ms = now; /* late: do not try to catch up */
-        } else {
-          last_tick_ms += period_ms;
-        }
-        ir_start();
-        acquiring = true;
-      }
-    }
-    if (acquiring && ir_done()) {
-      acquiring = false;
-      normal_tick();
-      after_tick();
-    }
+    service_normal_mode(now);
   } else if (!hil_failsafe_done && (uint16_t)((uint16_t)now - last_hil_ms) > param_whole(PARAM_HIL_TIMEOUT_MS)) { /* U16 */
     hil_failsafe_done = true;
     bool was_moving = controller.run_active();

@@ -17,10 +17,14 @@
 #include "board.h"
 #include "measure.h"
 
+void (*between_floods)();
+
+static void fill_unreached(uint8_t *d);
+
 void FloodFill::init(uint8_t *storage) {
   dist = storage;
   flood_count = 0;
-  memset(dist, UNREACHABLE_U8, MAZE_MAX_CELLS);
+  fill_unreached(dist);
 }
 
 /* The BFS proper: queue[0 .. *tail) holds the sources; each dequeued cell c relaxes its open
@@ -191,6 +195,7 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
   breadth_first(known_map.sides, d, queue, tail, unknown_is_wall);
   measure_flood_done(start_cycles);
   MEASURE_END();
+  if (between_floods) between_floods();
 }
 
 uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,

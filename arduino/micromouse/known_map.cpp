@@ -59,8 +59,8 @@ bool KnownMap::set_wall(uint8_t x, uint8_t y, uint8_t d, bool present) {
   if (nx >= width || ny >= height) return false;
   /* The side is stored once, as the north or east side of one of the two cells (known_map.h);
    * Python writes both twins, which change together: the same "changed". */
-  uint8_t owner = d == DIR_N || d == DIR_E ? map_coord(x, y) : map_coord(nx, ny);
-  uint8_t mask = d == DIR_N || d == DIR_S ? (uint8_t)(SIDE_WALL_N | SIDE_CLOSED_N) : (uint8_t)(SIDE_WALL_E | SIDE_CLOSED_E);
+  uint8_t owner = d < DIR_S ? map_coord(x, y) : map_coord(nx, ny); /* N, E: this cell's own sides */
+  uint8_t mask = (d & 1) ? (uint8_t)(SIDE_WALL_E | SIDE_CLOSED_E) : (uint8_t)(SIDE_WALL_N | SIDE_CLOSED_N); /* E, W; N, S */
   /* a wall: both bits; seen open: neither (known, not closed) */
   return write_side_bits(owner, mask, present ? mask : (uint8_t)0);
 }
@@ -69,8 +69,8 @@ uint8_t KnownMap::record_walls(uint8_t x, uint8_t y, uint8_t seen_mask, uint8_t 
   uint8_t result = 0;
   /* The walls before: writing one side never changes another, so one read serves all four. */
   uint8_t before = cell(x, y);
-  for (uint8_t d = 0; d < 4; d++) {
-    uint8_t side = wall_bit(d);
+  uint8_t side = 1; /* wall_bit(d), moved along with d */
+  for (uint8_t d = 0; d < 4; d++, side = (uint8_t)(side << 1)) {
     if (!(seen_mask & side)) continue;
     bool present = walls_mask & side;
     if (set_wall(x, y, d, present)) {

@@ -100,16 +100,13 @@ class KnownMap {
    * loop; about 20 instructions. */
   uint8_t cell_byte(uint8_t c) const {
     const uint8_t *pair = &sides[MAP_GUARD_BYTES + (c >> 1)];
+    uint8_t own = pair[0], below = pair[-MAP_GUARD_BYTES];
     uint8_t stored; /* the four sides as stored: wall bits N E S W, closed bits above them */
-    if (c & 1) {
-      stored = (uint8_t)(((pair[0] & 0xCC) >> 2) | ((pair[0] & 0x22) << 2)); /* own; W = left's E */
-    } else {
-      stored = (uint8_t)((pair[0] & 0x33) | (pair[-1] & 0x88)); /* own; W = left's E (odd) */
-    }
-    stored |= (uint8_t)((c & 1) ? (pair[-8] & 0x44) : ((pair[-8] & 0x11) << 2)); /* S = below's N */
+    if (c & 1) stored = (uint8_t)(((own & 0xCC) >> 2) | ((own & 0x22) << 2) | (below & 0x44)); /* W = the even cell's E */
+    else stored = (uint8_t)((own & 0x33) | (pair[-1] & 0x88) | ((below & 0x11) << 2)); /* W = the odd cell's E */
+    /* Python's byte: the walls, and known = not closed, or a wall */
     uint8_t walls = (uint8_t)(stored & 0x0F);
-    uint8_t known = (uint8_t)((uint8_t)~(stored >> 4) | walls) & 0x0F;
-    return (uint8_t)(walls | (uint8_t)(known << 4));
+    return (uint8_t)(walls | (uint8_t)(walls << 4) | (uint8_t)(~stored & 0xF0));
   }
   uint8_t cell(uint8_t x, uint8_t y) const { return cell_byte(map_coord(x, y)); }
   /* The byte of cell index y * width + x (Python's cells[index]: the protocol's MAP and WALLS). */

@@ -14,6 +14,7 @@ import pytest
 from conftest import IN_CI, require_tools
 from hil.boards import BoardPool, build_firmware
 from hil.groups import runs_first
+from hil.runners import pin_runner
 
 
 def pytest_collection_modifyitems(config, items):
@@ -90,19 +91,6 @@ def protocol_runs(board_pool):
 @pytest.fixture(scope="session")
 def pin_runs(board_kind, firmware_elf, board_pool):
     """pin_runs(maze) -> the HilOutcome of a full pin-level co-simulation of the firmware (its
-    own harness process, ended before this returns), once per maze; only with --board sim. The
-    session's free-running simulated board is ended first (it would spin a core meanwhile)."""
-    from emulator.maze import load_maze
-    from groundstation.hil import HilOptions, PinCosim
-
-    if board_kind != "sim":
-        pytest.skip("pin-level co-simulation runs the firmware ELF in simavr: use --board sim")
-    outcomes = {}
-
-    def run(name: str):
-        if name not in outcomes:
-            board_pool.release_simulator()
-            with PinCosim(firmware_elf, load_maze(name)) as cosim:
-                outcomes[name] = cosim.run(HilOptions(), say=print)
-        return outcomes[name]
-    return run
+    own harness process, ended before this returns), once per maze; only with --board sim
+    (tests/hil/runners.py)."""
+    return pin_runner(board_kind, firmware_elf, board_pool)

@@ -2,8 +2,9 @@
 pin-level co-simulation of paper-4x4 and two 16x16 corpus mazes (corpus-01, corpus-02, the
 quickest; docs/HIL.md) with `control_period_ms` set to 2 before the run: the maze solved (goal,
 return, the speed run equal to the shortest path, the cell-level simulator's exploration, no
-collision), no control tick late by a whole period (DIAGNOSTICS.ticks_overrun 0), and the
-planning on entering a cell (region 3) within its budget. The paper's 16 ms stays the default;
+collision), no control tick late by a whole period during the run (DIAGNOSTICS.ticks_overrun
+unchanged from the moment the period is set), and the planning on entering a cell (region 3,
+measured in pieces when control ticks run between its floods) within its budget. The paper's 16 ms stays the default;
 only these runs change it. Slow: each run is a whole maze under simavr (about 1-2 minutes)."""
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import pytest
 from groundstation.commands.firmware import PLAN_BUDGET_CYCLES
 from hil.groups import maze_group
 from hil.mazes import CORPUS_MAZES
+from hil.runners import pin_runner
 from hil.test_maze_runs import assert_solved
 
 PERIOD_MS = 2
@@ -23,23 +25,8 @@ pytestmark = [pytest.mark.firmware, pytest.mark.slow, pytest.mark.timeout(300)]
 
 @pytest.fixture(scope="session")
 def fast_period_runs(board_kind, firmware_elf, board_pool):
-    """fast_period_runs(maze) -> the HilOutcome of a pin-level run at a 2 ms control period
-    (its own harness process, ended before this returns), once per maze."""
-    from emulator.maze import load_maze
-    from groundstation.hil import HilOptions, PinCosim
-
-    if board_kind != "sim":
-        pytest.skip("pin-level co-simulation runs the firmware ELF in simavr: use --board sim")
-    outcomes = {}
-
-    def run(name: str):
-        if name not in outcomes:
-            board_pool.release_simulator()
-            with PinCosim(firmware_elf, load_maze(name)) as cosim:
-                cosim.client.params.set("control_period_ms", PERIOD_MS)
-                outcomes[name] = cosim.run(HilOptions(), say=print)
-        return outcomes[name]
-    return run
+    """fast_period_runs(maze) -> the HilOutcome of a pin-level run at a 2 ms control period."""
+    return pin_runner(board_kind, firmware_elf, board_pool, {"control_period_ms": PERIOD_MS})
 
 
 @pytest.mark.parametrize("name", [pytest.param(m, marks=maze_group(f"{m}-2ms")) for m in MAZES])
@@ -49,9 +36,10 @@ def test_the_maze_is_solved_at_a_2_ms_control_period(fast_period_runs, name, rec
     print(report)
     regions = outcome.simulator["regions"]
     plan = regions.get(REGION_PLAN)
-    record_property("ticks_overrun", outcome.diagnostics["ticks_overrun"])
+    overruns = outcome.diagnostics["ticks_overrun"] - fast_period_runs.overruns_before[name]
+    record_property("ticks_overrun", overruns)
     record_property("tick_cycles_max", regions[1]["max_cycles"])
     record_property("plan_cycles_max", plan["max_cycles"] if plan else None)
     assert_solved(outcome)
-    assert outcome.diagnostics["ticks_overrun"] == 0, report
+    assert overruns == 0, f"{overruns} ticks late by a whole period during the run\n{report}"
     assert plan is not None and plan["max_cycles"] <= PLAN_BUDGET_CYCLES, report
