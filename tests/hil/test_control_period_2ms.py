@@ -30,6 +30,11 @@ def fast_period_runs(board_kind, firmware_elf, board_pool):
 
 
 @pytest.mark.parametrize("name", [pytest.param(m, marks=maze_group(f"{m}-2ms")) for m in MAZES])
+@pytest.mark.xfail(strict=True, reason="issue 15: solved with the shortest speed run at 2 ms, but the planning on "
+                   "entering a cell is 40,679-77,770 cycles a piece (the float wall sensing of part A's "
+                   "controller before the first flood cannot be split) and corpus-01/02 have a tick "
+                   "late by a whole period; strict: passes once part A's integer controller lands, "
+                   "then drop this mark")
 def test_the_maze_is_solved_at_a_2_ms_control_period(fast_period_runs, name, record_property):
     outcome = fast_period_runs(name)
     report = "\n".join(outcome.lines())

@@ -51,9 +51,10 @@ def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_p
 
 
 @pytest.mark.parametrize("name", per_maze(HIL_MAZES))
-@pytest.mark.xfail(strict=True, reason="issue 15: the planning on entering a cell is up to 87,635 cycles (corpus-01), "
-                   "most of it the float wall sensing and pose of part A's controller and up to three "
-                   "18,000-cycle floods a cell; strict: passes once it fits, then drop this mark")
+@pytest.mark.xfail(strict=True, reason="issue 15: the planning on entering a cell is 38,312-96,142 cycles "
+                   "(paper-4x4 to corpus-03), about 35,000 of it the float wall sensing of part A's "
+                   "controller and up to three 18,000-cycle floods a cell; strict: passes once it fits, "
+                   "then drop this mark")
 def test_pin_level_planning_on_entering_a_cell_within_budget(pin_runs, name, record_property):
     """Issue 15: the planning on entering a cell (region 3, the GPIOR1 channel: the pose update,
     the wall sensing, every flood and decision, the events) at most PLAN_BUDGET_CYCLES (2 ms)
