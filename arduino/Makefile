@@ -21,44 +21,36 @@ AR := avr-gcc-ar
 OBJCOPY := avr-objcopy
 SIZE := avr-size
 
-FLASH_BUDGET_BYTES := 24576
+# Project build (this Makefile) and the Arduino IDE build have budgets of their own: see
+# groundstation/commands/firmware.py (FLASH_BUDGET_BYTES, IDE_FLASH_BUDGET_BYTES, RAM_BUDGET_BYTES).
+FLASH_BUDGET_BYTES := 21504
 RAM_BUDGET_BYTES := 1280
 
 DEFINES := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DARDUINO=10819 -DARDUINO_AVR_NANO -DARDUINO_ARCH_AVR \
 	-DDECIMAL_DIG=__DECIMAL_DIG__ $(if $(SERIAL_BAUD),-DSERIAL_BAUD=$(SERIAL_BAUD)UL) $(EXTRA_FLAGS)
 INCLUDES := -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(SKETCH_DIR)
-# -fwrapv: signed arithmetic wraps (encoder counts and HIL values are int32 and may wrap; without
-# it their differences would be undefined behaviour, which the firmware fuzzer's UBSan reports).
-# Size flags for the AVR (measured on the whole sketch; the flood and tick cycles in simavr stay
-# within their budgets, within 1 % of the default -Os): -Os still hoists loop invariants into
-# registers, rewrites loop counters and moves common expressions out of branches (gcse), which on
-# the AVR costs more pushes, moves and stack slots than it saves: -fno-tree-loop-optimize
-# -fno-move-loop-invariants -114 B, then -fno-gcse -326 B, -fno-inline-small-functions -60 B,
-# -fno-tree-vrp and -fno-jump-tables -22 B. They go to the link too: with LTO the code is generated
-# there.
-SIZE_FLAGS := -fno-tree-loop-optimize -fno-move-loop-invariants -fno-gcse -fno-inline-small-functions \
-	-fno-tree-vrp -fno-jump-tables
-COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax -fwrapv \
-	$(SIZE_FLAGS)
+# The compiler flags, one line each (they go to the link too: with LTO the code is generated there):
+#   -Os                         optimise for size (the ATmega328P has 32 KB of flash)
+#   -g                          debug information in the ELF (not in the flash image)
+#   -Wall -Wextra               warnings
+#   -ffunction-sections -fdata-sections  one section per function and object, so --gc-sections
+#                               drops what nothing calls
+#   -MMD                        dependency files, so a header change rebuilds what includes it
+#   -flto                       link-time optimisation: inlining and dead-code removal across files
+#   -mcall-prologues            save/restore registers through shared prologue code (smaller)
+#   -mrelax                     let the linker shorten calls and jumps whose target is near
+#   -fno-jump-tables            a switch as compares, not a table (the tables cost more flash here)
+COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax \
+	-fno-jump-tables
 CFLAGS := $(COMMON) -std=gnu11 -fno-fat-lto-objects
+# C++ as the Arduino IDE compiles it: no exceptions, no thread-safe statics, narrowing a warning.
 CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
 	-Wno-error=narrowing
 # The core is not ours: compile it quietly.
 CORE_WARNINGS := -w
-# Function placement for -mrelax: the linker shortens a call or jump (4 B) to rcall/rjmp (2 B)
-# only when its target lies within +-4 KB, so text_order.ld puts the functions that call each
-# other most next to each other (the control tick beside the float library, which it calls about a
-# hundred times; ~570 B saved). The linker script is the installed binutils' own default one
-# (ld --verbose) with text_order.ld inserted after its *(.text); -ffunction-sections at the link
-# gives every function of the LTO output its own section (LTO does not keep the compile's). Only
-# this build uses it: the Arduino IDE links with its own flags and the default order.
-# `=`, not `:=`: only the link asks avr-gcc for its ld (`make native` needs no avr-gcc); avr5 is
-# the ATmega328P's emulation.
-LD = $(shell $(CC) -print-prog-name=ld)
-LD_EMULATION := avr5
-LINKER_SCRIPT := $(BUILD_DIR)/micromouse.x
-LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fwrapv $(SIZE_FLAGS) -mmcu=$(MCU) \
-	-ffunction-sections -Wl,-T,$(LINKER_SCRIPT)
+#   -fuse-linker-plugin         LTO at the link;  -Wl,--gc-sections  drop unused sections
+LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fno-jump-tables \
+	-mmcu=$(MCU)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
 SKETCH_HEADERS := $(wildcard $(SKETCH_DIR)/*.h)
@@ -100,15 +92,7 @@ $(BUILD_DIR)/sketch/micromouse.ino.o: $(SKETCH_DIR)/micromouse.ino
 	@mkdir -p $(dir $@)
 	$(CXX) -c $(CXXFLAGS) $(DEFINES) $(INCLUDES) -x c++ -include Arduino.h $< -o $@
 
-# The default script with text_order.ld after its `*(.text)` line; fails when that line or the
-# fragment's marker is not found (another binutils' script), instead of linking in the old order.
-$(LINKER_SCRIPT): text_order.ld
-	@mkdir -p $(dir $@)
-	$(LD) -m$(LD_EMULATION) --verbose | sed -n '/^=====/,/^=====/{/^=====/!p}' \
-	  | sed '/^ *\*(\.text)$$/r text_order.ld' > $@.tmp
-	@grep -q 'micromouse text_order.ld' $@.tmp || { echo "$@: no '*(.text)' line in the default linker script of $(LD)" >&2; exit 1; }
-	mv $@.tmp $@
-$(ELF): $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a $(LINKER_SCRIPT)
+$(ELF): $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a
 	$(CC) $(LDFLAGS) -o $@ $(SKETCH_OBJECTS) $(BUILD_DIR)/core.a -lm
 $(HEX): $(ELF)
 	$(OBJCOPY) -O ihex -R .eeprom $< $@
@@ -127,7 +111,7 @@ size: all
 HOST_CXX ?= g++
 NATIVE_SOURCES := $(SKETCH_SOURCES) $(wildcard $(NATIVE_DIR)/*.cpp)
 NATIVE_LIB := $(BUILD_DIR)/native/libmicromouse.so
-NATIVE_FLAGS := -std=gnu++11 -O2 -g -Wall -Wextra -Werror -fPIC -shared -fno-exceptions -fwrapv \
+NATIVE_FLAGS := -std=gnu++11 -O2 -g -Wall -Wextra -Werror -fPIC -shared -fno-exceptions \
 	-Wno-stringop-truncation -I$(SKETCH_DIR) -I$(NATIVE_DIR) -DMICROMOUSE_NATIVE=1
 native: $(NATIVE_LIB)
 $(NATIVE_LIB): $(NATIVE_SOURCES) $(SKETCH_HEADERS) $(wildcard $(NATIVE_DIR)/*.h)

@@ -17,9 +17,15 @@ from protocol.schema import PARAM_BY_NAME, PARAMS
 INTEGER_TYPES = ("U8", "U16", "I16")
 
 
+def fixed_from_value(param, value: float) -> int:
+    """The integer the board keeps for `value` of `param`: round(f32(value) * 2**frac_bits),
+    halves to even (the firmware's fixed_from_f32_bits; integer types have frac_bits 0)."""
+    return round(as_f32(value) * 2 ** param.frac_bits)
+
+
 class ParamStore:
     def __init__(self, overrides: dict[str, float] | None = None) -> None:
-        self._values = [float(p.default) for p in PARAMS]
+        self._values = [fixed_from_value(p, p.default) / 2 ** p.frac_bits for p in PARAMS]
         self._index = {p.name: i for i, p in enumerate(PARAMS)}
         for name, value in (overrides or {}).items():
             result, _ = self.set(self.index_of(name), value)
@@ -32,6 +38,12 @@ class ParamStore:
 
     def __getitem__(self, name: str) -> float:
         return self._values[self._index[name]]
+
+    def fixed(self, name: str) -> int:
+        """The value as the board's integer: round(value * 2**frac_bits) (exact: the stored value
+        is a whole number of 2**-frac_bits steps)."""
+        index = self._index[name]
+        return int(self._values[index] * 2 ** PARAMS[index].frac_bits)
 
     def index_of(self, name: str) -> int:
         if name not in self._index:
@@ -54,13 +66,13 @@ class ParamStore:
         # is 0.0099999998, below the double 0.01, and is the documented minimum)
         if not as_f32(param.min) <= value <= as_f32(param.max):
             return "OUT_OF_RANGE", index
-        if param.type in INTEGER_TYPES:
-            value = float(round(value))
+        # what the board keeps: the integer of the schema's fixed-point format, shown in the unit
+        value = fixed_from_value(param, value) / 2 ** param.frac_bits
         self._values[index] = value
         return "OK", index
 
     def reset(self) -> None:
-        self._values = [float(p.default) for p in PARAMS]
+        self._values = [fixed_from_value(p, p.default) / 2 ** p.frac_bits for p in PARAMS]
 
     def as_dict(self) -> dict[str, float]:
         return {p.name: v for p, v in zip(PARAMS, self._values)}

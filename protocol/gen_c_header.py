@@ -12,7 +12,6 @@ parameter table (name, unit, type, min, max, default) in PROGMEM.
 from __future__ import annotations
 
 import argparse
-import math
 import re
 import struct
 import sys
@@ -23,13 +22,15 @@ from protocol import schema
 HEADER_PATH = Path(__file__).resolve().parent.parent / "arduino" / "micromouse" / "protocol_generated.h"
 
 C_TYPES = {"u8": "uint8_t", "u16": "uint16_t", "u32": "uint32_t", "i8": "int8_t",
-           "i16": "int16_t", "i32": "int32_t", "f32": "float"}
+           "i16": "int16_t", "i32": "int32_t", "f32": "uint32_t"}
+# An f32 field is carried as its IEEE-754 bits (uint32_t): the firmware has no floating point and
+# forms the bits from its integers (fixed_point.h, f32_bits_from_fixed).
 # The parameter storage: the groups in order, the bytes of a value, the range of integer types.
 STORAGE_ORDER = ("F32", "I16", "U16", "U8")
 STORAGE_BYTES = {"F32": 4, "I16": 2, "U16": 2, "U8": 1}
 INTEGER_RANGES = {"U8": (0, 255), "U16": (0, 65535), "I16": (-32768, 32767)}
 PUT_GET = {"u8": "u8", "u16": "u16", "u32": "u32", "i8": "i8", "i16": "i16", "i32": "i32",
-           "f32": "f32"}
+           "f32": "u32"}
 
 
 C_KEYWORDS = {"default", "switch", "case", "int", "char", "float", "class", "new", "delete",
@@ -56,15 +57,6 @@ def struct_name(message_name: str) -> str:
 
 def function_prefix(message_name: str) -> str:
     return message_name.lower()
-
-
-def c_float(value: float) -> str:
-    if not math.isfinite(value):
-        raise ValueError(f"parameter value {value!r} is not finite")
-    text = repr(float(value))
-    if "e" not in text and "." not in text:
-        text += ".0"
-    return text + "f"
 
 
 def c_string(text: str) -> str:
@@ -148,9 +140,6 @@ def _helpers() -> list[str]:
         "p[3] = (uint8_t)(v >> 24);",
         "}",
         "static inline void pg_put_i32(uint8_t *p, int32_t v) { pg_put_u32(p, (uint32_t)v); }",
-        "static inline void pg_put_f32(uint8_t *p, float v) {",
-        "  uint32_t bits; memcpy(&bits, &v, 4); pg_put_u32(p, bits);",
-        "}",
         "static inline uint8_t pg_get_u8(const uint8_t *p) { return p[0]; }",
         "static inline int8_t pg_get_i8(const uint8_t *p) { return (int8_t)p[0]; }",
         "static inline uint16_t pg_get_u16(const uint8_t *p) { "
@@ -161,9 +150,6 @@ def _helpers() -> list[str]:
         "((uint32_t)p[3] << 24);",
         "}",
         "static inline int32_t pg_get_i32(const uint8_t *p) { return (int32_t)pg_get_u32(p); }",
-        "static inline float pg_get_f32(const uint8_t *p) {",
-        "  uint32_t bits = pg_get_u32(p); float v; memcpy(&v, &bits, 4); return v;",
-        "}",
         "",
     ]
 
@@ -226,7 +212,8 @@ def _message(msg: schema.Message) -> list[str]:
     # struct
     lines.append(f"typedef struct {sname} {{")
     for f in msg.fields:
-        doc = " ".join(x for x in (f.unit and f"[{f.unit}]", f.enum and f"({f.enum})", f.doc) if x)
+        doc = " ".join(x for x in (f.type == "f32" and "f32 bits:", f.unit and f"[{f.unit}]",
+                                   f.enum and f"({f.enum})", f.doc) if x)
         comment = f"  /* {_comment(doc)} */" if doc else ""
         if f.base_type == "char":
             lines.append(f"  char {c_field(f.name)}[{f.text_length}];{comment}")
@@ -379,6 +366,8 @@ def _params() -> list[str]:
     for i, p in enumerate(schema.PARAMS):
         _check_param(p)
         lines.append(f"#define PARAM_{p.name.upper()} {i}  /* [{p.unit}] {_comment(p.doc)} */")
+    lines += [f"#define PARAM_{p.name.upper()}_FRAC_BITS {p.frac_bits}"
+              for p in schema.PARAMS if p.frac_bits]
     offsets, starts, total = _storage_layout()
     lines += [
         "",
@@ -387,13 +376,15 @@ def _params() -> list[str]:
         "typedef struct ParamInfo {",
         "  const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */",
         "  uint8_t type;         /* ParamType */",
-        "  float min_value;",
-        "  float max_value;",
-        "  float default_value;",
+        "  uint8_t frac_bits;    /* the value in RAM is round(value * 2^frac_bits) */",
+        "  uint32_t min_bits;    /* f32 bits */",
+        "  uint32_t max_bits;",
+        "  uint32_t default_bits;",
         "} ParamInfo;",
         "",
         "/* The values are kept by their schema type (in RAM and in the EEPROM record), grouped so",
-        " * that the type follows from the byte offset: f32 from 0, i16 from PARAM_STORAGE_I16_START,",
+        " * that the type follows from the byte offset: F32 (as the int32 round(value * 2^frac_bits))",
+        " * from 0, i16 from PARAM_STORAGE_I16_START,",
         " * u16 from PARAM_STORAGE_U16_START, u8 from PARAM_STORAGE_U8_START to PARAM_STORAGE_BYTES;",
         " * little-endian. PARAM_STORAGE_OFFSETS gives each parameter's offset. */",
         f"#define PARAM_STORAGE_I16_START {starts['I16']}",
@@ -461,9 +452,9 @@ def _params() -> list[str]:
     lines += [f"  {c_string(u)} \"\\0\"" for u in unit_text[:-1]]
     lines.append(f"  {c_string(unit_text[-1])};")
     lines += ["/* The distinct min/max/default values. */",
-              f"static const float PARAM_NUMBERS[{len(number_values)}] PROGMEM = {{"]
-    for k in range(0, len(number_values), 8):
-        lines.append("  " + ", ".join(c_float(v) for v in number_values[k:k + 8]) + ",")
+              f"static const uint32_t PARAM_NUMBER_BITS[{len(number_values)}] PROGMEM = {{  /* f32 bits */"]
+    for k in range(0, len(number_values), 6):
+        lines.append("  " + ", ".join(f"0x{_f32_bits(v):08X}UL" for v in number_values[k:k + 6]) + ",")
     lines += [
         "};",
         "/* Per parameter: the PARAM_UNITS offset of its unit, then the PARAM_NUMBERS index of its",
@@ -480,12 +471,18 @@ def _params() -> list[str]:
     lines += [
         "};",
         "",
-        "/* Parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */",
-        "static float param_number(uint8_t index, uint8_t which) {",
-        "  float value;",
-        "  memcpy_P(&value, &PARAM_NUMBERS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof value);",
-        "  return value;",
+        "/* The f32 bits of parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */",
+        "static uint32_t param_number_bits(uint8_t index, uint8_t which) {",
+        "  uint32_t bits;",
+        "  memcpy_P(&bits, &PARAM_NUMBER_BITS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof bits);",
+        "  return bits;",
         "}",
+        "",
+        "/* Each parameter's frac_bits (protocol/schema.py; 0 for the integer types). */",
+        "static const uint8_t PARAM_FRAC_BITS[PARAM_COUNT] PROGMEM = {",
+        "  " + ", ".join(str(p.frac_bits) for p in schema.PARAMS) + ",",
+        "};",
+        "static inline uint8_t param_frac_bits(uint8_t index) { return pgm_read_byte(&PARAM_FRAC_BITS[index]); }",
         "",
         "/* The `index`-th of the NUL-terminated flash strings at `strings`. */",
         "static __attribute__((noinline)) const char *nth_string(const char *strings, uint8_t index) {",
@@ -509,9 +506,10 @@ def _params() -> list[str]:
         "void param_info(uint8_t index, ParamInfo *out) {",
         "  out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);",
         "  out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));",
-        "  out->min_value = param_number(index, PARAM_ROW_MIN);",
-        "  out->max_value = param_number(index, PARAM_ROW_MAX);",
-        "  out->default_value = param_number(index, PARAM_ROW_DEFAULT);",
+        "  out->frac_bits = param_frac_bits(index);",
+        "  out->min_bits = param_number_bits(index, PARAM_ROW_MIN);",
+        "  out->max_bits = param_number_bits(index, PARAM_ROW_MAX);",
+        "  out->default_bits = param_number_bits(index, PARAM_ROW_DEFAULT);",
         "}",
         "#endif  /* PROTOCOL_GENERATED_TABLES */",
         "",

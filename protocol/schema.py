@@ -341,7 +341,10 @@ MESSAGE_BY_ID = {m.id: m for m in MESSAGES}
 MESSAGE_BY_NAME = {m.name: m for m in MESSAGES}
 
 # ---------------------------------------------------------------------------------------------
-# Board parameters: index = position in this table. Every parameter travels as f32.
+# Board parameters: index = position in this table. Every parameter travels as f32, in its
+# unit. The board stores and computes with integers: an F32 parameter is kept as the int32
+# round(value * 2**frac_bits) (round half to even, from the f32 on the wire), so its resolution
+# is 2**-frac_bits of its unit (docs/FIRMWARE.md, parameters); the host shows and takes the unit.
 
 
 @dataclass(frozen=True)
@@ -353,6 +356,23 @@ class Param:
     max: float
     unit: str
     doc: str
+    frac_bits: int = 0   # F32: the board keeps round(value * 2**frac_bits) as an int32
+
+    @property
+    def resolution(self) -> float:
+        """The step between the values the board can hold, in the parameter's unit."""
+        return 2.0 ** -self.frac_bits
+
+
+# The fixed-point formats of the F32 parameters (the controller's arithmetic uses the same ones,
+# docs/CONTROLLER.md): gains and PWM rates in 1/1024, lengths in 1/1024 mm (wheel geometry) or
+# 1/16 mm (IR distances and thresholds), the IR exponent in 1/4096.
+GAIN_FRAC_BITS = 10
+PWM_FRAC_BITS = 10
+WHEEL_MM_FRAC_BITS = 10
+DISTANCE_FRAC_BITS = 4
+IR_SCALE_FRAC_BITS = 4
+IR_EXPONENT_FRAC_BITS = 12
 
 
 def _ir_cal_params() -> list[Param]:
@@ -362,9 +382,12 @@ def _ir_cal_params() -> list[Param]:
     params = []
     for sensor in range(4):
         params += [
-            Param(f"ir{sensor}_cal_a", "F32", 660.0, 0.0, 1e7, "mm", f"IR {sensor} model: scale a"),
-            Param(f"ir{sensor}_cal_b", "F32", 0.5, 0.01, 5.0, "", f"IR {sensor} model: exponent b"),
-            Param(f"ir{sensor}_cal_c", "F32", -14.0, -500.0, 500.0, "mm", f"IR {sensor} model: offset c"),
+            Param(f"ir{sensor}_cal_a", "F32", 660.0, 0.0, 1e7, "mm", f"IR {sensor} model: scale a",
+                  IR_SCALE_FRAC_BITS),
+            Param(f"ir{sensor}_cal_b", "F32", 0.5, 0.01, 5.0, "", f"IR {sensor} model: exponent b",
+                  IR_EXPONENT_FRAC_BITS),
+            Param(f"ir{sensor}_cal_c", "F32", -14.0, -500.0, 500.0, "mm", f"IR {sensor} model: offset c",
+                  DISTANCE_FRAC_BITS),
         ]
     return params
 
@@ -373,30 +396,30 @@ PARAMS: tuple[Param, ...] = tuple([
     Param("control_period_ms", "U8", 16, 2, 50, "ms", "control tick period (the paper: 16 ms)"),
     Param("telemetry_rate_hz", "U16", 20, 0, 1000, "Hz", "telemetry frames per second"),
     Param("kp_straight", "F32", 0.5, 0.0, 50.0, "", "PD straight: P gain on the encoder difference "
-          "(the paper's body says 0.5, its abstract 2.0)"),
-    Param("kd_straight", "F32", 0.05, 0.0, 10.0, "", "PD straight: D gain"),
-    Param("kp_rotation", "F32", 5.0, 0.0, 50.0, "", "PD rotation: P gain"),
-    Param("kd_rotation", "F32", 0.05, 0.0, 10.0, "", "PD rotation: D gain"),
+          "(the paper's body says 0.5, its abstract 2.0)", frac_bits=GAIN_FRAC_BITS),
+    Param("kd_straight", "F32", 0.05, 0.0, 10.0, "", "PD straight: D gain", frac_bits=GAIN_FRAC_BITS),
+    Param("kp_rotation", "F32", 5.0, 0.0, 50.0, "", "PD rotation: P gain", frac_bits=GAIN_FRAC_BITS),
+    Param("kd_rotation", "F32", 0.05, 0.0, 10.0, "", "PD rotation: D gain", frac_bits=GAIN_FRAC_BITS),
     Param("profile_start_pwm", "U8", 30, 0, 255, "pwm", "trapezoid start speed"),
     Param("profile_max_pwm", "U8", 120, 1, 255, "pwm", "trapezoid cruise speed"),
-    Param("profile_accel_pwm", "F32", 0.5, 0.01, 50.0, "pwm/tick", "acceleration per tick"),
-    Param("profile_decel_pwm", "F32", 0.7, 0.01, 50.0, "pwm/tick", "deceleration per tick"),
+    Param("profile_accel_pwm", "F32", 0.5, 0.01, 50.0, "pwm/tick", "acceleration per tick", frac_bits=PWM_FRAC_BITS),
+    Param("profile_decel_pwm", "F32", 0.7, 0.01, 50.0, "pwm/tick", "deceleration per tick", frac_bits=PWM_FRAC_BITS),
     Param("profile_decel_counts", "U16", 100, 0, 5000, "counts",
           "deceleration starts this many encoder counts before the target"),
     Param("turn_max_pwm", "U8", 80, 1, 255, "pwm", "cruise speed of in-place turns"),
     Param("speedrun_max_pwm", "U8", 180, 1, 255, "pwm", "cruise speed of the speed run"),
-    Param("wheel_diameter_mm", "F32", 32.0, 10.0, 100.0, "mm", "wheel diameter"),
-    Param("wheel_base_mm", "F32", 78.0, 30.0, 160.0, "mm", "distance between the wheel contact points"),
+    Param("wheel_diameter_mm", "F32", 32.0, 10.0, 100.0, "mm", "wheel diameter", frac_bits=WHEEL_MM_FRAC_BITS),
+    Param("wheel_base_mm", "F32", 78.0, 30.0, 160.0, "mm", "distance between the wheel contact points", frac_bits=WHEEL_MM_FRAC_BITS),
     Param("encoder_counts_per_rev", "U16", 420, 1, 10000, "counts", "encoder counts per wheel turn"),
     Param("wall_side_threshold_mm", "F32", 110.0, 10.0, 300.0, "mm",
-          "a side sensor reading nearer than this is a wall"),
+          "a side sensor reading nearer than this is a wall", frac_bits=DISTANCE_FRAC_BITS),
     Param("wall_front_threshold_mm", "F32", 150.0, 10.0, 300.0, "mm",
-          "a front reading (mean of the two front sensors) nearer than this is a wall"),
+          "a front reading (mean of the two front sensors) nearer than this is a wall", frac_bits=DISTANCE_FRAC_BITS),
     Param("align_front_target_mm", "F32", 30.0, 5.0, 150.0, "mm",
-          "ALIGN_FRONT drives until the front sensors read this"),
-    Param("align_kp", "F32", 2.0, 0.0, 50.0, "pwm/mm", "ALIGN_FRONT gain"),
+          "ALIGN_FRONT drives until the front sensors read this", frac_bits=DISTANCE_FRAC_BITS),
+    Param("align_kp", "F32", 2.0, 0.0, 50.0, "pwm/mm", "ALIGN_FRONT gain", frac_bits=GAIN_FRAC_BITS),
     Param("side_kp", "F32", 0.0, 0.0, 10.0, "pwm/mm", "wall-following correction (0 = the paper's "
-          "encoder-only PD)"),
+          "encoder-only PD)", frac_bits=GAIN_FRAC_BITS),
     Param("maze_width", "U8", 16, 1, 16, "cells", "maze width"),
     Param("maze_height", "U8", 16, 1, 16, "cells", "maze height"),
     Param("goal_x", "U8", 7, 0, 15, "cell", "goal area: west column"),
@@ -424,7 +447,8 @@ def canonical_text() -> str:
         fields = " ".join(f"{f.name}:{f.type}*{f.count}" for f in m.fields)
         lines.append(f"message {m.id} {m.name} {m.direction} acked={int(m.acked)} {fields}")
     for i, p in enumerate(PARAMS):
-        lines.append(f"param {i} {p.name} {p.type} {p.default!r} {p.min!r} {p.max!r} {p.unit}")
+        lines.append(f"param {i} {p.name} {p.type} {p.default!r} {p.min!r} {p.max!r} {p.unit} "
+                     f"q{p.frac_bits}")
     return "\n".join(lines) + "\n"
 
 
@@ -440,6 +464,11 @@ def _check_schema() -> None:
         for f in m.fields:
             assert f.enum is None or f.enum in ENUM_BY_NAME, f"{m.name}.{f.name}: no enum {f.enum}"
     assert len(PARAMS) < 255
+    for p in PARAMS:
+        assert p.type == "F32" or p.frac_bits == 0, f"parameter {p.name}: frac_bits on an integer type"
+        assert p.type != "F32" or 0 < p.frac_bits <= 16, f"parameter {p.name}: F32 needs frac_bits 1..16"
+        assert max(abs(p.min), abs(p.max)) * 2 ** p.frac_bits < 2 ** 31, \
+            f"parameter {p.name}: its range in 2**-{p.frac_bits} steps does not fit an int32"
 
 
 _check_schema()

@@ -45,18 +45,19 @@ def _buffer(data: bytes):
 class NativeFirmware:
     def __init__(self, lib: ctypes.CDLL) -> None:
         self.lib = lib
-        lib.mm_profile_update.restype = ctypes.c_float
-        lib.mm_profile_update.argtypes = [ctypes.c_float, ctypes.c_float, ctypes.c_float,
-                                          ctypes.POINTER(ctypes.c_int)]
-        lib.mm_profile_init.argtypes = [ctypes.c_float] * 6
-        lib.mm_stopping_counts.restype = ctypes.c_float
-        lib.mm_stopping_counts.argtypes = [ctypes.c_float] * 4
-        lib.mm_pd_update.restype = ctypes.c_float
-        lib.mm_pd_update.argtypes = [ctypes.c_float] * 3
-        lib.mm_param.restype = ctypes.c_float
+        # the firmware's integers (fixed point: counts Q4, PWM Q10, gains Q10, distances Q4 mm)
+        i32 = ctypes.c_int32
+        lib.mm_profile_update.restype = i32
+        lib.mm_profile_update.argtypes = [i32, i32, i32, ctypes.POINTER(ctypes.c_int)]
+        lib.mm_profile_init.argtypes = [i32] * 6
+        lib.mm_stopping_counts.restype = i32
+        lib.mm_stopping_counts.argtypes = [i32] * 4
+        lib.mm_pd_update.restype = i32
+        lib.mm_pd_update.argtypes = [i32] * 3
+        lib.mm_param.restype = i32
         lib.mm_time_ms.restype = ctypes.c_uint32
-        lib.mm_ir_distance.restype = ctypes.c_float
-        lib.mm_ir_distance.argtypes = [ctypes.c_int, ctypes.c_float, ctypes.c_float, ctypes.c_float]
+        lib.mm_ir_distance.restype = i32
+        lib.mm_ir_distance.argtypes = [ctypes.c_int, i32, i32, i32]
 
     # -- the whole firmware --------------------------------------------------------------
     def power_on(self, keep_eeprom: bool = False) -> None:
@@ -99,7 +100,8 @@ class NativeFirmware:
         keys = ("state", "phase", "cell_x", "cell_y", "heading", "estop", "mode", "motion_active")
         return dict(zip(keys, out))
 
-    def param(self, index: int) -> float:
+    def param(self, index: int) -> int:
+        """The board's integer for parameter `index` (round(value * 2**frac_bits))."""
         return self.lib.mm_param(index)
 
     # -- pure modules --------------------------------------------------------------------
@@ -153,21 +155,21 @@ class NativeFirmware:
     def profile_init(self, total, start, max_pwm, accel, decel, decel_counts):
         self.lib.mm_profile_init(total, start, max_pwm, accel, decel, decel_counts)
 
-    def profile_update(self, travelled, speed, brake_lead=0.0):
+    def profile_update(self, travelled, speed, brake_lead=0):
         phase = ctypes.c_int()
         pwm = self.lib.mm_profile_update(travelled, speed, brake_lead, ctypes.byref(phase))
         return pwm, phase.value
 
-    def stopping_counts(self, pwm, floor_pwm, decel, speed) -> float:
+    def stopping_counts(self, pwm, floor_pwm, decel, speed) -> int:
         return self.lib.mm_stopping_counts(pwm, floor_pwm, decel, speed)
 
-    def ir_distance_mm(self, raw: int, a: float, b: float, c: float) -> float:
-        return self.lib.mm_ir_distance(raw, a, b, c)
+    def ir_distance_q4(self, raw: int, a_q4: int, b_q12: int, c_q4: int) -> int:
+        return self.lib.mm_ir_distance(raw, a_q4, b_q12, c_q4)
 
     def pd_reset(self):
         self.lib.mm_pd_reset()
 
-    def pd_update(self, error, kp, kd) -> float:
+    def pd_update(self, error, kp, kd) -> int:
         return self.lib.mm_pd_update(error, kp, kd)
 
     def frame_encode(self, type_id: int, seq: int, payload: bytes) -> bytes:

@@ -8,33 +8,26 @@
   outputs).
 - `record_python_run(maze, max_ticks, params, ...)`: the Python controller closing its loop
   through the physics (exploration, then the speed run): each tick's sensor frame and the
-  controller's answer, with the PWM it computed before rounding and any decision it took on a
-  tie (TIE_ULPS).
+  controller's answer.
 - `HilBoard`: a firmware build as a HIL board (parameters and commands over its serial line, one
   HIL_SENSOR per tick, its HIL_ACTUATOR and EVENTs back); `NativeHil` and `SimHil` (the AVR ELF
   under simavr in lock-step) supply the transport.
 - `replay(board, maze, ticks, params, label)`: feeds the board the recorded frames and asserts,
-  tick by tick, the same state, motor modes, PWM and events. The PWM must be equal, except by one
-  step where Python's unrounded value lies within `ROUNDING_MARGIN_PWM` of a rounding boundary
-  (f32 on the board, f64 in Python: only there may the two round apart). A parting right after
-  a tie ends the replay with a warning; `check_coverage` then asks for at least half the run.
+  tick by tick, exactly the same state, motor modes, PWM and events: both controllers compute in
+  the same integers (docs/CONTROLLER.md), so there is no tolerance and no tie; `check_coverage`
+  asks for every tick and cell of the run.
 """
 from __future__ import annotations
 
 import math
 import os
 import random
-import warnings
 from dataclasses import dataclass, field
 
 import protocol
-from protocol import as_f32, enum_value
+from protocol import enum_value
 from protocol.schema import ENUM_BY_NAME, PARAMS
-from emulator.controller.controller import (STATE_ALIGN_FRONT, STATE_EXECUTE_FORWARD,
-                                            STATE_SENSE_UPDATE)
-from emulator.controller.motion import (ALIGN_MEASURE_TICKS, ALIGN_SQUARE_MIN_MM,
-                                        ALIGN_TOLERANCE_MM, MOTION_ALIGN)
-from emulator.controller.profile import PROFILE_DECEL, stopping_counts
+from emulator.params import fixed_from_value
 
 PARAM_INDEX = {param.name: index for index, param in enumerate(PARAMS)}
 PARAM_DEFAULTS = {param.name: param.default for param in PARAMS}
@@ -44,22 +37,6 @@ RUN_ENDS = {enum_value("EventKind", "RUN_FINISHED"): "OK",       # the Result of
 RESULT_OK = enum_value("Result", "OK")
 RESULT_IN_PROGRESS = enum_value("Result", "IN_PROGRESS")
 ROBOT_STATE = ENUM_BY_NAME["RobotState"]
-PWM_LIMIT = 255
-# how near a rounding boundary (x.5) Python's unrounded PWM must be for the board to round it
-# the other way: f32 against f64 differ by far less (the largest seen: about 1e-4)
-ROUNDING_MARGIN_PWM = 0.01
-# Decisions on a tie: f32 on the board and f64 in Python may take apart a decision that lies
-# nearer its threshold than the board's arithmetic can tell. A profile decision (brake,
-# decelerate) is a tie within TIE_ULPS units in the last place of an f32 at the tick's encoder
-# counts (the progress and the brake lead are multiples of 0.25 counts, a target can be one too,
-# e.g. after a turn that cancels an earlier one, and the board keeps its references in f32:
-# 0.004 counts apart at 40,000 counts); a decision on an IR distance (walls, ALIGN_FRONT) within
-# IR_TIE_RELATIVE of the distance (the board's raw^-b is within 5e-5 of powf). When the board and
-# Python part within TIE_TICKS ticks of a tie, the replay stops there with a warning instead of
-# failing: from there on the two run different motions.
-TIE_ULPS = 4
-IR_TIE_RELATIVE = 2e-4
-TIE_TICKS = 3
 # the event fields both sides compute the same way (time_ms is the sensor frame's time)
 EVENT_FIELDS = ("kind", "phase", "cell_x", "cell_y", "heading", "time_ms", "count", "turns",
                 "floods", "duration_ms")
@@ -119,8 +96,10 @@ def _range(name: str, values: dict[str, float]) -> tuple[float, float]:
 
 
 def _draw(rng: random.Random, name: str, low: float, high: float) -> float:
-    if PARAMS[PARAM_INDEX[name]].type == "F32":
-        return as_f32(rng.uniform(low, high))
+    """A value the board can hold (a whole number of its fixed-point steps)."""
+    param = PARAMS[PARAM_INDEX[name]]
+    if param.type == "F32":
+        return fixed_from_value(param, rng.uniform(low, high)) / 2 ** param.frac_bits
     return float(rng.randint(math.ceil(low), math.floor(high)))
 
 
@@ -177,8 +156,6 @@ class Tick:
     state: int
     cell: tuple[int, int, int]           # x, y, heading after the tick
     events: list = field(default_factory=list)
-    unrounded_pwm: tuple[float, float] | None = None   # what Python rounded (driving only)
-    tie: str = ""                        # a decision this tick took on a tie (see TIE_ULPS)
 
 
 def event_tuples(events) -> list:
@@ -187,77 +164,6 @@ def event_tuples(events) -> list:
 
 def cells_entered(ticks: list) -> int:
     return sum(1 for t in ticks if isinstance(t, Tick) for e in t.events if e[0] == CELL_ENTERED)
-
-
-def _capture(motion) -> dict:
-    """Wraps the motion's drive output and its profile's update so each tick keeps the PWM before
-    rounding ("pwm": None when the tick did not drive) and how near the profile's decisions came
-    to their thresholds ("profile": the smallest |remaining - threshold| in counts, None when the
-    profile did not run)."""
-    seen = {"pwm": None, "profile": None}
-    drive = motion._output_drive
-    profile = motion.profile
-    update = profile.update
-
-    def output_drive(left: float, right: float) -> None:
-        seen["pwm"] = (left, right)
-        drive(left, right)
-
-    def profile_update(travelled_counts, speed_counts_per_tick, brake_lead_counts=0.0):
-        remaining = profile.total_counts - travelled_counts
-        needed = stopping_counts(profile.pwm, profile.start_pwm, profile.decel_pwm,
-                                 speed_counts_per_tick)
-        margins = [remaining - brake_lead_counts]
-        if profile.phase != PROFILE_DECEL:
-            margins += [remaining - profile.decel_counts, remaining - needed - brake_lead_counts]
-        seen["profile"] = min(abs(margin) for margin in margins)
-        return update(travelled_counts, speed_counts_per_tick, brake_lead_counts)
-    motion._output_drive = output_drive
-    profile.update = profile_update
-    return seen
-
-
-def tie_tolerance_counts(sensors) -> float:
-    """TIE_ULPS units in the last place of an f32 as large as this tick's encoder counts."""
-    largest = max(abs(sensors.encoder_left), abs(sensors.encoder_right), 1)
-    return TIE_ULPS * 2.0 ** (math.floor(math.log2(largest)) - 23)
-
-
-def _ir_decisions(controller, state_before: int, measured_before: int, side_kp: float) -> list:
-    """(what, value, threshold) of the decisions this tick took on IR distances."""
-    walls = controller.walls
-    motion = controller.motion
-    side, front = walls.side_threshold_mm, walls.front_threshold_mm
-    if state_before == STATE_SENSE_UPDATE:
-        mean = walls.mean_distance_mm
-        return [("left wall", mean[0], side), ("right wall", mean[3], side),
-                ("front wall", 0.5 * (mean[1] + mean[2]), front)]
-    if state_before == STATE_EXECUTE_FORWARD and side_kp > 0.0:
-        now = walls.distance_mm
-        return [("side_kp left wall", now[0], side), ("side_kp right wall", now[3], side)]
-    if state_before != STATE_ALIGN_FRONT or motion.kind != MOTION_ALIGN:
-        return []
-    distance, rotation = motion.align_distance_error_mm, motion.align_rotation_error_mm
-    if measured_before < ALIGN_MEASURE_TICKS:
-        if motion.align_measure_ticks < ALIGN_MEASURE_TICKS:
-            return []
-        return [("ALIGN_FRONT wall", distance + motion.align_target_mm, front),
-                ("ALIGN_FRONT squaring", abs(rotation), ALIGN_SQUARE_MIN_MM)]
-    return [("ALIGN_FRONT distance", abs(distance), ALIGN_TOLERANCE_MM),
-            ("ALIGN_FRONT squareness", abs(rotation) if motion.align_squaring else 0.0,
-             ALIGN_TOLERANCE_MM)]
-
-
-def _tie(controller, sensors, profile_margin, state_before, measured_before, side_kp) -> str:
-    """What this tick decided on a tie (TIE_ULPS, IR_TIE_RELATIVE), or ""."""
-    if profile_margin is not None and profile_margin <= tie_tolerance_counts(sensors):
-        return f"the profile's {profile_margin:.1e} counts from its threshold"
-    scale_mm = max(controller.motion.align_target_mm, 1.0)
-    for what, value, threshold in _ir_decisions(controller, state_before, measured_before,
-                                                side_kp):
-        if abs(value - threshold) <= IR_TIE_RELATIVE * max(threshold, scale_mm):
-            return f"{what} {value - threshold:+.1e} mm from its threshold"
-    return ""
 
 
 def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = None,
@@ -273,7 +179,6 @@ def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = No
     explore = bool(params.pop("explore_until_proven", 1))
     robot = make_robot(maze, seed=0, explore_until_proven=explore, params=ParamStore(params))
     controller = robot.controller
-    seen = _capture(controller.motion)
     ticks: list = []
     starts = [("START_EXPLORE", lambda: controller.start_explore(algorithm, target))]
     if speed_run:
@@ -286,17 +191,12 @@ def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = No
         ticks.append(run)
         ends: list[str] = []
         while len(ticks) < max_ticks:
-            seen["pwm"] = seen["profile"] = None
-            state_before = controller.state
-            measured_before = controller.motion.align_measure_ticks
             tick = robot.tick()
             out = tick.actuators
-            tie = _tie(controller, tick.sensors, seen["profile"], state_before, measured_before,
-                       robot.params["side_kp"])
             ticks.append(Tick(tick.sensors, (out.pwm_left, out.pwm_right),
                               (int(out.mode_left), int(out.mode_right)), controller.state,
                               (controller.cell_x, controller.cell_y, controller.heading),
-                              event_tuples(tick.events), seen["pwm"], tie))
+                              event_tuples(tick.events)))
             ends += [RUN_ENDS[e[0]] for e in ticks[-1].events if e[0] in RUN_ENDS]
             if not robot.run_active:
                 run.result = ends[-1] if ends else None
@@ -470,25 +370,13 @@ def describe(label: str, number: int, python: Tick) -> str:
             f"{ROBOT_STATE.name_of(python.state)} at ({x},{y}) facing {'NESW'[h]})")
 
 
-def _pwm_agrees(board: int, python: int, unrounded: float | None) -> bool:
-    if board == python:
-        return True
-    if unrounded is None or abs(board - python) != 1 or abs(unrounded) > PWM_LIMIT:
-        return False
-    return abs(abs(unrounded - math.floor(unrounded)) - 0.5) <= ROUNDING_MARGIN_PWM
-
-
 def check_tick(where: str, python: Tick, answer, events: list) -> None:
     """The board's answer to one tick against Python's."""
     assert answer.state == python.state, f"{where}: the firmware is in {ROBOT_STATE.name_of(answer.state)}"
     assert (answer.mode_left, answer.mode_right) == python.modes, \
         f"{where}: motor modes {answer.mode_left, answer.mode_right}, Python {python.modes}"
-    unrounded = python.unrounded_pwm or (None, None)
-    assert _pwm_agrees(answer.pwm_left, python.pwm[0], unrounded[0]) and \
-        _pwm_agrees(answer.pwm_right, python.pwm[1], unrounded[1]), \
-        (f"{where}: PWM {answer.pwm_left, answer.pwm_right}, Python {python.pwm}"
-         + (f" (before rounding {unrounded[0]:.4f}, {unrounded[1]:.4f})"
-            if python.unrounded_pwm else ""))
+    assert (answer.pwm_left, answer.pwm_right) == python.pwm, \
+        f"{where}: PWM {answer.pwm_left, answer.pwm_right}, Python {python.pwm}"
     assert events == python.events, f"{where}: events {events}, Python {python.events}"
 
 
@@ -516,32 +404,27 @@ def _check_final_ack(board: HilBoard, running: tuple, label: str) -> None:
 
 @dataclass
 class Replayed:
-    """What a replay compared: ticks, the cells the board entered meanwhile, and why it stopped
-    before the end (`tie`: empty when it compared every tick)."""
+    """What a replay compared: ticks and the cells the board entered meanwhile."""
     ticks: int
     cells: int
-    tie: str = ""
 
 
 def check_coverage(replayed: Replayed, python_ticks: list, min_cells: int) -> None:
-    """The replay compared at least half the run and more than `min_cells` cells (all of the
-    run's when it was not stopped by a tie)."""
-    assert replayed.ticks >= len(python_ticks) // 2 and replayed.cells > min_cells, \
+    """The replay compared every tick of the run, and more than `min_cells` cells (all of the
+    run's)."""
+    assert replayed.ticks == len(python_ticks) and replayed.cells > min_cells, \
         (f"compared {replayed.ticks} of {len(python_ticks)} ticks and {replayed.cells} cells "
-         f"(at least half and more than {min_cells} expected): {replayed.tie}")
-    if not replayed.tie:
-        assert replayed.cells == cells_entered(python_ticks)
+         f"(all and more than {min_cells} expected)")
+    assert replayed.cells == cells_entered(python_ticks)
 
 
 def replay(board: HilBoard, maze, python_ticks: list, params: dict[str, float] | None = None,
            label: str = "") -> Replayed:
     """Feed the board the Python run's frames (recorded with the same `params`); assert equality
-    tick by tick, failures prefixed with `label`. A parting right after a tie (TIE_ULPS) ends the
-    replay with a warning."""
+    tick by tick, failures prefixed with `label`."""
     configure(board, maze, params or default_params())
     cells = 0
     running = None                       # the long command running and its first ACK
-    last_tie, tie = -TIE_TICKS - 1, ""   # the last tick that decided on a tie, and how
     for number, python in enumerate(python_ticks, start=1):
         if isinstance(python, Start):    # the Python side started a run before this tick
             if running is not None:
@@ -554,18 +437,8 @@ def replay(board: HilBoard, maze, python_ticks: list, params: dict[str, float] |
             assert events == python.events, \
                 f"{label}{python.command}: events {events}, Python {python.events}"
             continue
-        if python.tie:
-            last_tie, tie = number, python.tie
         answer, events = board.tick(number, python.sensors, len(python.events))
-        try:
-            check_tick(describe(label, number, python), python, answer, events)
-        except AssertionError as error:
-            if number - last_tie > TIE_TICKS:
-                raise
-            note = (f"{error} -- {number - last_tie} tick(s) after a decision on a tie "
-                    f"({tie}), which f32 may take the other way: replay stopped")
-            warnings.warn(note)
-            return Replayed(number - 1, cells, note)
+        check_tick(describe(label, number, python), python, answer, events)
         cells += sum(1 for e in events if e[0] == CELL_ENTERED)
     board.drain()
     events = event_tuples(board.take(protocol.Event))

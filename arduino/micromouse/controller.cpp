@@ -9,18 +9,15 @@
 
 #define ALL_SIDE_WALLS (WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT)
 
-/* Python's HEADING_THETA_RAD (N, E, S, W), as branches: their constants live in flash, where a
- * const float table would take 16 B of SRAM on the AVR. */
-static __attribute__((noinline)) float heading_theta_rad(uint8_t h) {
-  if (h == 0) return 1.5707963f;
-  if (h == 1) return 0.0f;
-  if (h == 2) return -1.5707963f;
-  return 3.1415927f;
+/* Python's HEADING_THETA_Q32 (N, E, S, W: a quarter turn, 0, three quarters, a half). */
+static uint32_t heading_theta_q32(uint8_t h) {
+  static_assert(QUARTER_TURN_Q32 == 1UL << 30, "a heading is h quarter turns clockwise from North");
+  return (uint32_t)((1 - (int8_t)h) & 3) << 30; /* N = 1, E = 0, S = 3, W = 2 quarter turns CCW */
 }
 
 GoalArea goal_cells_from_params(uint8_t maze_width, uint8_t maze_height) {
   /* goal_x, goal_y, goal_width, goal_height are consecutive parameters, in GoalArea's order: one
-   * float -> integer conversion in a loop instead of four */
+   * load in a loop instead of four */
   static_assert(PARAM_GOAL_Y == PARAM_GOAL_X + 1 && PARAM_GOAL_WIDTH == PARAM_GOAL_X + 2 &&
                 PARAM_GOAL_HEIGHT == PARAM_GOAL_X + 3, "the goal parameters are not consecutive");
   uint8_t fields[4];
@@ -40,23 +37,24 @@ void Controller::mark_visited(uint8_t x, uint8_t y) {
   visited[index >> 3] |= (uint8_t)(1u << (index & 7));
 }
 
-/* (x + 0.5) * CELL_MM is (2x + 1) * CELL_MM / 2, an integer number of mm below 2^24 (exact in
- * f32): one int -> float conversion instead of three float operations per coordinate. */
-static_assert(CELL_MM / 2 == (int16_t)(CELL_MM / 2), "cell_centre_mm needs an even CELL_MM in mm");
-static float cell_centre_mm(uint8_t index) { return (float)((2 * (int16_t)index + 1) * (int16_t)(CELL_MM / 2)); }
+/* (x + 0.5) * CELL_MM = (2x + 1) * CELL_MM / 2 mm, in Q16 */
+static_assert(CELL_MM % 2 == 0, "cell_centre_q16 needs an even CELL_MM in mm");
+static int32_t cell_centre_q16(uint8_t index) {
+  return (int32_t)((2 * (int16_t)index + 1) * (int16_t)(CELL_MM / 2)) << POSE_FRAC_BITS;
+}
 
 void Controller::cell_centre_pose(uint8_t x, uint8_t y, uint8_t h) {
-  odometry.reset(cell_centre_mm(x), cell_centre_mm(y), heading_theta_rad(h & 3));
+  odometry.reset(cell_centre_q16(x), cell_centre_q16(y), heading_theta_q32(h & 3));
 }
 
 void Controller::init() {
-  /* Python builds a new controller: every field whose initial value there is 0, 0.0 or False is
-   * zero bits here (IEEE 0.0f included), so one clear sets them all; the members' own inits and
+  /* Python builds a new controller: every field whose initial value there is 0 or False is
+   * zero bits here, so one clear sets them all; the members' own inits and
    * the non-zero fields follow. The odometry and the wall sensor are all zeros in Python's
    * constructors too (Odometry.init and WallSensor.reset would store the same zeros again). */
   memset(this, 0, sizeof *this);
   /* maze_width, maze_height, goal_*, control_period_ms and explore_until_proven are U8
-   * parameters: param_whole is their value without two float conversions */
+   * parameters: param_whole is their value */
   width = (uint8_t)param_whole(PARAM_MAZE_WIDTH);
   height = (uint8_t)param_whole(PARAM_MAZE_HEIGHT);
   GoalArea goal_cells = goal_cells_from_params(width, height);
@@ -78,8 +76,6 @@ static_assert(offsetof(Motion, pwm_right) == offsetof(Motion, pwm_left) + offset
               offsetof(Motion, mode_left) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_left) &&
               offsetof(Motion, mode_right) == offsetof(Motion, pwm_left) + offsetof(ActuatorFrame, mode_right) &&
               sizeof(ActuatorFrame) == 6, "Motion's outputs are not laid out as an ActuatorFrame");
-static_assert(offsetof(RobotGeometry, mm_per_count) == 0 && offsetof(RobotGeometry, wheel_base_mm) == 4,
-              "the pose geometry is not RobotGeometry's first two fields");
 
 void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   int32_t dt = ticked ? (int32_t)(sensors.time_ms - time_ms) : 0;
@@ -95,7 +91,8 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
   odometry.update_counts(left, right); /* the pose: after_tick() */
   pose_pending = true;
   pose_dt_ms = dt_ms;
-  memcpy(&pose_geometry, &geometry.mm_per_count, sizeof pose_geometry);
+  pose_mm_per_count_q16 = geometry.mm_per_count_q16;
+  pose_turn_per_count_q32 = geometry.turn_per_count_q32;
   walls.update(sensors.ir_raw);
   if (estop_latched) motion.output_brake();
   else run_state_machine(left, right, dt_ms);
@@ -108,9 +105,9 @@ void Controller::tick(const SensorFrame &sensors, ActuatorFrame &out) {
 OUT_OF_LINE_THIS void Controller::after_tick() {
   if (!pose_pending) return;
   pose_pending = false;
-  odometry.update_pose(pose_dt_ms, pose_geometry.mm_per_count, pose_geometry.wheel_base_mm);
+  odometry.update_pose(pose_dt_ms, pose_mm_per_count_q16, pose_turn_per_count_q32);
   if (theta_reset_heading >= 0) { /* _motion_finished after ALIGN_FRONT: square to a real wall */
-    odometry.theta_rad = heading_theta_rad((uint8_t)theta_reset_heading);
+    odometry.theta_q32 = heading_theta_q32((uint8_t)theta_reset_heading);
     theta_reset_heading = -1;
   }
 }
@@ -256,18 +253,19 @@ OUT_OF_LINE_THIS void Controller::start_turn() {
 
 void Controller::start_forward() {
   geometry.load();
-  float max_pwm = param_value(navigator.mode == RUN_SPEED ? PARAM_SPEEDRUN_MAX_PWM : PARAM_PROFILE_MAX_PWM);
+  uint8_t max_pwm = (uint8_t)param_whole(navigator.mode == RUN_SPEED ? PARAM_SPEEDRUN_MAX_PWM : PARAM_PROFILE_MAX_PWM);
   motion.forward_init(pending_cells, max_pwm, odometry.encoder_left, odometry.encoder_right, geometry);
   cells_entered = 0;
   state = STATE_EXECUTE_FORWARD;
 }
 
 void Controller::track_cells() {
-  float cell_counts = geometry.cell_counts;
+  int32_t cell_counts_q4 = geometry.cell_counts_q4;
   while (cells_entered < pending_cells) {
     uint8_t remaining_cells = (uint8_t)(pending_cells - cells_entered);
-    float boundary = motion.target_counts - ((float)remaining_cells - 0.5f) * cell_counts;
-    if (motion.progress_counts < boundary && !motion.is_done()) return;
+    /* the cell boundary: half a cell before the centre of the cell still ahead */
+    int32_t boundary_q4 = motion.target_q4 - (((2 * (int32_t)remaining_cells - 1) * cell_counts_q4) >> 1);
+    if (motion.progress_q4 < boundary_q4 && !motion.is_done()) return;
     enter_next_cell();
   }
 }
@@ -438,8 +436,12 @@ uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t 
 
 /* ---- observable state and events ---- */
 
-int16_t Controller::pd_error() const { return motion.is_active() ? round_to_i16(motion.pd.error) : 0; }
-int16_t Controller::profile_pwm() const { return motion.is_active() ? round_to_i16(motion.profile.pwm) : 0; }
+int16_t Controller::pd_error() const {
+  return motion.is_active() ? (int16_t)round_shift(motion.pd.error_q4, COUNTS_FRAC_BITS) : 0; /* |error| < 2^14 */
+}
+int16_t Controller::profile_pwm() const {
+  return motion.is_active() ? (int16_t)round_shift(motion.profile.pwm_q10, PWM_FRAC_BITS) : 0;
+}
 
 /* out of line: five emits pass it (each inline copy is a 32-bit subtraction of two fields) */
 __attribute__((noinline)) uint32_t Controller::run_duration_ms() const { return time_ms - run_start_ms; }

@@ -127,10 +127,9 @@ class Controller {
   void emit(uint8_t kind, uint16_t count, uint32_t duration_ms);
   void mark_visited(uint8_t x, uint8_t y);
   void cell_centre_pose(uint8_t x, uint8_t y, uint8_t h);
-  /* the geometry of the pending pose update (RobotGeometry's first two fields, copied as one run) */
-  struct PoseGeometry {
-    float mm_per_count, wheel_base_mm;
-  } pose_geometry;
+  /* the geometry of the pending pose update */
+  int32_t pose_mm_per_count_q16;
+  uint32_t pose_turn_per_count_q32;
 };
 
 /* The goal area of the parameters goal_x/y/width/height, clipped to the maze (width 0: empty). */

@@ -1,21 +1,29 @@
-/* geometry.h: wheel and encoder geometry from the board parameters (mirror of
- * emulator/controller/geometry.py): mm per count, counts per cell and per quarter turn. Loaded
- * when a motion starts, so parameters may change between motions. */
+/* geometry.h: wheel and encoder geometry from the board parameters, in integers (mirror of
+ * emulator/controller/geometry.py): mm per count (Q16), counts per cell and per quarter turn
+ * (Q4), the heading change per count of wheel difference (2^-32 turns). Loaded when a motion
+ * starts, so parameters may change between motions; computed again only when one of the three
+ * parameters it comes from changed (the result is the same, the divisions are saved). */
 #ifndef MICROMOUSE_GEOMETRY_H
 #define MICROMOUSE_GEOMETRY_H
 
-#define CELL_MM 180.0f /* classic maze cell pitch (docs/CONVENTIONS.md) */
+#include <stdint.h>
+
+#define CELL_MM 180 /* classic maze cell pitch (docs/CONVENTIONS.md) */
+#define PI_Q13 25736UL /* round(pi * 2^13) */
 
 struct RobotGeometry {
-  /* mm_per_count and wheel_base_mm first and adjacent: the controller copies the pair (the
-   * odometry's geometry) as one run */
-  float mm_per_count;
-  float wheel_base_mm;
-  float cell_counts;         /* encoder counts per cell */
-  float quarter_turn_counts; /* counts each wheel travels in a 90-degree turn in place */
+  int32_t mm_per_count_q16;
+  int32_t cell_counts_q4;         /* encoder counts per cell */
+  int32_t quarter_turn_counts_q4; /* counts each wheel travels in a 90-degree turn in place */
+  uint32_t turn_per_count_q32;    /* heading change per count of (right - left) */
+  /* the parameters of the values above (wheel_diameter_mm, encoder_counts_per_rev, wheel_base_mm) */
+  int32_t loaded_diameter_q10, loaded_base_q10;
+  uint16_t loaded_counts_per_rev;
 
-  /* From the parameters wheel_diameter_mm, encoder_counts_per_rev, wheel_base_mm. */
   void load();
 };
+
+/* floor(mm_per_count_q16 * 2^26 / two_pi_wheel_base_q10), at most 2^32 - 1 (long division). */
+uint32_t turn_fraction_q32(uint32_t mm_per_count_q16, uint32_t two_pi_wheel_base_q10);
 
 #endif /* MICROMOUSE_GEOMETRY_H */

@@ -8,6 +8,7 @@
 #include "app.h"
 #include "board.h"
 #include "config.h"
+#include "fixed_point.h"
 #include "frame_codec.h"
 #include "params.h"
 #include "protocol_generated.h"
@@ -297,21 +298,17 @@ static NOINLINE void send_telemetry() {
   m.heading = c.heading;
   m.flags = (uint8_t)(c.wall_flags() | (c.estop_latched ? 8 : 0) | (app_mode() == BOARD_MODE_HIL ? 16 : 0) |
                       (c.motion_active() ? 32 : 0));
-  /* x, y, theta and the two encoder counts are runs of equal fields on both sides: one copy
-   * loop each instead of a load and a store per byte (the asserts keep the layouts in step) */
-  static_assert(offsetof(Odometry, y_mm) == offsetof(Odometry, x_mm) + 4 &&
-                    offsetof(Odometry, theta_rad) == offsetof(Odometry, x_mm) + 8,
-                "Odometry: x_mm, y_mm, theta_rad in a row");
-  static_assert(offsetof(TelemetryMsg, pose_y_mm) == offsetof(TelemetryMsg, pose_x_mm) + 4 &&
-                    offsetof(TelemetryMsg, pose_theta_rad) == offsetof(TelemetryMsg, pose_x_mm) + 8,
-                "TelemetryMsg: the pose in a row");
-  memcpy(&m.pose_x_mm, &c.odometry.x_mm, 3 * sizeof(float));
+  /* the pose as f32 bits, from the odometry's integers; the two encoder counts are a run of
+   * equal fields on both sides: one copy loop (the assert keeps the layouts in step) */
+  m.pose_x_mm = f32_bits_from_fixed(c.odometry.x_q16, POSE_FRAC_BITS);
+  m.pose_y_mm = f32_bits_from_fixed(c.odometry.y_q16, POSE_FRAC_BITS);
+  m.pose_theta_rad = theta_rad_f32_bits(c.odometry.theta_q32);
   static_assert(offsetof(SensorFrame, encoder_right) == offsetof(SensorFrame, encoder_left) + 4 &&
                     offsetof(TelemetryMsg, encoder_right) == offsetof(TelemetryMsg, encoder_left) + 4,
                 "encoder_left, encoder_right in a row");
   memcpy(&m.encoder_left, &s.encoder_left, 2 * sizeof(int32_t));
-  m.speed_left_mm_s = round_to_i16(c.odometry.speed_left_mm_s);
-  m.speed_right_mm_s = round_to_i16(c.odometry.speed_right_mm_s);
+  m.speed_left_mm_s = (int16_t)clamp_i32(c.odometry.speed_left_mm_s, -32767, 32767);
+  m.speed_right_mm_s = (int16_t)clamp_i32(c.odometry.speed_right_mm_s, -32767, 32767);
   m.pwm_left = app_actuators.pwm_left;
   m.pwm_right = app_actuators.pwm_right;
   m.profile_pwm = c.profile_pwm();
@@ -391,10 +388,10 @@ static NOINLINE bool send_param_value(uint8_t index) {
   m.index = index;
   m.count = PARAM_COUNT;
   m.type = info.type;
-  m.value = param_value(index);
-  m.min = info.min_value;
-  m.max = info.max_value;
-  m.default_ = info.default_value;
+  m.value = param_value_f32_bits(index);
+  m.min = info.min_bits;
+  m.max = info.max_bits;
+  m.default_ = info.default_bits;
   strncpy_P(m.unit, info.unit, sizeof m.unit);
   param_name(index, m.name);
   return send_message(MSG_PARAM_VALUE, m, param_value_pack);
@@ -546,7 +543,7 @@ static void handle_command(const uint8_t *payload) {
       return; /* the final ACK follows the last sample */
     case COMMAND_SET_TELEMETRY_RATE:
       if (m.arg_value > 1000) { result = RESULT_OUT_OF_RANGE; detail = 4; break; }
-      result = param_set(PARAM_TELEMETRY_RATE_HZ, (float)m.arg_value);
+      result = param_set_whole(PARAM_TELEMETRY_RATE_HZ, m.arg_value);
       link_state.next_telemetry_ms = 0;
       break;
     case COMMAND_SET_MODE: result = app_set_mode(m.arg_a); if (result == RESULT_OUT_OF_RANGE) detail = 1; break;

@@ -1,61 +1,31 @@
 /* motion.cpp: see motion.h (each method is the Python method of the same name, without the
- * leading underscore). */
+ * leading underscore; the same integer operations in the same order). */
 #include "motion.h"
 #include "config.h"
-#include <math.h>
 #include <string.h>
 #include "params.h"
 
-/* int(round(value)) with the result saturated to +-limit (limit_bits: the bits of (float)limit);
- * NaN: 0. One integer magnitude test (profile.h: float_bits) instead of two soft-float
- * comparisons; lrint rounds half to even in the default rounding mode (avr-libc always), as
- * Python's round(). */
-static __attribute__((noinline)) int16_t round_saturated(float value, int16_t limit, uint32_t limit_bits) {
-  uint32_t magnitude = magnitude_bits(value);
-  if (magnitude > limit_bits) { /* |value| > limit, or NaN */
-    if (magnitude > NAN_MAGNITUDE_BITS_ABOVE) return 0;
-    return float_bits(value) >> 31 ? (int16_t)-limit : limit;
-  }
-  return (int16_t)lrintf(value);
+int16_t clamp_pwm(int32_t value_q10) {
+  return (int16_t)clamp_i32(round_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT);
 }
-
-int16_t round_to_i16(float value) { return round_saturated(value, 32767, float_bits(32767.0f)); }
-
-int16_t clamp_pwm(float value) { return round_saturated(value, PWM_LIMIT, float_bits((float)PWM_LIMIT)); }
 
 /* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
- * _magnitude_floor; limit and floor are positive). The magnitude tests compare bits (profile.h:
- * float_bits): 0 < m < floor as one unsigned test of m - 1 (m = 0 wraps to the largest). */
-static __attribute__((noinline)) float magnitude_floor(float value, float floor, float limit) {
-  uint32_t magnitude = magnitude_bits(value);
-  float result;
-  if (magnitude > NAN_MAGNITUDE_BITS_ABOVE) return value; /* NaN: every comparison is false */
-  if (magnitude > float_bits(limit)) result = limit;
-  else if (magnitude - 1 < float_bits(floor) - 1) result = floor;
-  else return value;
-  /* value is a non-zero number here: value < 0 is its sign bit */
-  return float_bits(value) >> 31 ? -result : result;
-}
-
-/* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
-static __attribute__((noinline)) float smoothed(float average, float sample) {
-  return average + ALIGN_FILTER * (sample - average);
-}
-
-__attribute__((noinline)) float counts_halved(int32_t counts, uint8_t halvings) {
-  float value = (float)counts;
-  if (counts == 0) return value;
-  /* |value| >= 1: lowering the exponent field by <= 2 stays far from the denormals (two constant
-   * steps: a variable 32-bit shift would be a loop on the AVR) */
-  uint32_t bits = float_bits(value) - (halvings == 2 ? 2UL << 23 : 1UL << 23);
-  memcpy(&value, &bits, sizeof value);
+ * _magnitude_floor; limit and floor are positive). */
+static __attribute__((noinline)) int32_t magnitude_floor(int32_t value, int32_t floor, int32_t limit) {
+  if (value > limit) return limit;
+  if (value < -limit) return -limit;
+  if (value > 0 && value < floor) return floor;
+  if (value < 0 && value > -floor) return -floor;
   return value;
 }
 
-static_assert(BRAKE_LEAD_TICKS == 0.5f, "forward() and turn() form speed * BRAKE_LEAD_TICKS as a halving");
+/* average += ALIGN_FILTER * (sample - average): one out-of-line copy for both errors */
+static __attribute__((noinline)) int32_t smoothed(int32_t average_q4, int32_t sample_q4) {
+  return average_q4 + (((sample_q4 - average_q4) * ALIGN_FILTER_Q10) >> 10);
+}
 
 void Motion::init() {
-  /* Python's constructor: all but four fields start at 0, 0.0 or False, which are zero bits. */
+  /* Python's constructor: all but four fields start at 0 or False, which are zero bits. */
   memset(this, 0, sizeof *this);
   kind = MOTION_NONE;
   stage = STAGE_DONE;
@@ -65,8 +35,8 @@ void Motion::init() {
 }
 
 void Motion::set_references(int32_t encoder_left, int32_t encoder_right) {
-  heading_reference_counts = (float)(encoder_left - encoder_right);
-  distance_reference_counts = half_counts(encoder_left + encoder_right);
+  heading_reference_q4 = counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS);
+  distance_reference_q4 = counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1);
 }
 
 /* out of line: the three *_init start with it (LTO would copy it into each) */
@@ -75,7 +45,7 @@ __attribute__((noinline)) void Motion::begin(uint8_t new_kind, int32_t encoder_l
   stage = STAGE_RUN;
   start_left = encoder_left;
   start_right = encoder_right;
-  progress_counts = 0.0f;
+  progress_q4 = 0;
   brake_ticks = still_ticks = 0;
   stall_ms = 0;
   elapsed_ms = 0;
@@ -84,38 +54,40 @@ __attribute__((noinline)) void Motion::begin(uint8_t new_kind, int32_t encoder_l
   pd.reset();
 }
 
-void Motion::forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, int32_t encoder_right,
+void Motion::forward_init(uint8_t cells, uint8_t max_pwm, int32_t encoder_left, int32_t encoder_right,
                           const RobotGeometry &geometry) {
   begin(MOTION_FORWARD, encoder_left, encoder_right);
-  distance_reference_counts += (float)cells * geometry.cell_counts;
-  target_counts = distance_reference_counts - half_counts(encoder_left + encoder_right);
+  distance_reference_q4 = wrap_add(distance_reference_q4, (int32_t)cells * geometry.cell_counts_q4);
+  target_q4 = wrap_sub(distance_reference_q4, counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1));
   init_profile(max_pwm);
 }
 
-void Motion::init_profile(float max_pwm) {
-  profile.init(target_counts, param_value(PARAM_PROFILE_START_PWM), max_pwm,
-               param_value(PARAM_PROFILE_ACCEL_PWM), param_value(PARAM_PROFILE_DECEL_PWM),
-               param_value(PARAM_PROFILE_DECEL_COUNTS));
+void Motion::init_profile(uint8_t max_pwm) {
+  profile.init(target_q4, (int32_t)param_whole(PARAM_PROFILE_START_PWM) << PWM_FRAC_BITS,
+               (int32_t)max_pwm << PWM_FRAC_BITS, param_value(PARAM_PROFILE_ACCEL_PWM),
+               param_value(PARAM_PROFILE_DECEL_PWM),
+               (int32_t)param_whole(PARAM_PROFILE_DECEL_COUNTS) << COUNTS_FRAC_BITS);
 }
 
 void Motion::turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
                        const RobotGeometry &geometry) {
   begin(MOTION_TURN, encoder_left, encoder_right);
-  /* 2.0 * quarter_turns and 0.5 * turn_sign are exact small numbers: formed without float ops */
-  heading_reference_counts += (float)(2 * quarter_turns) * geometry.quarter_turn_counts;
+  heading_reference_q4 = wrap_add(heading_reference_q4, 2 * (int32_t)quarter_turns * geometry.quarter_turn_counts_q4);
   turn_sign = quarter_turns > 0 ? 1 : -1;
-  float difference_now = (float)(encoder_left - encoder_right);
-  target_counts = (turn_sign > 0 ? 0.5f : -0.5f) * (heading_reference_counts - difference_now);
-  init_profile(param_value(PARAM_TURN_MAX_PWM));
+  int32_t difference_now_q4 = counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS);
+  int32_t still_to_turn_q4 = wrap_sub(heading_reference_q4, difference_now_q4);
+  if (turn_sign < 0) still_to_turn_q4 = wrap_neg(still_to_turn_q4);
+  target_q4 = still_to_turn_q4 >> 1;
+  init_profile((uint8_t)param_whole(PARAM_TURN_MAX_PWM));
 }
 
 void Motion::align_init(int32_t encoder_left, int32_t encoder_right) {
   begin(MOTION_ALIGN, encoder_left, encoder_right);
   align_measure_ticks = 0;
-  align_distance_error_mm = align_rotation_error_mm = 0.0f;
+  align_distance_error_q4 = align_rotation_error_q4 = 0;
   align_squaring = false;
-  align_target_mm = param_value(PARAM_ALIGN_FRONT_TARGET_MM);
-  profile.pwm = 0.0f;
+  align_target_q4 = (int16_t)param_value(PARAM_ALIGN_FRONT_TARGET_MM);
+  profile.pwm_q10 = 0;
   profile.phase = PROFILE_DONE;
 }
 
@@ -140,82 +112,80 @@ void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_l
 
 void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                      const WallSensor &walls) {
-  if (profile_done((encoder_left - start_left) + (encoder_right - start_right), delta_left + delta_right)) return;
-  float pwm = profile.pwm;
-  float error = (float)(encoder_left - encoder_right) - heading_reference_counts;
-  float correction = pd.update(error, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
-  float side_kp = param_value(PARAM_SIDE_KP);
-  /* side_kp > 0 from its bits: a parameter is never NaN (param_set and the EEPROM check refuse it),
-   * so a positive signed view of the bits is exactly a positive value */
-  if ((int32_t)float_bits(side_kp) > 0) { /* _side_error_mm: both side walls seen */
-    float left = walls.distance_mm(IR_LEFT), right = walls.distance_mm(IR_RIGHT);
-    float threshold = walls.side_threshold_mm();
-    /* the threshold parameter is >= 10 mm (> 0) and distances are never NaN: below() is exact */
-    if (below(left, threshold) && below(right, threshold)) correction += side_kp * (0.5f * (left - right));
+  int32_t travelled = wrap_add(wrap_sub(encoder_left, start_left), wrap_sub(encoder_right, start_right));
+  if (profile_done(travelled, wrap_add(delta_left, delta_right))) return;
+  int32_t pwm_q10 = profile.pwm_q10;
+  int32_t error_q4 = wrap_sub(counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS), heading_reference_q4);
+  int32_t correction_q10 = pd.update(error_q4, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
+  int32_t side_kp_q10 = param_value(PARAM_SIDE_KP);
+  if (side_kp_q10 > 0) { /* both side walls seen: steer to the middle */
+    int16_t left_q4 = walls.distance_q4(IR_LEFT), right_q4 = walls.distance_q4(IR_RIGHT);
+    int16_t threshold_q4 = walls.side_threshold_q4();
+    if (left_q4 < threshold_q4 && right_q4 < threshold_q4)
+      correction_q10 += (side_kp_q10 * (int32_t)(left_q4 - right_q4)) >> (GAIN_DISTANCE_SHIFT + 1);
   }
-  output_drive(pwm - correction, pwm + correction);
+  output_drive(pwm_q10 - correction_q10, pwm_q10 + correction_q10);
 }
 
-/* The profile step that starts forward and turn: progress_counts = 0.5 * travelled_sum, the speed
- * 0.5 * speed_sum clipped at 0 (speed < 0.0 exactly when the sum is < 0), the brake lead
- * speed * BRAKE_LEAD_TICKS = speed_sum / 4 (exact). True (and the brake entered) when the profile
- * is done; otherwise the profile's pwm is what update returned. */
+/* The profile step that starts forward and turn: progress = half the travelled sum, the speed
+ * half the speed sum clipped to 0..SPEED_LIMIT_Q4, the brake lead half the speed. True (and the
+ * brake entered) when the profile is done. */
 OUT_OF_LINE_THIS bool Motion::profile_done(int32_t travelled_sum, int32_t speed_sum) {
-  progress_counts = half_counts(travelled_sum);
-  if (speed_sum < 0) speed_sum = 0;
-  profile.update(progress_counts, half_counts(speed_sum), counts_halved(speed_sum, 2));
+  progress_q4 = counts_q4(travelled_sum, COUNTS_FRAC_BITS - 1);
+  int32_t speed_q4 = clamp_i32(speed_sum, 0, SPEED_LIMIT_Q4 >> (COUNTS_FRAC_BITS - 1)) << (COUNTS_FRAC_BITS - 1);
+  profile.update(progress_q4, speed_q4, speed_q4 >> BRAKE_LEAD_SHIFT);
   if (profile.phase != PROFILE_DONE) return false;
   enter_brake();
   return true;
 }
 
 void Motion::turn(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right) {
-  int32_t left_counts = encoder_left - start_left, right_counts = encoder_right - start_right;
-  int32_t turned = left_counts - right_counts;
-  int32_t drift_counts = left_counts + right_counts;
-  int32_t speed_difference = delta_left - delta_right;
-  if (turn_sign < 0) { /* sign * x without a multiplication */
-    turned = -turned;
-    speed_difference = -speed_difference;
+  int32_t left_counts = wrap_sub(encoder_left, start_left), right_counts = wrap_sub(encoder_right, start_right);
+  int32_t turned = wrap_sub(left_counts, right_counts);
+  int32_t drift_sum = wrap_add(left_counts, right_counts);
+  int32_t speed_difference = wrap_sub(delta_left, delta_right);
+  if (turn_sign < 0) {
+    turned = wrap_neg(turned);
+    speed_difference = wrap_neg(speed_difference);
   }
   if (profile_done(turned, speed_difference)) return;
-  float pwm = profile.pwm;
-  float drift = half_counts(drift_counts);
-  float correction = pd.update(drift, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
-  float signed_pwm = turn_sign > 0 ? pwm : -pwm;
-  output_drive(signed_pwm - correction, -signed_pwm - correction);
+  int32_t pwm_q10 = profile.pwm_q10;
+  int32_t drift_q4 = counts_q4(drift_sum, COUNTS_FRAC_BITS - 1);
+  int32_t correction_q10 = pd.update(drift_q4, param_value(PARAM_KP_ROTATION), param_value(PARAM_KD_ROTATION));
+  int32_t signed_pwm_q10 = turn_sign > 0 ? pwm_q10 : -pwm_q10;
+  output_drive(signed_pwm_q10 - correction_q10, -signed_pwm_q10 - correction_q10);
 }
 
 void Motion::align(const WallSensor &walls) {
-  float front_left = walls.distance_mm(IR_FRONT_LEFT);
-  float front_right = walls.distance_mm(IR_FRONT_RIGHT);
-  float distance_error = 0.5f * (front_left + front_right) - align_target_mm;
-  float rotation_error = front_right - front_left; /* > 0: turned clockwise, rotate left */
+  int16_t front_left_q4 = walls.distance_q4(IR_FRONT_LEFT);
+  int16_t front_right_q4 = walls.distance_q4(IR_FRONT_RIGHT);
+  int32_t distance_error_q4 = (((int32_t)front_left_q4 + front_right_q4) >> 1) - align_target_q4;
+  int32_t rotation_error_q4 = (int32_t)front_right_q4 - front_left_q4; /* > 0: turned clockwise, rotate left */
   if (align_measure_ticks < ALIGN_MEASURE_TICKS) {
-    align_distance_error_mm += distance_error / ALIGN_MEASURE_TICKS;
-    align_rotation_error_mm += rotation_error / ALIGN_MEASURE_TICKS;
+    align_distance_error_q4 += distance_error_q4;
+    align_rotation_error_q4 += rotation_error_q4;
     align_measure_ticks++;
     output_brake();
-    if (align_measure_ticks == ALIGN_MEASURE_TICKS) {
-      float mean_distance_mm = align_distance_error_mm + align_target_mm;
-      if (at_most(walls.front_threshold_mm(), mean_distance_mm)) { /* >=; the threshold is >= 10 mm */
+    if (align_measure_ticks == ALIGN_MEASURE_TICKS) { /* the sums become the means */
+      align_distance_error_q4 >>= ALIGN_MEASURE_SHIFT;
+      align_rotation_error_q4 >>= ALIGN_MEASURE_SHIFT;
+      int32_t mean_distance_q4 = align_distance_error_q4 + align_target_q4;
+      if (mean_distance_q4 >= walls.front_threshold_q4()) {
         enter_brake(); /* no wall in front: nothing to align on */
         return;
       }
-      float rotation_mm = align_rotation_error_mm;
-      /* > 5 or < -5, from the bits (profile.h): the distances are clamped to 0..1000 mm, never NaN */
-      align_squaring = magnitude_bits(rotation_mm) > float_bits(ALIGN_SQUARE_MIN_MM);
+      int32_t rotation_q4 = align_rotation_error_q4;
+      align_squaring = rotation_q4 > ALIGN_SQUARE_MIN_Q4 || rotation_q4 < -ALIGN_SQUARE_MIN_Q4;
     }
     return;
   }
-  align_distance_error_mm = smoothed(align_distance_error_mm, distance_error);
-  align_rotation_error_mm = smoothed(align_rotation_error_mm, rotation_error);
-  float distance_f = align_distance_error_mm;
-  float rotation_f = align_squaring ? align_rotation_error_mm : 0.0f;
-  pd.error = rotation_f;
-  /* -1.5 <= x <= 1.5, from the bits (profile.h; NaN would be false either way) */
-  bool distance_ok = magnitude_bits(distance_f) <= float_bits(ALIGN_TOLERANCE_MM);
-  bool rotation_ok = magnitude_bits(rotation_f) <= float_bits(ALIGN_TOLERANCE_MM);
+  align_distance_error_q4 = smoothed(align_distance_error_q4, distance_error_q4);
+  align_rotation_error_q4 = smoothed(align_rotation_error_q4, rotation_error_q4);
+  int32_t distance_q4 = align_distance_error_q4;
+  int32_t rotation_q4 = align_squaring ? align_rotation_error_q4 : 0;
+  pd.error_q4 = rotation_q4;
+  bool distance_ok = distance_q4 >= -ALIGN_TOLERANCE_Q4 && distance_q4 <= ALIGN_TOLERANCE_Q4;
+  bool rotation_ok = rotation_q4 >= -ALIGN_TOLERANCE_Q4 && rotation_q4 <= ALIGN_TOLERANCE_Q4;
   if (distance_ok && rotation_ok) {
     settled_ticks++;
     if (settled_ticks >= ALIGN_SETTLE_TICKS) {
@@ -230,11 +200,13 @@ void Motion::align(const WallSensor &walls) {
     enter_brake();
     return;
   }
-  float gain = param_value(PARAM_ALIGN_KP);
-  float forward_pwm = distance_ok ? 0.0f : magnitude_floor(gain * distance_f, ALIGN_MIN_PWM, ALIGN_MAX_PWM);
-  float rotate = rotation_ok ? 0.0f : magnitude_floor(gain * rotation_f, ALIGN_MIN_PWM, ALIGN_MAX_PWM);
-  profile.pwm = forward_pwm;
-  output_drive(forward_pwm - rotate, forward_pwm + rotate);
+  int32_t gain_q10 = param_value(PARAM_ALIGN_KP);
+  int32_t forward_q10 =
+      distance_ok ? 0 : magnitude_floor((gain_q10 * distance_q4) >> GAIN_DISTANCE_SHIFT, ALIGN_MIN_PWM_Q10, ALIGN_MAX_PWM_Q10);
+  int32_t rotate_q10 =
+      rotation_ok ? 0 : magnitude_floor((gain_q10 * rotation_q4) >> GAIN_DISTANCE_SHIFT, ALIGN_MIN_PWM_Q10, ALIGN_MAX_PWM_Q10);
+  profile.pwm_q10 = forward_q10;
+  output_drive(forward_q10 - rotate_q10, forward_q10 + rotate_q10);
 }
 
 void Motion::watch_stall(int32_t delta_left, int32_t delta_right, uint16_t dt_ms) {
@@ -253,7 +225,7 @@ void Motion::watch_stall(int32_t delta_left, int32_t delta_right, uint16_t dt_ms
 void Motion::enter_brake() {
   stage = STAGE_BRAKE;
   brake_ticks = still_ticks = 0;
-  profile.pwm = 0.0f;
+  profile.pwm_q10 = 0;
   output_brake();
 }
 
@@ -268,14 +240,15 @@ void Motion::brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_le
 void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
   stage = STAGE_DONE;
   if (kind == MOTION_TURN || kind == MOTION_ALIGN) {
-    distance_reference_counts = half_counts(encoder_left + encoder_right);
-    if (kind == MOTION_ALIGN && align_squaring) heading_reference_counts = (float)(encoder_left - encoder_right);
+    distance_reference_q4 = counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1);
+    if (kind == MOTION_ALIGN && align_squaring)
+      heading_reference_q4 = counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS);
   }
 }
 
-void Motion::output_drive(float left, float right) {
-  pwm_left = clamp_pwm(left);
-  pwm_right = clamp_pwm(right);
+void Motion::output_drive(int32_t left_q10, int32_t right_q10) {
+  pwm_left = clamp_pwm(left_q10);
+  pwm_right = clamp_pwm(right_q10);
   mode_left = mode_right = MOTOR_DRIVE;
 }
 

@@ -3,12 +3,14 @@
  * Stages RUN (the profile and the PD drive), BRAKE (SHORT_BRAKE until the wheels stood still for
  * BRAKE_STILL_TICKS or BRAKE_MAX_TICKS passed), DONE. Forward, turn in place, ALIGN_FRONT, brake.
  * The references carry each motion's residual error into the next (docs/CONTROLLER.md):
- * heading_reference_counts (the encoder difference the robot should have) and
- * distance_reference_counts (the mean count where the current straight should end). */
+ * heading_reference_q4 (the encoder difference the robot should have) and
+ * distance_reference_q4 (the mean count where the current straight should end), Q4 counts.
+ * PWM is Q10 until the output (clamp_pwm), ALIGN_FRONT's distances Q4 mm. */
 #ifndef MICROMOUSE_MOTION_H
 #define MICROMOUSE_MOTION_H
 
 #include <stdint.h>
+#include "fixed_point.h"
 #include "geometry.h"
 #include "pd.h"
 #include "profile.h"
@@ -29,54 +31,54 @@
 #define STAGE_BRAKE 1
 #define STAGE_DONE 2
 
-#define BRAKE_LEAD_TICKS 0.5f /* forward/turn form speed * 0.5 exactly as counts_halved(.., 2) */
+#define BRAKE_LEAD_SHIFT 1 /* brake half a tick of travel before the target: speed >> 1 */
 #define BRAKE_STILL_TICKS 2
 #define BRAKE_MAX_TICKS 25
 #define STALL_MS 1000
 
 #define ALIGN_MEASURE_TICKS 8
-#define ALIGN_SQUARE_MIN_MM 5.0f
-#define ALIGN_TOLERANCE_MM 1.5f
+#define ALIGN_MEASURE_SHIFT 3 /* log2(ALIGN_MEASURE_TICKS) */
+#define ALIGN_SQUARE_MIN_Q4 (5 << 4)
+#define ALIGN_TOLERANCE_Q4 24 /* 1.5 mm */
 #define ALIGN_SETTLE_TICKS 3
 #define ALIGN_TIMEOUT_MS 1500
-#define ALIGN_MAX_PWM 50.0f
-#define ALIGN_MIN_PWM 22.0f
-#define ALIGN_FILTER 0.35f
+#define ALIGN_MAX_PWM_Q10 (50L << PWM_FRAC_BITS)
+#define ALIGN_MIN_PWM_Q10 (22L << PWM_FRAC_BITS)
+#define ALIGN_FILTER_Q10 358 /* 0.35 */
+/* gain (Q10) * distance (Q4) is Q14; a PWM is Q10 */
+#define GAIN_DISTANCE_SHIFT (GAIN_FRAC_BITS + DISTANCE_FRAC_BITS - PWM_FRAC_BITS)
+/* The profile's speed input is held to this (2,048 counts per tick). */
+#define SPEED_LIMIT_Q4 ((int32_t)(1L << 15) - 1)
 
-/* int(round(value)) (round half to even, as Python), saturated to +-32767. */
-int16_t round_to_i16(float value);
-/* int(round(value)) clamped to +-PWM_LIMIT (round half to even, as Python). */
-int16_t clamp_pwm(float value);
-
-/* counts * 0.5^halvings (halvings 1 or 2) as f32, for sums and differences of encoder counts:
- * the same f32 as 0.5f * (float)counts (exact below 2^24 counts), with the halving done in the
- * exponent field instead of a soft-float multiplication. half_counts: Python's 0.5 * (a + b). */
-float counts_halved(int32_t counts, uint8_t halvings);
-static inline float half_counts(int32_t counts) { return counts_halved(counts, 1); }
+/* A Q10 PWM as the motor's whole PWM: rounded (halves up), clamped to +-PWM_LIMIT. */
+int16_t clamp_pwm(int32_t value_q10);
+/* A sum of encoder counts times 2^shift (the Q4 of counts, or of half their sum), wrapping. */
+static inline int32_t counts_q4(int32_t counts_sum, uint8_t shift) { return wrap_shl(counts_sum, shift); }
 
 struct Motion {
   uint8_t kind;  /* MOTION_* */
   uint8_t stage; /* STAGE_* */
   TrapezoidProfile profile;
   PdController pd;
-  float heading_reference_counts;
-  float distance_reference_counts;
+  int32_t heading_reference_q4;
+  int32_t distance_reference_q4;
   int32_t start_left, start_right;
-  float target_counts;   /* forward: mean counts to travel; turn: arc counts per wheel */
-  float progress_counts;
+  int32_t target_q4;     /* forward: mean counts to travel; turn: arc counts per wheel */
+  int32_t progress_q4;
   int8_t turn_sign;      /* +1 clockwise (right), -1 counter-clockwise (left) */
   uint8_t brake_ticks, still_ticks, settled_ticks, align_measure_ticks;
   uint16_t stall_ms;
   uint32_t elapsed_ms;
   bool stalled;
   bool align_squaring;
-  float align_distance_error_mm, align_rotation_error_mm, align_target_mm;
+  int32_t align_distance_error_q4, align_rotation_error_q4; /* sums while measuring, then means */
+  int16_t align_target_q4;
   int16_t pwm_left, pwm_right;
   uint8_t mode_left, mode_right;
 
   void init(); /* Python's constructor */
   void set_references(int32_t encoder_left, int32_t encoder_right);
-  void forward_init(uint8_t cells, float max_pwm, int32_t encoder_left, int32_t encoder_right,
+  void forward_init(uint8_t cells, uint8_t max_pwm, int32_t encoder_left, int32_t encoder_right,
                     const RobotGeometry &geometry);
   /* quarter_turns: +1 right, -1 left, +2 about (clockwise). */
   void turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
@@ -92,7 +94,7 @@ struct Motion {
  private:
   void begin(uint8_t new_kind, int32_t encoder_left, int32_t encoder_right);
   /* profile.init over target_counts with the profile parameters (forward_init, turn_init) */
-  void init_profile(float max_pwm);
+  void init_profile(uint8_t max_pwm);
   void forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                const WallSensor &walls);
   bool profile_done(int32_t travelled_sum, int32_t speed_sum);
@@ -102,7 +104,7 @@ struct Motion {
   void enter_brake();
   void brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right);
   void finish(int32_t encoder_left, int32_t encoder_right);
-  void output_drive(float left, float right);
+  void output_drive(int32_t left_q10, int32_t right_q10);
 };
 
 #endif /* MICROMOUSE_MOTION_H */

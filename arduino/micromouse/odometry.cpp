@@ -1,29 +1,56 @@
 /* odometry.cpp: see odometry.h. */
 #include "odometry.h"
 #include "config.h"
-#include <math.h>
 #include <string.h>
+#include "fixed_point.h"
+#include "ir_tables.h"
 
-#define TWO_PI_F 6.2831853f
-#define PI_F 3.14159265f
+#ifndef pgm_read_word
+#define pgm_read_word(address) (*(const uint16_t *)(address))
+#endif
 
-float wrap_angle_rad(float angle_rad) {
-  while (angle_rad > PI_F) angle_rad -= TWO_PI_F;
-  while (angle_rad < -PI_F) angle_rad += TWO_PI_F;
-  return angle_rad;
+int16_t sine_q14(uint32_t angle_q32) {
+  uint16_t a16 = (uint16_t)(angle_q32 >> 16);
+  uint8_t quadrant = (uint8_t)(a16 >> 14);
+  uint16_t r = a16 & 0x3FFF;
+  if (quadrant & 1) r = (uint16_t)(0x4000 - r);
+  uint8_t i = (uint8_t)(r >> 8);
+  uint8_t frac = (uint8_t)r;
+  int16_t value = (int16_t)pgm_read_word(&SINE_Q14[i]);
+  if (frac) {
+    int16_t next = (int16_t)pgm_read_word(&SINE_Q14[i + 1]);
+    value = (int16_t)(value + (((int32_t)(next - value) * frac) >> 8));
+  }
+  return (quadrant & 2) ? (int16_t)-value : value;
+}
+
+int32_t wheel_speed_mm_s(int32_t delta_counts, int32_t mm_per_count_q16, uint16_t dt_ms) {
+  uint32_t magnitude = delta_counts < 0 ? 0UL - (uint32_t)delta_counts : (uint32_t)delta_counts;
+  if (magnitude > (uint32_t)ODOMETRY_DELTA_LIMIT_COUNTS) magnitude = ODOMETRY_DELTA_LIMIT_COUNTS;
+  uint64_t mm_q6_wide = ((uint64_t)magnitude * (uint32_t)mm_per_count_q16) >> 10;
+  uint32_t mm_q6 = mm_q6_wide > SPEED_MM_Q6_LIMIT ? SPEED_MM_Q6_LIMIT : (uint32_t)mm_q6_wide;
+  int32_t speed = (int32_t)(((mm_q6 * 1000UL) / dt_ms + 32) >> 6);
+  return delta_counts < 0 ? -speed : speed;
+}
+
+#define PI_Q29 1686629713LL /* round(pi * 2^29) */
+
+uint32_t theta_rad_f32_bits(uint32_t theta_q32) {
+  int64_t rad_q29 = ((int64_t)(int32_t)theta_q32 * PI_Q29) >> 31; /* the signed turn_q32 is +-pi */
+  return f32_bits_from_fixed((int32_t)rad_q29, 29);
 }
 
 void Odometry::init() {
-  memset(this, 0, sizeof *this); /* Python's constructor: every field 0, 0.0 or False (zero bits) */
+  memset(this, 0, sizeof *this); /* Python's constructor: every field 0 or False */
 }
 
-void Odometry::reset(float x, float y, float theta) {
-  x_mm = x;
-  y_mm = y;
-  theta_rad = theta;
+void Odometry::reset(int32_t x, int32_t y, uint32_t theta) {
+  x_q16 = x;
+  y_q16 = y;
+  theta_q32 = theta;
 }
 
-/* OUT_OF_LINE_THIS (config.h): four int32 fields through this (-18 B) */
+/* OUT_OF_LINE_THIS (config.h): four int32 fields through this */
 OUT_OF_LINE_THIS void Odometry::update_counts(int32_t left, int32_t right) {
   if (!primed) {
     encoder_left = left;
@@ -31,29 +58,30 @@ OUT_OF_LINE_THIS void Odometry::update_counts(int32_t left, int32_t right) {
     primed = true;
   }
   // modular differences: a counter that wraps (or a wild HIL value) must not overflow int32_t
-  delta_left_counts = (int32_t)((uint32_t)left - (uint32_t)encoder_left);
-  delta_right_counts = (int32_t)((uint32_t)right - (uint32_t)encoder_right);
+  delta_left_counts = wrap_sub(left, encoder_left);
+  delta_right_counts = wrap_sub(right, encoder_right);
   encoder_left = left;
   encoder_right = right;
 }
 
-void Odometry::update_pose(uint16_t dt_ms, float mm_per_count, float wheel_base_mm) {
-  float left_mm = (float)delta_left_counts * mm_per_count;
-  float right_mm = (float)delta_right_counts * mm_per_count;
+void Odometry::update_pose(uint16_t dt_ms, int32_t mm_per_count_q16, uint32_t turn_per_count_q32) {
+  int32_t left = delta_left_counts, right = delta_right_counts;
   if (dt_ms > 0) {
-    speed_left_mm_s = left_mm * 1000.0f / dt_ms;
-    speed_right_mm_s = right_mm * 1000.0f / dt_ms;
+    speed_left_mm_s = wheel_speed_mm_s(left, mm_per_count_q16, dt_ms);
+    speed_right_mm_s = wheel_speed_mm_s(right, mm_per_count_q16, dt_ms);
   }
-  if (delta_left_counts == 0 && delta_right_counts == 0) return;
-  float dtheta = (right_mm - left_mm) / wheel_base_mm;
-  float mid_theta = theta_rad + 0.5f * dtheta;
-  float distance_mm = 0.5f * (left_mm + right_mm);
-  x_mm += distance_mm * cosf(mid_theta);
-  y_mm += distance_mm * sinf(mid_theta);
-  theta_rad = wrap_angle_rad(theta_rad + dtheta);
+  if (left == 0 && right == 0) return;
+  int64_t sum = clamp_i32(wrap_add(left, right), -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
+  int64_t difference = clamp_i32(wrap_sub(right, left), -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
+  int64_t distance_q16 = (sum * mm_per_count_q16) >> 1;
+  int64_t dtheta_q32 = difference * (int64_t)turn_per_count_q32;
+  uint32_t mid_q32 = theta_q32 + (uint32_t)(dtheta_q32 >> 1);
+  x_q16 = (int32_t)(uint32_t)((int64_t)x_q16 + ((distance_q16 * cosine_q14(mid_q32)) >> 14));
+  y_q16 = (int32_t)(uint32_t)((int64_t)y_q16 + ((distance_q16 * sine_q14(mid_q32)) >> 14));
+  theta_q32 += (uint32_t)dtheta_q32;
 }
 
-void Odometry::update(int32_t left, int32_t right, uint16_t dt_ms, float mm_per_count, float wheel_base_mm) {
+void Odometry::update(int32_t left, int32_t right, uint16_t dt_ms, const RobotGeometry &geometry) {
   update_counts(left, right);
-  update_pose(dt_ms, mm_per_count, wheel_base_mm);
+  update_pose(dt_ms, geometry.mm_per_count_q16, geometry.turn_per_count_q32);
 }

@@ -1,7 +1,7 @@
 /* params.cpp: see params.h. This file holds the parameter tables (PROTOCOL_GENERATED_TABLES). */
 #define PROTOCOL_GENERATED_TABLES 1
 #include "params.h"
-#include <math.h>
+#include "fixed_point.h"
 #include <string.h>
 #include "board.h"
 #include "frame_codec.h"
@@ -16,85 +16,68 @@ static uint8_t param_storage[PARAM_STORAGE_BYTES];
 
 static uint8_t storage_offset(uint8_t index) { return pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]); }
 
-/* The value whose bytes start at `bytes`, stored at `offset` (which gives its type). */
-static float value_from_bytes(const uint8_t *bytes, uint8_t offset) {
+int32_t param_value(uint8_t index) {
+  uint8_t offset = storage_offset(index);
+  const uint8_t *bytes = param_storage + offset;
   if (offset < PARAM_STORAGE_I16_START) {
-    float value;
-    memcpy(&value, bytes, sizeof value);
+    int32_t value;
+    memcpy(&value, bytes, sizeof value); /* little-endian, as the storage is */
     return value;
   }
   if (offset >= PARAM_STORAGE_U8_START) return bytes[0];
-  uint16_t word = (uint16_t)(bytes[0] | (bytes[1] << 8));
+  uint16_t word = (uint16_t)(bytes[0] | ((uint16_t)bytes[1] << 8));
   if (offset < PARAM_STORAGE_U16_START) return (int16_t)word;
   return word;
-}
-
-float param_value(uint8_t index) {
-  uint8_t offset = storage_offset(index);
-  return value_from_bytes(param_storage + offset, offset);
 }
 
 uint16_t param_whole(uint8_t index) {
   uint8_t offset = storage_offset(index);
   const uint8_t *bytes = param_storage + offset;
-  return offset < PARAM_STORAGE_U8_START ? (uint16_t)(bytes[0] | (bytes[1] << 8)) : bytes[0];
+  return offset < PARAM_STORAGE_U8_START ? (uint16_t)(bytes[0] | ((uint16_t)bytes[1] << 8)) : bytes[0];
 }
 
-/* Store a whole number in an integer parameter's bytes (it is in the type's range). */
-static void store_whole(uint8_t offset, int32_t whole) {
-  param_storage[offset] = (uint8_t)whole; /* i16 keeps its two's complement */
-  if (offset < PARAM_STORAGE_U8_START) param_storage[offset + 1] = (uint8_t)(whole >> 8);
-}
+uint32_t param_value_f32_bits(uint8_t index) { return f32_bits_from_fixed(param_value(index), param_frac_bits(index)); }
 
-/* Store a checked value; an integer type's value is already a whole number in its range. */
-static void store(uint8_t index, float value) {
+/* Store a value of the parameter's format (it is in its type's range). */
+static void store(uint8_t index, int32_t value) {
   uint8_t offset = storage_offset(index);
-  if (offset < PARAM_STORAGE_I16_START) memcpy(param_storage + offset, &value, sizeof value);
-  else store_whole(offset, (int32_t)value); /* exact: |value| <= 65535 */
+  uint8_t *bytes = param_storage + offset;
+  if (offset < PARAM_STORAGE_I16_START) {
+    memcpy(bytes, &value, sizeof value);
+    return;
+  }
+  bytes[0] = (uint8_t)value; /* i16 keeps its two's complement */
+  if (offset < PARAM_STORAGE_U8_START) bytes[1] = (uint8_t)((uint32_t)value >> 8);
+}
+
+/* A min, max or default of the parameter's format. */
+static int32_t limit_value(uint8_t index, uint8_t which) {
+  return fixed_from_f32_bits(param_number_bits(index, which), param_frac_bits(index));
 }
 
 void params_reset_defaults() {
-  for (uint8_t i = 0; i < PARAM_COUNT; i++) store(i, param_number(i, PARAM_ROW_DEFAULT));
+  for (uint8_t i = 0; i < PARAM_COUNT; i++) store(i, limit_value(i, PARAM_ROW_DEFAULT));
 }
 
-/* NaN or an infinity: the exponent bits all set (as isnan || isinf, without two float calls). */
-static bool is_not_finite(float value) {
-  uint32_t bits;
-  memcpy(&bits, &value, sizeof bits);
-  return (bits & 0x7F800000UL) == 0x7F800000UL;
-}
-
-/* RESULT_OK, RESULT_NOT_A_NUMBER (NaN or infinite) or RESULT_OUT_OF_RANGE. */
-static uint8_t value_check(uint8_t index, float value) {
-  if (is_not_finite(value)) return RESULT_NOT_A_NUMBER;
-  if (value < param_number(index, PARAM_ROW_MIN) || value > param_number(index, PARAM_ROW_MAX))
-    return RESULT_OUT_OF_RANGE;
-  return RESULT_OK;
-}
-
-/* Python's round() of a finite value with |value| <= 65535: the nearest integer, halves to the
- * even one. value - whole is exact there (it is value's fractional bits), and non-negative
- * floats order like their bit patterns, so the comparisons with 0.5 are integer ones. */
-static int32_t round_half_even(float value) {
-  int32_t whole = (int32_t)value; /* toward zero */
-  float rest = value - (float)whole;
-  uint32_t rest_bits;
-  memcpy(&rest_bits, &rest, sizeof rest_bits);
-  uint32_t magnitude_bits = rest_bits & 0x7FFFFFFFUL;
-  const uint32_t half_bits = 0x3F000000UL; /* 0.5f */
-  if (magnitude_bits > half_bits || (magnitude_bits == half_bits && (whole & 1)))
-    whole += (rest_bits & 0x80000000UL) ? -1 : 1;
-  return whole;
-}
-
-uint8_t param_set(uint8_t index, float value) {
+uint8_t param_set(uint8_t index, uint32_t value_bits) {
   if (index >= PARAM_COUNT) return RESULT_UNKNOWN_PARAM;
-  uint8_t result = value_check(index, value);
-  if (result != RESULT_OK) return result;
-  uint8_t offset = storage_offset(index);
-  if (offset < PARAM_STORAGE_I16_START) memcpy(param_storage + offset, &value, sizeof value);
-  else store_whole(offset, round_half_even(value)); /* integer types are rounded */
+  if (!f32_bits_finite(value_bits)) return RESULT_NOT_A_NUMBER;
+  int32_t order = f32_bits_order(value_bits);
+  if (order < f32_bits_order(param_number_bits(index, PARAM_ROW_MIN)) ||
+      order > f32_bits_order(param_number_bits(index, PARAM_ROW_MAX)))
+    return RESULT_OUT_OF_RANGE;
+  store(index, fixed_from_f32_bits(value_bits, param_frac_bits(index)));
   return RESULT_OK;
+}
+
+uint8_t param_set_whole(uint8_t index, uint16_t value) {
+  return param_set(index, f32_bits_from_fixed(value, 0));
+}
+
+/* A stored value within the parameter's range (the EEPROM record's check). */
+static bool value_in_range(uint8_t index) {
+  int32_t value = param_value(index);
+  return value >= limit_value(index, PARAM_ROW_MIN) && value <= limit_value(index, PARAM_ROW_MAX);
 }
 
 /* ---- EEPROM record: the header, the storage bytes, their CRC ---- */
@@ -159,7 +142,7 @@ bool params_load() {
    * params_init then restores the defaults */
   if (!record_walk(RECORD_LOAD)) return false;
   for (uint8_t i = 0; i < PARAM_COUNT; i++) /* every value in range: the record can be used as it is */
-    if (value_check(i, param_value(i)) != RESULT_OK) return false;
+    if (!value_in_range(i)) return false;
   return true;
 }
 

@@ -1,16 +1,22 @@
-/* pd.h: the PD controller of the paper's section F (mirror of emulator/controller/pd.py):
- * correction = kp * error + kd * (error - previous), the derivative per control tick, the gains
- * passed on every update so they can be tuned live. */
+/* pd.h: the PD controller of the paper's section F in integers (mirror of
+ * emulator/controller/pd.py): correction = kp * error + kd * (error - previous), the error in
+ * Q4 counts held to +-PD_ERROR_LIMIT_Q4, the gains in Q10, the correction in Q10 PWM, the
+ * derivative per control tick, the gains passed on every update so they can be tuned live. */
 #ifndef MICROMOUSE_PD_H
 #define MICROMOUSE_PD_H
 
-/* Python's previous_error is not kept: nothing reads it (4 B of SRAM). */
+#include <stdint.h>
+
+/* 1,024 counts: kp * error + kd * derivative stays inside an int32 for every gain the
+ * parameters allow (kp <= 50, kd <= 10, Q10). */
+#define PD_ERROR_LIMIT_Q4 ((int32_t)(1L << 14) - 1)
+
 struct PdController {
-  float error;          /* the last input (TELEMETRY.pd_error) */
-  bool primed;          /* the first update after reset() has no derivative term */
+  int32_t error_q4; /* the last input (TELEMETRY.pd_error) */
+  bool primed;      /* the first update after reset() has no derivative term */
 
   void reset();
-  float update(float new_error, float kp, float kd);
+  int32_t update(int32_t new_error_q4, int32_t kp_q10, int32_t kd_q10);
 };
 
 #endif /* MICROMOUSE_PD_H */

@@ -2,53 +2,53 @@
 #include "profile.h"
 #include "config.h"
 
-float stopping_counts(float pwm, float floor_pwm, float decel_pwm, float speed_counts_per_tick) {
-  /* speed > 0.0 from its bits (a speed is never NaN: a positive signed view of the bits is a
-   * positive number); the lag term of both returns formed once (0 when the speed is not positive) */
-  bool moving = (int32_t)float_bits(speed_counts_per_tick) > 0;
-  float lag_counts = moving ? speed_counts_per_tick * PROFILE_LAG_TICKS : 0.0f;
-  if (at_most(pwm, floor_pwm) || !moving) return lag_counts;
-  float ticks = (pwm - floor_pwm) / decel_pwm;
-  float mean_speed = speed_counts_per_tick * (pwm + floor_pwm) / (pwm + pwm); /* 2 * pwm, exact */
-  return ticks * mean_speed + lag_counts;
+int32_t stopping_counts_q4(int32_t pwm_q10, int32_t floor_pwm_q10, int32_t decel_pwm_q10, int32_t speed_q4) {
+  if (speed_q4 <= 0) return 0;
+  int32_t lag_q4 = speed_q4 * PROFILE_LAG_TICKS;
+  if (pwm_q10 <= floor_pwm_q10) return lag_q4;
+  uint32_t ticks_q4 = ((uint32_t)(pwm_q10 - floor_pwm_q10) << 4) / (uint32_t)decel_pwm_q10;
+  if (ticks_q4 > STOPPING_TICKS_LIMIT_Q4) ticks_q4 = STOPPING_TICKS_LIMIT_Q4;
+  uint32_t ratio_q8 = ((uint32_t)(pwm_q10 + floor_pwm_q10) << 7) / (uint32_t)pwm_q10; /* (pwm + floor) / 2 pwm */
+  uint32_t mean_speed_q4 = ((uint32_t)speed_q4 * ratio_q8) >> 8;
+  return (int32_t)((ticks_q4 * mean_speed_q4) >> 4) + lag_q4;
 }
 
-void TrapezoidProfile::init(float total, float start, float max, float accel, float decel,
-                            float decel_at_counts) {
-  total_counts = total;
-  start_pwm = below(start, max) ? start : max;
-  max_pwm = max;
-  accel_pwm = accel;
-  decel_pwm = decel;
-  decel_counts = decel_at_counts;
-  pwm = start_pwm;
-  phase = (int32_t)float_bits(total) > 0 ? PROFILE_ACCEL : PROFILE_DONE; /* total > 0.0 (never NaN) */
-  if (phase == PROFILE_DONE) pwm = 0.0f;
+void TrapezoidProfile::init(int32_t total, int32_t start, int32_t max, int32_t accel, int32_t decel,
+                            int32_t decel_at) {
+  total_q4 = total;
+  start_pwm_q10 = start < max ? start : max;
+  max_pwm_q10 = max;
+  accel_pwm_q10 = accel;
+  decel_pwm_q10 = decel;
+  decel_counts_q4 = decel_at;
+  pwm_q10 = start_pwm_q10;
+  phase = total > 0 ? PROFILE_ACCEL : PROFILE_DONE;
+  if (phase == PROFILE_DONE) pwm_q10 = 0;
 }
 
-/* OUT_OF_LINE_THIS (config.h): its fields through this (-80 B) */
-OUT_OF_LINE_THIS float TrapezoidProfile::update(float travelled_counts, float speed_counts_per_tick, float brake_lead) {
-  if (phase == PROFILE_DONE) return 0.0f;
-  float remaining = total_counts - travelled_counts;
-  if (at_most(remaining, brake_lead)) {
+/* OUT_OF_LINE_THIS (config.h): its fields through this */
+OUT_OF_LINE_THIS int32_t TrapezoidProfile::update(int32_t travelled_q4, int32_t speed_q4, int32_t brake_lead_q4) {
+  if (phase == PROFILE_DONE) return 0;
+  int32_t remaining_q4 = total_q4 - travelled_q4;
+  if (remaining_q4 <= brake_lead_q4) {
     phase = PROFILE_DONE;
-    pwm = 0.0f;
-    return 0.0f;
+    pwm_q10 = 0;
+    return 0;
   }
   /* stopping_counts (two divisions) only when the paper's decel point has not decided it */
   if (phase != PROFILE_DECEL &&
-      (at_most(remaining, decel_counts) ||
-       at_most(remaining, stopping_counts(pwm, start_pwm, decel_pwm, speed_counts_per_tick) + brake_lead)))
+      (remaining_q4 <= decel_counts_q4 ||
+       remaining_q4 <= stopping_counts_q4(pwm_q10, start_pwm_q10, decel_pwm_q10, speed_q4) + brake_lead_q4))
     phase = PROFILE_DECEL;
   if (phase == PROFILE_ACCEL) {
-    pwm += accel_pwm;
-    if (at_most(max_pwm, pwm)) { /* pwm >= max_pwm */
-      pwm = max_pwm;
+    pwm_q10 += accel_pwm_q10;
+    if (pwm_q10 >= max_pwm_q10) {
+      pwm_q10 = max_pwm_q10;
       phase = PROFILE_CRUISE;
     }
   } else if (phase == PROFILE_DECEL) {
-    pwm -= decel_pwm;
-    if (below(pwm, start_pwm)) pwm = start_pwm;
+    pwm_q10 -= decel_pwm_q10;
+    if (pwm_q10 < start_pwm_q10) pwm_q10 = start_pwm_q10;
   }
-  return pwm;
+  return pwm_q10;
 }

@@ -46,7 +46,7 @@
 #endif
 
 #define PROTOCOL_VERSION 1
-#define SCHEMA_HASH 0x9D6B4020UL
+#define SCHEMA_HASH 0x79430BC2UL
 #define MAX_PAYLOAD_BYTES 56
 /* type + seq + payload + crc */
 #define MAX_RAW_FRAME_BYTES (2 + MAX_PAYLOAD_BYTES + 2)
@@ -62,9 +62,6 @@ static inline void pg_put_u32(uint8_t *p, uint32_t v) {
   p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); p[2] = (uint8_t)(v >> 16); p[3] = (uint8_t)(v >> 24);
 }
 static inline void pg_put_i32(uint8_t *p, int32_t v) { pg_put_u32(p, (uint32_t)v); }
-static inline void pg_put_f32(uint8_t *p, float v) {
-  uint32_t bits; memcpy(&bits, &v, 4); pg_put_u32(p, bits);
-}
 static inline uint8_t pg_get_u8(const uint8_t *p) { return p[0]; }
 static inline int8_t pg_get_i8(const uint8_t *p) { return (int8_t)p[0]; }
 static inline uint16_t pg_get_u16(const uint8_t *p) { return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }
@@ -73,9 +70,6 @@ static inline uint32_t pg_get_u32(const uint8_t *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 static inline int32_t pg_get_i32(const uint8_t *p) { return (int32_t)pg_get_u32(p); }
-static inline float pg_get_f32(const uint8_t *p) {
-  uint32_t bits = pg_get_u32(p); float v; memcpy(&v, &bits, 4); return v;
-}
 
 /* ---- enums ---- */
 /* RobotState: The paper's six-state machine. */
@@ -464,9 +458,9 @@ typedef struct TelemetryMsg {
   uint8_t cell_y;  /* [cell] */
   uint8_t heading;  /* (Heading) */
   uint8_t flags;  /* bit0 wall left, bit1 wall front, bit2 wall right (as sensed now); bit3 estop latched; bit4 HIL mode; bit5 motion active */
-  float pose_x_mm;  /* [mm] odometry: x in the world frame */
-  float pose_y_mm;  /* [mm] odometry: y in the world frame */
-  float pose_theta_rad;  /* [rad] odometry: heading, 0 = east, CCW positive */
+  uint32_t pose_x_mm;  /* f32 bits: [mm] odometry: x in the world frame */
+  uint32_t pose_y_mm;  /* f32 bits: [mm] odometry: y in the world frame */
+  uint32_t pose_theta_rad;  /* f32 bits: [rad] odometry: heading, 0 = east, CCW positive */
   int32_t encoder_left;  /* [counts] */
   int32_t encoder_right;  /* [counts] */
   int16_t speed_left_mm_s;  /* [mm/s] */
@@ -490,9 +484,9 @@ static inline void telemetry_pack(const TelemetryMsg *m, uint8_t *out) {
   pg_put_u8(out + 7, m->cell_y);
   pg_put_u8(out + 8, m->heading);
   pg_put_u8(out + 9, m->flags);
-  pg_put_f32(out + 10, m->pose_x_mm);
-  pg_put_f32(out + 14, m->pose_y_mm);
-  pg_put_f32(out + 18, m->pose_theta_rad);
+  pg_put_u32(out + 10, m->pose_x_mm);
+  pg_put_u32(out + 14, m->pose_y_mm);
+  pg_put_u32(out + 18, m->pose_theta_rad);
   pg_put_i32(out + 22, m->encoder_left);
   pg_put_i32(out + 26, m->encoder_right);
   pg_put_i16(out + 30, m->speed_left_mm_s);
@@ -520,9 +514,9 @@ static inline void telemetry_unpack(const uint8_t *in, TelemetryMsg *m) {
   m->cell_y = pg_get_u8(in + 7);
   m->heading = pg_get_u8(in + 8);
   m->flags = pg_get_u8(in + 9);
-  m->pose_x_mm = pg_get_f32(in + 10);
-  m->pose_y_mm = pg_get_f32(in + 14);
-  m->pose_theta_rad = pg_get_f32(in + 18);
+  m->pose_x_mm = pg_get_u32(in + 10);
+  m->pose_y_mm = pg_get_u32(in + 14);
+  m->pose_theta_rad = pg_get_u32(in + 18);
   m->encoder_left = pg_get_i32(in + 22);
   m->encoder_right = pg_get_i32(in + 26);
   m->speed_left_mm_s = pg_get_i16(in + 30);
@@ -725,14 +719,14 @@ static_assert(offsetof(ParamGetMsg, index) == PARAM_GET_OFFSET_INDEX, "ParamGetM
 #define PARAM_SET_OFFSET_VALUE 1
 typedef struct ParamSetMsg {
   uint8_t index;
-  float value;
+  uint32_t value;  /* f32 bits: */
 } ParamSetMsg;
 static inline void param_set_pack(const ParamSetMsg *m, uint8_t *out) {
 #if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
   memcpy(out, m, MSG_PARAM_SET_PAYLOAD_BYTES);
 #else
   pg_put_u8(out + 0, m->index);
-  pg_put_f32(out + 1, m->value);
+  pg_put_u32(out + 1, m->value);
 #endif
 }
 static inline void param_set_unpack(const uint8_t *in, ParamSetMsg *m) {
@@ -740,7 +734,7 @@ static inline void param_set_unpack(const uint8_t *in, ParamSetMsg *m) {
   memcpy(m, in, MSG_PARAM_SET_PAYLOAD_BYTES);
 #else
   m->index = pg_get_u8(in + 0);
-  m->value = pg_get_f32(in + 1);
+  m->value = pg_get_u32(in + 1);
 #endif
 }
 #if PROTOCOL_STRUCTS_ARE_WIRE_LAYOUT
@@ -765,10 +759,10 @@ typedef struct ParamValueMsg {
   uint8_t index;
   uint8_t count;  /* number of parameters */
   uint8_t type;  /* (ParamType) */
-  float value;
-  float min;
-  float max;
-  float default_;
+  uint32_t value;  /* f32 bits: */
+  uint32_t min;  /* f32 bits: */
+  uint32_t max;  /* f32 bits: */
+  uint32_t default_;  /* f32 bits: */
   char unit[8];
   char name[24];
 } ParamValueMsg;
@@ -779,10 +773,10 @@ static inline void param_value_pack(const ParamValueMsg *m, uint8_t *out) {
   pg_put_u8(out + 0, m->index);
   pg_put_u8(out + 1, m->count);
   pg_put_u8(out + 2, m->type);
-  pg_put_f32(out + 3, m->value);
-  pg_put_f32(out + 7, m->min);
-  pg_put_f32(out + 11, m->max);
-  pg_put_f32(out + 15, m->default_);
+  pg_put_u32(out + 3, m->value);
+  pg_put_u32(out + 7, m->min);
+  pg_put_u32(out + 11, m->max);
+  pg_put_u32(out + 15, m->default_);
   memcpy(out + 19, m->unit, 8);
   memcpy(out + 27, m->name, 24);
 #endif
@@ -794,10 +788,10 @@ static inline void param_value_unpack(const uint8_t *in, ParamValueMsg *m) {
   m->index = pg_get_u8(in + 0);
   m->count = pg_get_u8(in + 1);
   m->type = pg_get_u8(in + 2);
-  m->value = pg_get_f32(in + 3);
-  m->min = pg_get_f32(in + 7);
-  m->max = pg_get_f32(in + 11);
-  m->default_ = pg_get_f32(in + 15);
+  m->value = pg_get_u32(in + 3);
+  m->min = pg_get_u32(in + 7);
+  m->max = pg_get_u32(in + 11);
+  m->default_ = pg_get_u32(in + 15);
   memcpy(m->unit, in + 19, 8);
   memcpy(m->name, in + 27, 24);
 #endif
@@ -1300,19 +1294,46 @@ static inline int16_t message_payload_bytes(uint8_t type_id) {
 #define PARAM_IR3_CAL_A 39  /* [mm] IR 3 model: scale a */
 #define PARAM_IR3_CAL_B 40  /* [] IR 3 model: exponent b */
 #define PARAM_IR3_CAL_C 41  /* [mm] IR 3 model: offset c */
+#define PARAM_KP_STRAIGHT_FRAC_BITS 10
+#define PARAM_KD_STRAIGHT_FRAC_BITS 10
+#define PARAM_KP_ROTATION_FRAC_BITS 10
+#define PARAM_KD_ROTATION_FRAC_BITS 10
+#define PARAM_PROFILE_ACCEL_PWM_FRAC_BITS 10
+#define PARAM_PROFILE_DECEL_PWM_FRAC_BITS 10
+#define PARAM_WHEEL_DIAMETER_MM_FRAC_BITS 10
+#define PARAM_WHEEL_BASE_MM_FRAC_BITS 10
+#define PARAM_WALL_SIDE_THRESHOLD_MM_FRAC_BITS 4
+#define PARAM_WALL_FRONT_THRESHOLD_MM_FRAC_BITS 4
+#define PARAM_ALIGN_FRONT_TARGET_MM_FRAC_BITS 4
+#define PARAM_ALIGN_KP_FRAC_BITS 10
+#define PARAM_SIDE_KP_FRAC_BITS 10
+#define PARAM_IR0_CAL_A_FRAC_BITS 4
+#define PARAM_IR0_CAL_B_FRAC_BITS 12
+#define PARAM_IR0_CAL_C_FRAC_BITS 4
+#define PARAM_IR1_CAL_A_FRAC_BITS 4
+#define PARAM_IR1_CAL_B_FRAC_BITS 12
+#define PARAM_IR1_CAL_C_FRAC_BITS 4
+#define PARAM_IR2_CAL_A_FRAC_BITS 4
+#define PARAM_IR2_CAL_B_FRAC_BITS 12
+#define PARAM_IR2_CAL_C_FRAC_BITS 4
+#define PARAM_IR3_CAL_A_FRAC_BITS 4
+#define PARAM_IR3_CAL_B_FRAC_BITS 12
+#define PARAM_IR3_CAL_C_FRAC_BITS 4
 
 /* One parameter's metadata, as param_info() fills it in (the name: param_name()). unit
  * points to a flash string. */
 typedef struct ParamInfo {
   const char *unit;     /* <= 8 chars, NUL-terminated, PROGMEM (PARAM_VALUE.unit) */
   uint8_t type;         /* ParamType */
-  float min_value;
-  float max_value;
-  float default_value;
+  uint8_t frac_bits;    /* the value in RAM is round(value * 2^frac_bits) */
+  uint32_t min_bits;    /* f32 bits */
+  uint32_t max_bits;
+  uint32_t default_bits;
 } ParamInfo;
 
 /* The values are kept by their schema type (in RAM and in the EEPROM record), grouped so
- * that the type follows from the byte offset: f32 from 0, i16 from PARAM_STORAGE_I16_START,
+ * that the type follows from the byte offset: F32 (as the int32 round(value * 2^frac_bits))
+ * from 0, i16 from PARAM_STORAGE_I16_START,
  * u16 from PARAM_STORAGE_U16_START, u8 from PARAM_STORAGE_U8_START to PARAM_STORAGE_BYTES;
  * little-endian. PARAM_STORAGE_OFFSETS gives each parameter's offset. */
 #define PARAM_STORAGE_I16_START 100
@@ -1462,12 +1483,14 @@ static const char PARAM_UNITS[] PROGMEM =
   "cell" "\0"
   "mV";
 /* The distinct min/max/default values. */
-static const float PARAM_NUMBERS[38] PROGMEM = {
-  2.0f, 50.0f, 16.0f, 0.0f, 1000.0f, 20.0f, 0.5f, 10.0f,
-  0.05f, 5.0f, 255.0f, 30.0f, 1.0f, 120.0f, 0.01f, 0.7f,
-  5000.0f, 100.0f, 80.0f, 180.0f, 32.0f, 160.0f, 78.0f, 10000.0f,
-  420.0f, 300.0f, 110.0f, 150.0f, 15.0f, 7.0f, 250.0f, 20000.0f,
-  6400.0f, 10000000.0f, 660.0f, -500.0f, 500.0f, -14.0f,
+static const uint32_t PARAM_NUMBER_BITS[38] PROGMEM = {  /* f32 bits */
+  0x40000000UL, 0x42480000UL, 0x41800000UL, 0x00000000UL, 0x447A0000UL, 0x41A00000UL,
+  0x3F000000UL, 0x41200000UL, 0x3D4CCCCDUL, 0x40A00000UL, 0x437F0000UL, 0x41F00000UL,
+  0x3F800000UL, 0x42F00000UL, 0x3C23D70AUL, 0x3F333333UL, 0x459C4000UL, 0x42C80000UL,
+  0x42A00000UL, 0x43340000UL, 0x42000000UL, 0x43200000UL, 0x429C0000UL, 0x461C4000UL,
+  0x43D20000UL, 0x43960000UL, 0x42DC0000UL, 0x43160000UL, 0x41700000UL, 0x40E00000UL,
+  0x437A0000UL, 0x469C4000UL, 0x45C80000UL, 0x4B189680UL, 0x44250000UL, 0xC3FA0000UL,
+  0x43FA0000UL, 0xC1600000UL,
 };
 /* Per parameter: the PARAM_UNITS offset of its unit, then the PARAM_NUMBERS index of its
  * min, max and default. */
@@ -1519,12 +1542,18 @@ static const uint8_t PARAM_ROWS[PARAM_COUNT][4] PROGMEM = {
   {27, 35, 36, 37},  /* 41 ir3_cal_c: -500..500, -14 mm */
 };
 
-/* Parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */
-static float param_number(uint8_t index, uint8_t which) {
-  float value;
-  memcpy_P(&value, &PARAM_NUMBERS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof value);
-  return value;
+/* The f32 bits of parameter `index`'s min, max or default (PARAM_ROW_MIN/MAX/DEFAULT). */
+static uint32_t param_number_bits(uint8_t index, uint8_t which) {
+  uint32_t bits;
+  memcpy_P(&bits, &PARAM_NUMBER_BITS[pgm_read_byte(&PARAM_ROWS[index][which])], sizeof bits);
+  return bits;
 }
+
+/* Each parameter's frac_bits (protocol/schema.py; 0 for the integer types). */
+static const uint8_t PARAM_FRAC_BITS[PARAM_COUNT] PROGMEM = {
+  0, 0, 10, 10, 10, 10, 0, 0, 10, 10, 0, 0, 0, 10, 10, 0, 4, 4, 4, 10, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 4, 12, 4, 4, 12, 4, 4, 12, 4, 4, 12, 4,
+};
+static inline uint8_t param_frac_bits(uint8_t index) { return pgm_read_byte(&PARAM_FRAC_BITS[index]); }
 
 /* The `index`-th of the NUL-terminated flash strings at `strings`. */
 static __attribute__((noinline)) const char *nth_string(const char *strings, uint8_t index) {
@@ -1548,9 +1577,10 @@ void param_name(uint8_t index, char *out) {
 void param_info(uint8_t index, ParamInfo *out) {
   out->unit = PARAM_UNITS + pgm_read_byte(&PARAM_ROWS[index][0]);
   out->type = param_storage_type(pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]));
-  out->min_value = param_number(index, PARAM_ROW_MIN);
-  out->max_value = param_number(index, PARAM_ROW_MAX);
-  out->default_value = param_number(index, PARAM_ROW_DEFAULT);
+  out->frac_bits = param_frac_bits(index);
+  out->min_bits = param_number_bits(index, PARAM_ROW_MIN);
+  out->max_bits = param_number_bits(index, PARAM_ROW_MAX);
+  out->default_bits = param_number_bits(index, PARAM_ROW_DEFAULT);
 }
 #endif  /* PROTOCOL_GENERATED_TABLES */
 

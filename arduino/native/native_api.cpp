@@ -67,7 +67,8 @@ API void mm_controller_state(int32_t *out) {
   out[6] = app_mode();
   out[7] = controller.motion_active();
 }
-API float mm_param(int index) { return index >= 0 && index < PARAM_COUNT ? param_value((uint8_t)index) : 0.0f; }
+/* the value in force as the board's integer (an F32 parameter's round(value * 2^frac_bits)) */
+API int32_t mm_param(int index) { return index >= 0 && index < PARAM_COUNT ? param_value((uint8_t)index) : 0; }
 
 /* ---- pure modules ---- */
 
@@ -149,19 +150,20 @@ API int mm_dfs_step(int x, int y, int heading, int seen_mask, int walls_mask) {
 API int mm_dfs_state() { return pure_dfs.state; }
 API int mm_dfs_depth() { return pure_dfs.depth; }
 
-API void mm_profile_init(float total, float start, float max, float accel, float decel, float decel_counts) {
+/* the profile and the PD in their fixed-point formats (counts Q4, PWM Q10, gains Q10) */
+API void mm_profile_init(int32_t total, int32_t start, int32_t max, int32_t accel, int32_t decel, int32_t decel_counts) {
   pure_profile.init(total, start, max, accel, decel, decel_counts);
 }
-API float mm_profile_update(float travelled, float speed, float brake_lead, int *phase) {
-  float pwm = pure_profile.update(travelled, speed, brake_lead);
+API int32_t mm_profile_update(int32_t travelled, int32_t speed, int32_t brake_lead, int *phase) {
+  int32_t pwm = pure_profile.update(travelled, speed, brake_lead);
   *phase = pure_profile.phase;
   return pwm;
 }
-API float mm_stopping_counts(float pwm, float floor_pwm, float decel, float speed) {
-  return stopping_counts(pwm, floor_pwm, decel, speed);
+API int32_t mm_stopping_counts(int32_t pwm, int32_t floor_pwm, int32_t decel, int32_t speed) {
+  return stopping_counts_q4(pwm, floor_pwm, decel, speed);
 }
 API void mm_pd_reset() { pure_pd.reset(); }
-API float mm_pd_update(float error, float kp, float kd) { return pure_pd.update(error, kp, kd); }
+API int32_t mm_pd_update(int32_t error, int32_t kp, int32_t kd) { return pure_pd.update(error, kp, kd); }
 
 API int mm_frame_encode(int type, int seq, const uint8_t *payload, int length, uint8_t *out) {
   uint8_t buffer[FRAME_BUFFER_BYTES];
@@ -193,4 +195,7 @@ API int mm_frame_decode(const uint8_t *data, int length, uint8_t *results, int c
 
 /* ---- IR conversion (walls.h) ---- */
 #include "walls.h"
-API float mm_ir_distance(int raw, float a, float b, float c) { return ir_distance_mm((uint16_t)raw, a, b, c); }
+/* Q4 mm from a, c in Q4 mm and b in Q12 */
+API int32_t mm_ir_distance(int raw, int32_t a_q4, int32_t b_q12, int32_t c_q4) {
+  return ir_distance_q4((uint16_t)raw, a_q4, b_q12, c_q4);
+}

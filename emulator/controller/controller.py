@@ -8,7 +8,6 @@ ALIGN_FRONT, REACHED_GOAL. Commands return (Result name, detail); events are
 """
 from __future__ import annotations
 
-import math
 from time import perf_counter_ns
 
 from emulator.controller.geometry import CELL_MM, RobotGeometry
@@ -18,7 +17,8 @@ from emulator.controller.navigator import (
     RUN_PHASE_FINISHED, RUN_PHASE_NONE, RUN_PHASE_RETURN, RUN_PHASE_SEARCH, RUN_PHASE_SPEED_RUN,
     RUN_RETURN, RUN_SPEED, RUN_STRATEGY, START_X, START_Y, Navigator,
 )
-from emulator.controller.odometry import Odometry
+from emulator.controller.fixed_point import COUNTS_FRAC_BITS, POSE_FRAC_BITS, fixed_param, round_shift
+from emulator.controller.odometry import HEADING_THETA_Q32, Odometry
 from emulator.controller.walls import WALL_FLAG_FRONT, WALL_FLAG_LEFT, WALL_FLAG_RIGHT, WallSensor
 from emulator.physics.frames import ActuatorFrame
 from emulator.planners import DIRECTION_NONE, sensed_sides_mask
@@ -55,7 +55,6 @@ FIELD_ARG_A = 1
 FIELD_ARG_B = 2
 FIELD_ARG_C = 3
 
-HEADING_THETA_RAD = (math.pi / 2, 0.0, -math.pi / 2, math.pi)  # N, E, S, W in the world frame
 U16_MAX = 0xFFFF
 U32_MAX = 0xFFFFFFFF
 ALL_SIDE_WALLS = WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT
@@ -138,11 +137,11 @@ class Controller:
 
     @property
     def pd_error(self) -> int:
-        return int(round(self.motion.pd.error)) if self.motion.is_active() else 0
+        return round_shift(self.motion.pd.error_q4, COUNTS_FRAC_BITS) if self.motion.is_active() else 0
 
     @property
     def profile_pwm(self) -> int:
-        return int(round(self.motion.profile.pwm)) if self.motion.is_active() else 0
+        return round_shift(self.motion.profile.pwm_q10, 10) if self.motion.is_active() else 0
 
     @property
     def motion_active(self) -> bool:
@@ -179,7 +178,7 @@ class Controller:
     def tick(self, sensors) -> ActuatorFrame:
         started_ns = perf_counter_ns()
         params = self.params
-        period_ms = int(params["control_period_ms"])
+        period_ms = fixed_param(params, "control_period_ms")
         dt_ms = sensors.time_ms - self.time_ms if self.ticked else period_ms
         if dt_ms <= 0:
             dt_ms = period_ms
@@ -193,7 +192,7 @@ class Controller:
             self.motion.set_references(left, right)
             self.references_stale = False
         geometry = self.geometry
-        self.odometry.update(left, right, dt_ms, geometry.mm_per_count, geometry.wheel_base_mm)
+        self.odometry.update(left, right, dt_ms, geometry)
         self.wall_flags = self.walls.update(sensors.ir_raw, params)
         motion = self.motion
         if self.estop_latched:
@@ -316,8 +315,8 @@ class Controller:
     def _start_forward(self) -> None:
         params = self.params
         self.geometry.load(params)
-        max_pwm = params["speedrun_max_pwm"] if self.navigator.mode == RUN_SPEED \
-            else params["profile_max_pwm"]
+        max_pwm = fixed_param(params, "speedrun_max_pwm" if self.navigator.mode == RUN_SPEED
+                              else "profile_max_pwm")
         self.motion.forward_init(self.pending_cells, max_pwm, self.encoder_left,
                                  self.encoder_right, params, self.geometry)
         self.cells_entered = 0
@@ -326,11 +325,12 @@ class Controller:
     def _track_cells(self) -> None:
         """Enter the next cell when the robot crosses its boundary (half a cell before its centre)."""
         motion = self.motion
-        cell_counts = self.geometry.cell_counts
+        cell_counts_q4 = self.geometry.cell_counts_q4
         while self.cells_entered < self.pending_cells:
             remaining_cells = self.pending_cells - self.cells_entered
-            boundary = motion.target_counts - (remaining_cells - 0.5) * cell_counts
-            if motion.progress_counts < boundary and not motion.is_done():
+            # the cell boundary: half a cell before the centre of the cell still ahead
+            boundary_q4 = motion.target_q4 - (((2 * remaining_cells - 1) * cell_counts_q4) >> 1)
+            if motion.progress_q4 < boundary_q4 and not motion.is_done():
                 return
             self._enter_next_cell()
 
@@ -352,7 +352,7 @@ class Controller:
             self._fail_run(FAIL_STUCK)
             return
         if state == STATE_ALIGN_FRONT:
-            self.odometry.theta_rad = HEADING_THETA_RAD[self.heading]  # square to a real wall
+            self.odometry.theta_q32 = HEADING_THETA_Q32[self.heading]  # square to a real wall
             self._start_turn()
         elif state == STATE_EXECUTE_TURN:
             self.heading = (self.heading + self.pending_turn) & 3
@@ -490,8 +490,10 @@ class Controller:
         return sorted(y * self.width + x for x, y in cells)
 
     @staticmethod
-    def _cell_centre_pose(x: int, y: int, heading: int) -> tuple[float, float, float]:
-        return (x + 0.5) * CELL_MM, (y + 0.5) * CELL_MM, HEADING_THETA_RAD[heading]
+    def _cell_centre_pose(x: int, y: int, heading: int) -> tuple[int, int, int]:
+        """The centre of cell (x, y) in Q16 mm, facing `heading` (odometry.reset's arguments)."""
+        return (((2 * x + 1) * (CELL_MM // 2)) << POSE_FRAC_BITS,
+                ((2 * y + 1) * (CELL_MM // 2)) << POSE_FRAC_BITS, HEADING_THETA_Q32[heading])
 
     def _set_phase(self, phase: int) -> None:
         if phase != self.phase:

@@ -15,6 +15,9 @@ one. A turn drops the distance reference (its error is now sideways); ALIGN_FRON
 """
 from __future__ import annotations
 
+from emulator.controller.fixed_point import (COUNTS_FRAC_BITS, GAIN_FRAC_BITS, PWM_FRAC_BITS,
+                                             SPEED_LIMIT_Q4, clamp, fixed_param, round_shift,
+                                             wrap_i32)
 from emulator.controller.pd import PdController
 from emulator.controller.profile import PROFILE_DONE, TrapezoidProfile
 from emulator.controller.walls import IR_FRONT_LEFT, IR_FRONT_RIGHT, IR_LEFT, IR_RIGHT
@@ -34,40 +37,48 @@ STAGE_RUN = 0
 STAGE_BRAKE = 1
 STAGE_DONE = 2
 
-BRAKE_LEAD_TICKS = 0.5  # brake this many ticks of travel before the target (the brake's slide)
+# Brake half a tick of travel before the target (the brake's slide): the lead is speed >> 1.
+BRAKE_LEAD_SHIFT = 1
 BRAKE_STILL_TICKS = 2  # ticks without an encoder count that end the brake
 BRAKE_MAX_TICKS = 25
 STALL_MS = 1000  # driving with no encoder count for this long: the motion is stuck
 
+# ALIGN_FRONT's distances are Q4 mm, its PWM Q10.
 ALIGN_MEASURE_TICKS = 8  # ALIGN_FRONT first stands still and averages this many readings
-ALIGN_SQUARE_MIN_MM = 5.0  # front pair difference (about 6.5 degrees) above which it squares up
-ALIGN_TOLERANCE_MM = 1.5  # distance and squareness error accepted by ALIGN_FRONT
+ALIGN_MEASURE_SHIFT = 3  # log2(ALIGN_MEASURE_TICKS)
+ALIGN_SQUARE_MIN_Q4 = 5 << 4  # front pair difference (about 6.5 degrees) above which it squares
+ALIGN_TOLERANCE_Q4 = 24  # 1.5 mm: distance and squareness error accepted by ALIGN_FRONT
 ALIGN_SETTLE_TICKS = 3  # ticks within tolerance that end the alignment
 ALIGN_TIMEOUT_MS = 1500
-ALIGN_MAX_PWM = 50.0
-ALIGN_MIN_PWM = 22.0  # just above the motors' dead band, so a small error still moves
-ALIGN_FILTER = 0.35  # exponential smoothing of the alignment errors (noise of the IR readings)
+ALIGN_MAX_PWM_Q10 = 50 << PWM_FRAC_BITS
+ALIGN_MIN_PWM_Q10 = 22 << PWM_FRAC_BITS  # just above the motors' dead band
+ALIGN_FILTER_Q10 = 358  # 0.35: exponential smoothing of the alignment errors (IR noise)
+# gain (Q10) * distance (Q4) is Q14; a PWM is Q10
+GAIN_DISTANCE_SHIFT = GAIN_FRAC_BITS + 4 - PWM_FRAC_BITS
 
 
-def clamp_pwm(value: float) -> int:
-    if value > PWM_LIMIT:
-        return PWM_LIMIT
-    if value < -PWM_LIMIT:
-        return -PWM_LIMIT
-    return int(round(value))
+def clamp_pwm(value_q10: int) -> int:
+    """A Q10 PWM as the motor's whole PWM: rounded (halves up), clamped to +-PWM_LIMIT."""
+    return clamp(round_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT)
 
 
-def _magnitude_floor(value: float, floor: float, limit: float) -> float:
+def _magnitude_floor(value: int, floor: int, limit: int) -> int:
     """Clamp |value| to `limit` and raise a non-zero |value| to at least `floor`."""
     if value > limit:
         return limit
     if value < -limit:
         return -limit
-    if 0.0 < value < floor:
+    if 0 < value < floor:
         return floor
-    if -floor < value < 0.0:
+    if -floor < value < 0:
         return -floor
     return value
+
+
+def counts_q4(counts_sum: int, shift: int) -> int:
+    """A sum of encoder counts times 2**shift (the Q4 of counts or of half their sum), wrapped
+    as the firmware's int32 wraps it."""
+    return wrap_i32(wrap_i32(counts_sum) << shift)
 
 
 class Motion:
@@ -76,12 +87,12 @@ class Motion:
         self.stage = STAGE_DONE
         self.profile = TrapezoidProfile()
         self.pd = PdController()
-        self.heading_reference_counts = 0.0
-        self.distance_reference_counts = 0.0
+        self.heading_reference_q4 = 0
+        self.distance_reference_q4 = 0
         self.start_left = 0
         self.start_right = 0
-        self.target_counts = 0.0  # forward: mean counts to travel; turn: arc counts per wheel
-        self.progress_counts = 0.0
+        self.target_q4 = 0  # forward: mean counts to travel; turn: arc counts per wheel
+        self.progress_q4 = 0
         self.turn_sign = 1  # +1 clockwise (right), -1 counter-clockwise (left)
         self.brake_ticks = 0
         self.still_ticks = 0
@@ -89,11 +100,11 @@ class Motion:
         self.elapsed_ms = 0
         self.settled_ticks = 0
         self.stalled = False
-        self.align_distance_error_mm = 0.0
-        self.align_rotation_error_mm = 0.0
+        self.align_distance_error_q4 = 0
+        self.align_rotation_error_q4 = 0
         self.align_measure_ticks = 0
         self.align_squaring = False  # the front pair said the robot is askew: square up
-        self.align_target_mm = 0.0
+        self.align_target_q4 = 0
         self.pwm_left = 0
         self.pwm_right = 0
         self.mode_left = MOTOR_SHORT_BRAKE
@@ -102,8 +113,8 @@ class Motion:
     # -- references ----------------------------------------------------------------------------
     def set_references(self, encoder_left: int, encoder_right: int) -> None:
         """The robot is where it should be: the current counts become the references."""
-        self.heading_reference_counts = float(encoder_left - encoder_right)
-        self.distance_reference_counts = 0.5 * (encoder_left + encoder_right)
+        self.heading_reference_q4 = counts_q4(encoder_left - encoder_right, COUNTS_FRAC_BITS)
+        self.distance_reference_q4 = counts_q4(encoder_left + encoder_right, COUNTS_FRAC_BITS - 1)
 
     # -- starting a motion -----------------------------------------------------------------------
     def _begin(self, kind: int, encoder_left: int, encoder_right: int) -> None:
@@ -111,7 +122,7 @@ class Motion:
         self.stage = STAGE_RUN
         self.start_left = encoder_left
         self.start_right = encoder_right
-        self.progress_counts = 0.0
+        self.progress_q4 = 0
         self.brake_ticks = 0
         self.still_ticks = 0
         self.stall_ms = 0
@@ -120,37 +131,45 @@ class Motion:
         self.stalled = False
         self.pd.reset()
 
-    def forward_init(self, cells: int, max_pwm: float, encoder_left: int, encoder_right: int,
+    def _init_profile(self, max_pwm: int, params) -> None:
+        self.profile.init(self.target_q4, fixed_param(params, "profile_start_pwm") << PWM_FRAC_BITS,
+                          max_pwm << PWM_FRAC_BITS, fixed_param(params, "profile_accel_pwm"),
+                          fixed_param(params, "profile_decel_pwm"),
+                          fixed_param(params, "profile_decel_counts") << COUNTS_FRAC_BITS)
+
+    def forward_init(self, cells: int, max_pwm: int, encoder_left: int, encoder_right: int,
                      params, geometry) -> None:
-        """Drive `cells` cells straight ahead (the paper's forward initialisation)."""
+        """Drive `cells` cells straight ahead at up to `max_pwm` (the paper's forward init)."""
         self._begin(MOTION_FORWARD, encoder_left, encoder_right)
-        self.distance_reference_counts += cells * geometry.cell_counts
-        self.target_counts = self.distance_reference_counts - 0.5 * (encoder_left + encoder_right)
-        self.profile.init(self.target_counts, params["profile_start_pwm"], max_pwm,
-                          params["profile_accel_pwm"], params["profile_decel_pwm"],
-                          params["profile_decel_counts"])
+        self.distance_reference_q4 = wrap_i32(self.distance_reference_q4
+                                              + cells * geometry.cell_counts_q4)
+        self.target_q4 = wrap_i32(self.distance_reference_q4
+                                  - counts_q4(encoder_left + encoder_right, COUNTS_FRAC_BITS - 1))
+        self._init_profile(int(max_pwm), params)
 
     def turn_init(self, quarter_turns: int, encoder_left: int, encoder_right: int, params,
                   geometry) -> None:
         """Turn in place by `quarter_turns` x 90 degrees: +1 right, -1 left, +2 about."""
         self._begin(MOTION_TURN, encoder_left, encoder_right)
-        self.heading_reference_counts += 2.0 * quarter_turns * geometry.quarter_turn_counts
+        self.heading_reference_q4 = wrap_i32(self.heading_reference_q4
+                                             + 2 * quarter_turns * geometry.quarter_turn_counts_q4)
         self.turn_sign = 1 if quarter_turns > 0 else -1
-        difference_now = float(encoder_left - encoder_right)
-        self.target_counts = 0.5 * self.turn_sign * (self.heading_reference_counts - difference_now)
-        self.profile.init(self.target_counts, params["profile_start_pwm"], params["turn_max_pwm"],
-                          params["profile_accel_pwm"], params["profile_decel_pwm"],
-                          params["profile_decel_counts"])
+        difference_now_q4 = counts_q4(encoder_left - encoder_right, COUNTS_FRAC_BITS)
+        still_to_turn_q4 = wrap_i32(self.heading_reference_q4 - difference_now_q4)
+        if self.turn_sign < 0:
+            still_to_turn_q4 = wrap_i32(-still_to_turn_q4)
+        self.target_q4 = still_to_turn_q4 >> 1
+        self._init_profile(fixed_param(params, "turn_max_pwm"), params)
 
     def align_init(self, encoder_left: int, encoder_right: int, params) -> None:
         """Square up on the front wall and stop at `align_front_target_mm` from it."""
         self._begin(MOTION_ALIGN, encoder_left, encoder_right)
         self.align_measure_ticks = 0
-        self.align_distance_error_mm = 0.0
-        self.align_rotation_error_mm = 0.0
+        self.align_distance_error_q4 = 0
+        self.align_rotation_error_q4 = 0
         self.align_squaring = False
-        self.align_target_mm = params["align_front_target_mm"]
-        self.profile.pwm = 0.0
+        self.align_target_q4 = fixed_param(params, "align_front_target_mm")
+        self.profile.pwm_q10 = 0
         self.profile.phase = PROFILE_DONE
 
     def brake_init(self, encoder_left: int, encoder_right: int) -> None:
@@ -178,81 +197,93 @@ class Motion:
             else:
                 self._enter_brake()
             if self.stage == STAGE_RUN:
-                self._watch_stall(delta_left, delta_right, dt_ms, params)
+                self._watch_stall(delta_left, delta_right, dt_ms)
         if self.stage == STAGE_BRAKE:
             self._brake(encoder_left, encoder_right, delta_left, delta_right)
         if self.stage == STAGE_DONE:
             self.output_brake()
 
-    def _forward(self, encoder_left, encoder_right, delta_left, delta_right, walls, params):
-        self.progress_counts = 0.5 * ((encoder_left - self.start_left)
-                                      + (encoder_right - self.start_right))
-        speed = 0.5 * (delta_left + delta_right)
-        if speed < 0.0:
-            speed = 0.0
-        pwm = self.profile.update(self.progress_counts, speed, speed * BRAKE_LEAD_TICKS)
-        if self.profile.phase == PROFILE_DONE:
-            self._enter_brake()
-            return
-        error = float(encoder_left - encoder_right) - self.heading_reference_counts
-        correction = self.pd.update(error, params["kp_straight"], params["kd_straight"])
-        side_kp = params["side_kp"]
-        if side_kp > 0.0:
-            correction += side_kp * self._side_error_mm(walls)
-        self._output_drive(pwm - correction, pwm + correction)
+    def _profile_done(self, travelled_sum: int, speed_sum: int) -> bool:
+        """The profile step that starts forward and turn: progress = half the travelled sum, the
+        speed half the speed sum (clipped to 0..SPEED_LIMIT_Q4), the brake lead half the speed.
+        True (and the brake entered) when the profile is done."""
+        self.progress_q4 = counts_q4(travelled_sum, COUNTS_FRAC_BITS - 1)
+        speed_q4 = clamp(speed_sum, 0, SPEED_LIMIT_Q4 >> (COUNTS_FRAC_BITS - 1)) \
+            << (COUNTS_FRAC_BITS - 1)
+        self.profile.update(self.progress_q4, speed_q4, speed_q4 >> BRAKE_LEAD_SHIFT)
+        if self.profile.phase != PROFILE_DONE:
+            return False
+        self._enter_brake()
+        return True
 
-    @staticmethod
-    def _side_error_mm(walls) -> float:
-        """Positive when the robot is nearer the right wall than the left (both walls seen)."""
-        left = walls.distance_mm[IR_LEFT]
-        right = walls.distance_mm[IR_RIGHT]
-        threshold = walls.side_threshold_mm
-        if left < threshold and right < threshold:
-            return 0.5 * (left - right)
-        return 0.0
+    def _forward(self, encoder_left, encoder_right, delta_left, delta_right, walls, params):
+        travelled = wrap_i32(wrap_i32(encoder_left - self.start_left)
+                             + wrap_i32(encoder_right - self.start_right))
+        if self._profile_done(travelled, wrap_i32(delta_left + delta_right)):
+            return
+        pwm_q10 = self.profile.pwm_q10
+        error_q4 = wrap_i32(counts_q4(encoder_left - encoder_right, COUNTS_FRAC_BITS)
+                            - self.heading_reference_q4)
+        correction_q10 = self.pd.update(error_q4, fixed_param(params, "kp_straight"),
+                                        fixed_param(params, "kd_straight"))
+        side_kp_q10 = fixed_param(params, "side_kp")
+        if side_kp_q10 > 0:  # both side walls seen: steer to the middle
+            left_q4 = walls.distance_q4(IR_LEFT)
+            right_q4 = walls.distance_q4(IR_RIGHT)
+            threshold_q4 = walls.side_threshold_q4()
+            if left_q4 < threshold_q4 and right_q4 < threshold_q4:
+                correction_q10 += (side_kp_q10 * (left_q4 - right_q4)) >> (GAIN_DISTANCE_SHIFT + 1)
+        self._output_drive(pwm_q10 - correction_q10, pwm_q10 + correction_q10)
 
     def _turn(self, encoder_left, encoder_right, delta_left, delta_right, params):
-        sign = self.turn_sign
-        turned = (encoder_left - self.start_left) - (encoder_right - self.start_right)
-        self.progress_counts = 0.5 * sign * turned
-        speed = 0.5 * sign * (delta_left - delta_right)
-        if speed < 0.0:
-            speed = 0.0
-        pwm = self.profile.update(self.progress_counts, speed, speed * BRAKE_LEAD_TICKS)
-        if self.profile.phase == PROFILE_DONE:
-            self._enter_brake()
+        left_counts = wrap_i32(encoder_left - self.start_left)
+        right_counts = wrap_i32(encoder_right - self.start_right)
+        turned = wrap_i32(left_counts - right_counts)
+        drift_sum = wrap_i32(left_counts + right_counts)
+        speed_difference = wrap_i32(delta_left - delta_right)
+        if self.turn_sign < 0:
+            turned = wrap_i32(-turned)
+            speed_difference = wrap_i32(-speed_difference)
+        if self._profile_done(turned, speed_difference):
             return
-        drift = 0.5 * ((encoder_left - self.start_left) + (encoder_right - self.start_right))
-        correction = self.pd.update(drift, params["kp_rotation"], params["kd_rotation"])
-        self._output_drive(sign * pwm - correction, -sign * pwm - correction)
+        pwm_q10 = self.profile.pwm_q10
+        drift_q4 = counts_q4(drift_sum, COUNTS_FRAC_BITS - 1)
+        correction_q10 = self.pd.update(drift_q4, fixed_param(params, "kp_rotation"),
+                                        fixed_param(params, "kd_rotation"))
+        signed_pwm_q10 = pwm_q10 if self.turn_sign > 0 else -pwm_q10
+        self._output_drive(signed_pwm_q10 - correction_q10, -signed_pwm_q10 - correction_q10)
 
     def _align(self, walls, params):
-        front_left = walls.distance_mm[IR_FRONT_LEFT]
-        front_right = walls.distance_mm[IR_FRONT_RIGHT]
-        distance_error = 0.5 * (front_left + front_right) - self.align_target_mm
-        rotation_error = front_right - front_left  # > 0: turned clockwise, rotate left
+        front_left_q4 = walls.distance_q4(IR_FRONT_LEFT)
+        front_right_q4 = walls.distance_q4(IR_FRONT_RIGHT)
+        distance_error_q4 = ((front_left_q4 + front_right_q4) >> 1) - self.align_target_q4
+        rotation_error_q4 = front_right_q4 - front_left_q4  # > 0: turned clockwise, rotate left
         if self.align_measure_ticks < ALIGN_MEASURE_TICKS:
-            # stand still and average: one reading's squareness is too noisy to act on
-            self.align_distance_error_mm += distance_error / ALIGN_MEASURE_TICKS
-            self.align_rotation_error_mm += rotation_error / ALIGN_MEASURE_TICKS
+            # stand still and sum: one reading's squareness is too noisy to act on
+            self.align_distance_error_q4 += distance_error_q4
+            self.align_rotation_error_q4 += rotation_error_q4
             self.align_measure_ticks += 1
             self.output_brake()
-            if self.align_measure_ticks == ALIGN_MEASURE_TICKS:
-                mean_distance_mm = self.align_distance_error_mm + self.align_target_mm
-                if mean_distance_mm >= walls.front_threshold_mm:
+            if self.align_measure_ticks == ALIGN_MEASURE_TICKS:  # the sums become the means
+                self.align_distance_error_q4 >>= ALIGN_MEASURE_SHIFT
+                self.align_rotation_error_q4 >>= ALIGN_MEASURE_SHIFT
+                mean_distance_q4 = self.align_distance_error_q4 + self.align_target_q4
+                if mean_distance_q4 >= walls.front_threshold_q4():
                     self._enter_brake()  # no wall in front: nothing to align on
                     return
-                rotation_mm = self.align_rotation_error_mm
-                self.align_squaring = rotation_mm > ALIGN_SQUARE_MIN_MM or \
-                    rotation_mm < -ALIGN_SQUARE_MIN_MM
+                rotation_q4 = self.align_rotation_error_q4
+                self.align_squaring = rotation_q4 > ALIGN_SQUARE_MIN_Q4 or \
+                    rotation_q4 < -ALIGN_SQUARE_MIN_Q4
             return
-        self.align_distance_error_mm += ALIGN_FILTER * (distance_error - self.align_distance_error_mm)
-        self.align_rotation_error_mm += ALIGN_FILTER * (rotation_error - self.align_rotation_error_mm)
-        distance_f = self.align_distance_error_mm
-        rotation_f = self.align_rotation_error_mm if self.align_squaring else 0.0
-        self.pd.error = rotation_f
-        distance_ok = -ALIGN_TOLERANCE_MM <= distance_f <= ALIGN_TOLERANCE_MM
-        rotation_ok = -ALIGN_TOLERANCE_MM <= rotation_f <= ALIGN_TOLERANCE_MM
+        self.align_distance_error_q4 += \
+            ((distance_error_q4 - self.align_distance_error_q4) * ALIGN_FILTER_Q10) >> 10
+        self.align_rotation_error_q4 += \
+            ((rotation_error_q4 - self.align_rotation_error_q4) * ALIGN_FILTER_Q10) >> 10
+        distance_q4 = self.align_distance_error_q4
+        rotation_q4 = self.align_rotation_error_q4 if self.align_squaring else 0
+        self.pd.error_q4 = rotation_q4
+        distance_ok = -ALIGN_TOLERANCE_Q4 <= distance_q4 <= ALIGN_TOLERANCE_Q4
+        rotation_ok = -ALIGN_TOLERANCE_Q4 <= rotation_q4 <= ALIGN_TOLERANCE_Q4
         if distance_ok and rotation_ok:
             self.settled_ticks += 1
             if self.settled_ticks >= ALIGN_SETTLE_TICKS:
@@ -264,18 +295,18 @@ class Motion:
         if self.elapsed_ms >= ALIGN_TIMEOUT_MS:
             self._enter_brake()
             return
-        gain = params["align_kp"]
-        forward = 0.0 if distance_ok else _magnitude_floor(gain * distance_f, ALIGN_MIN_PWM,
-                                                           ALIGN_MAX_PWM)
-        rotate = 0.0 if rotation_ok else _magnitude_floor(gain * rotation_f, ALIGN_MIN_PWM,
-                                                          ALIGN_MAX_PWM)
-        self.profile.pwm = forward
-        self._output_drive(forward - rotate, forward + rotate)
+        gain_q10 = fixed_param(params, "align_kp")
+        forward_q10 = 0 if distance_ok else _magnitude_floor(
+            (gain_q10 * distance_q4) >> GAIN_DISTANCE_SHIFT, ALIGN_MIN_PWM_Q10, ALIGN_MAX_PWM_Q10)
+        rotate_q10 = 0 if rotation_ok else _magnitude_floor(
+            (gain_q10 * rotation_q4) >> GAIN_DISTANCE_SHIFT, ALIGN_MIN_PWM_Q10, ALIGN_MAX_PWM_Q10)
+        self.profile.pwm_q10 = forward_q10
+        self._output_drive(forward_q10 - rotate_q10, forward_q10 + rotate_q10)
 
-    def _watch_stall(self, delta_left, delta_right, dt_ms, params):
+    def _watch_stall(self, delta_left, delta_right, dt_ms):
         driving = self.pwm_left != 0 or self.pwm_right != 0
         if driving and delta_left == 0 and delta_right == 0:
-            self.stall_ms += dt_ms
+            self.stall_ms = (self.stall_ms + dt_ms) & 0xFFFF
             if self.stall_ms >= STALL_MS:
                 self.stalled = True
                 self._enter_brake()
@@ -286,7 +317,7 @@ class Motion:
         self.stage = STAGE_BRAKE
         self.brake_ticks = 0
         self.still_ticks = 0
-        self.profile.pwm = 0.0
+        self.profile.pwm_q10 = 0
         self.output_brake()
 
     def _brake(self, encoder_left, encoder_right, delta_left, delta_right):
@@ -301,16 +332,17 @@ class Motion:
 
     def _finish(self, encoder_left, encoder_right) -> None:
         self.stage = STAGE_DONE
-        if self.kind == MOTION_TURN:
-            self.distance_reference_counts = 0.5 * (encoder_left + encoder_right)
-        elif self.kind == MOTION_ALIGN:
-            self.distance_reference_counts = 0.5 * (encoder_left + encoder_right)
-            if self.align_squaring:  # the wall, not the encoders, now defines straight ahead
-                self.heading_reference_counts = float(encoder_left - encoder_right)
+        if self.kind in (MOTION_TURN, MOTION_ALIGN):
+            self.distance_reference_q4 = counts_q4(encoder_left + encoder_right,
+                                                   COUNTS_FRAC_BITS - 1)
+            if self.kind == MOTION_ALIGN and self.align_squaring:
+                # the wall, not the encoders, now defines straight ahead
+                self.heading_reference_q4 = counts_q4(encoder_left - encoder_right,
+                                                      COUNTS_FRAC_BITS)
 
-    def _output_drive(self, left: float, right: float) -> None:
-        self.pwm_left = clamp_pwm(left)
-        self.pwm_right = clamp_pwm(right)
+    def _output_drive(self, left_q10: int, right_q10: int) -> None:
+        self.pwm_left = clamp_pwm(left_q10)
+        self.pwm_right = clamp_pwm(right_q10)
         self.mode_left = MOTOR_DRIVE
         self.mode_right = MOTOR_DRIVE
 

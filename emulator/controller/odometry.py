@@ -1,66 +1,125 @@
-"""Dead reckoning from the wheel encoders: the pose estimate and the wheel speeds.
+"""Dead reckoning from the wheel encoders, in integers: the pose estimate and the wheel speeds.
 
 World frame of docs/CONVENTIONS.md (mm from the outer south-west corner, theta 0 = East,
-counter-clockwise positive). The midpoint rule: the distance of a tick is applied along the
-mean heading of that tick. C++ mirror: `odometry.h`.
+counter-clockwise positive): x and y in Q16 mm (int32), the heading `theta_q32` in 2**-32 turns
+(a uint32 that wraps at a full turn). The midpoint rule: the distance of a tick is applied along
+the mean heading of that tick, with sine and cosine from a quarter-wave table (SINE_Q14,
+interpolated). C++ mirror: `odometry.h` (update_counts inside the control tick, update_pose
+after it).
 """
 from __future__ import annotations
 
 import math
 
-TWO_PI = 2.0 * math.pi
+from emulator.controller.fixed_point import clamp, wrap_i32, wrap_u32
+from emulator.controller.fixed_tables import SINE_Q14
+
+QUARTER_TURN_Q32 = 1 << 30
+DELTA_LIMIT_COUNTS = 1 << 20  # the pose's input per tick is held to this (64-bit products)
+SPEED_MM_Q6_LIMIT = (1 << 21) - 1  # a wheel's mm per tick in Q6, before * 1000 / dt
+HEADING_THETA_Q32 = (QUARTER_TURN_Q32, 0, 3 * QUARTER_TURN_Q32, 2 * QUARTER_TURN_Q32)  # N E S W
+
+
+def sine_q14(angle_q32: int) -> int:
+    """sin(angle) * 2**14 for an angle in 2**-32 turns: the quarter table, mirrored, linear
+    interpolation on the angle's next 8 bits."""
+    a16 = (angle_q32 >> 16) & 0xFFFF
+    quadrant = a16 >> 14
+    r = a16 & 0x3FFF
+    if quadrant & 1:
+        r = 0x4000 - r
+    i = r >> 8
+    frac = r & 0xFF
+    value = SINE_Q14[i]
+    if frac:
+        value += ((SINE_Q14[i + 1] - value) * frac) >> 8
+    return -value if quadrant & 2 else value
+
+
+def cosine_q14(angle_q32: int) -> int:
+    return sine_q14(wrap_u32(angle_q32 + QUARTER_TURN_Q32))
+
+
+def wheel_speed_mm_s(delta_counts: int, mm_per_count_q16: int, dt_ms: int) -> int:
+    """A wheel's speed in whole mm/s from its counts in dt_ms (rounded, halves away from 0)."""
+    magnitude = min(abs(delta_counts), DELTA_LIMIT_COUNTS)
+    mm_q6 = min((magnitude * mm_per_count_q16) >> 10, SPEED_MM_Q6_LIMIT)
+    speed = ((mm_q6 * 1000) // dt_ms + 32) >> 6
+    return -speed if delta_counts < 0 else speed
+
+
+def turn_q32_to_rad(theta_q32: int) -> float:
+    """The heading in -pi..pi (for display: the host's pose view)."""
+    return wrap_i32(theta_q32) * math.pi / 2 ** 31
 
 
 def wrap_angle_rad(angle_rad: float) -> float:
-    """The same angle in -pi..pi."""
+    """The same angle in -pi..pi (host-side float helper)."""
     while angle_rad > math.pi:
-        angle_rad -= TWO_PI
+        angle_rad -= 2.0 * math.pi
     while angle_rad < -math.pi:
-        angle_rad += TWO_PI
+        angle_rad += 2.0 * math.pi
     return angle_rad
 
 
 class Odometry:
     def __init__(self) -> None:
-        self.x_mm = 0.0
-        self.y_mm = 0.0
-        self.theta_rad = 0.0
+        self.x_q16 = 0
+        self.y_q16 = 0
+        self.theta_q32 = 0
         self.encoder_left = 0
         self.encoder_right = 0
         self.delta_left_counts = 0  # counts of the last update
         self.delta_right_counts = 0
-        self.speed_left_mm_s = 0.0
-        self.speed_right_mm_s = 0.0
+        self.speed_left_mm_s = 0
+        self.speed_right_mm_s = 0
         self.primed = False  # the first update only records the encoders
 
-    def reset(self, x_mm: float, y_mm: float, theta_rad: float) -> None:
-        """Put the estimate at a pose; the encoders are re-read at the next update."""
-        self.x_mm = x_mm
-        self.y_mm = y_mm
-        self.theta_rad = theta_rad
+    # float views for the host (TELEMETRY, the TUI, experiments)
+    @property
+    def x_mm(self) -> float:
+        return self.x_q16 / 65536
 
-    def update(self, encoder_left: int, encoder_right: int, dt_ms: int,
-               mm_per_count: float, wheel_base_mm: float) -> None:
+    @property
+    def y_mm(self) -> float:
+        return self.y_q16 / 65536
+
+    @property
+    def theta_rad(self) -> float:
+        return turn_q32_to_rad(self.theta_q32)
+
+    def reset(self, x_q16: int, y_q16: int, theta_q32: int) -> None:
+        """Put the estimate at a pose; the encoders are re-read at the next update."""
+        self.x_q16 = x_q16
+        self.y_q16 = y_q16
+        self.theta_q32 = theta_q32
+
+    def update_counts(self, encoder_left: int, encoder_right: int) -> None:
         if not self.primed:
             self.encoder_left = encoder_left
             self.encoder_right = encoder_right
             self.primed = True
-        delta_left = encoder_left - self.encoder_left
-        delta_right = encoder_right - self.encoder_right
+        self.delta_left_counts = wrap_i32(encoder_left - self.encoder_left)
+        self.delta_right_counts = wrap_i32(encoder_right - self.encoder_right)
         self.encoder_left = encoder_left
         self.encoder_right = encoder_right
-        self.delta_left_counts = delta_left
-        self.delta_right_counts = delta_right
-        left_mm = delta_left * mm_per_count
-        right_mm = delta_right * mm_per_count
+
+    def update_pose(self, dt_ms: int, geometry) -> None:
+        left, right = self.delta_left_counts, self.delta_right_counts
+        mm_per_count_q16 = geometry.mm_per_count_q16
         if dt_ms > 0:
-            self.speed_left_mm_s = left_mm * 1000.0 / dt_ms
-            self.speed_right_mm_s = right_mm * 1000.0 / dt_ms
-        if delta_left == 0 and delta_right == 0:
+            self.speed_left_mm_s = wheel_speed_mm_s(left, mm_per_count_q16, dt_ms)
+            self.speed_right_mm_s = wheel_speed_mm_s(right, mm_per_count_q16, dt_ms)
+        if left == 0 and right == 0:
             return
-        dtheta = (right_mm - left_mm) / wheel_base_mm
-        mid_theta = self.theta_rad + 0.5 * dtheta
-        distance_mm = 0.5 * (left_mm + right_mm)
-        self.x_mm += distance_mm * math.cos(mid_theta)
-        self.y_mm += distance_mm * math.sin(mid_theta)
-        self.theta_rad = wrap_angle_rad(self.theta_rad + dtheta)
+        limit = DELTA_LIMIT_COUNTS
+        distance_q16 = (clamp(wrap_i32(left + right), -limit, limit) * mm_per_count_q16) >> 1
+        dtheta_q32 = clamp(wrap_i32(right - left), -limit, limit) * geometry.turn_per_count_q32
+        mid_q32 = wrap_u32(self.theta_q32 + (dtheta_q32 >> 1))
+        self.x_q16 = wrap_i32(self.x_q16 + ((distance_q16 * cosine_q14(mid_q32)) >> 14))
+        self.y_q16 = wrap_i32(self.y_q16 + ((distance_q16 * sine_q14(mid_q32)) >> 14))
+        self.theta_q32 = wrap_u32(self.theta_q32 + dtheta_q32)
+
+    def update(self, encoder_left: int, encoder_right: int, dt_ms: int, geometry) -> None:
+        self.update_counts(encoder_left, encoder_right)
+        self.update_pose(dt_ms, geometry)

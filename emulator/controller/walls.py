@@ -1,16 +1,17 @@
-"""Walls from the IR readings only: ADC counts -> mm (the shared calibration model) -> wall flags.
+"""Walls from the IR readings only: ADC counts -> mm (the shared calibration model, in integers:
+`ir_conversion.py`) -> wall flags.
 
-The conversion is the firmware's, `emulator.physics.ir_model.raw_to_distance_mm` with the board
-parameters ir{0..3}_cal_a/b/c (docs/PHYSICS.md gives its form). Side sensors compare with
-`wall_side_threshold_mm`, the front pair's mean with `wall_front_threshold_mm`.
-
-`flags` is this tick's verdict (telemetry); `sensed_walls()` decides on the mean of the last
-`WALL_AVERAGE_TICKS` readings (the robot stands still at a cell centre while it senses, so the
-mean only removes noise). C++ mirror: `walls.h`.
+The ring keeps the last `WALL_AVERAGE_TICKS` raw readings; a distance (Q4 mm) is converted when
+it is read, with the parameters ir{0..3}_cal_a/b/c in force then. Side sensors compare with
+`wall_side_threshold_mm`, the mean of the front pair with `wall_front_threshold_mm`. `flags` is
+this tick's verdict (telemetry); `sensed_walls()` decides on the mean distances of the ring (the
+robot stands still at a cell centre while it senses, so the mean only removes noise). C++ mirror:
+`walls.h`.
 """
 from __future__ import annotations
 
-from emulator.physics.ir_model import raw_to_distance_mm as ir_distance_mm
+from emulator.controller.fixed_point import fixed_param
+from emulator.controller.ir_conversion import ir_distance_q4
 
 IR_LEFT = 0
 IR_FRONT_LEFT = 1
@@ -26,62 +27,76 @@ WALL_AVERAGE_TICKS = 3
 
 CAL_PARAM_NAMES = tuple((f"ir{i}_cal_a", f"ir{i}_cal_b", f"ir{i}_cal_c") for i in range(4))
 
-__all__ = ["ir_distance_mm", "WallSensor", "wall_flags_from_distances"]
 
-
-def wall_flags_from_distances(left_mm: float, front_left_mm: float, front_right_mm: float,
-                              right_mm: float, side_threshold_mm: float,
-                              front_threshold_mm: float) -> int:
+def wall_flags_from_distances(left_q4: int, front_left_q4: int, front_right_q4: int,
+                              right_q4: int, side_threshold_q4: int, front_threshold_q4: int) -> int:
     flags = 0
-    if left_mm < side_threshold_mm:
+    if left_q4 < side_threshold_q4:
         flags |= WALL_FLAG_LEFT
-    if 0.5 * (front_left_mm + front_right_mm) < front_threshold_mm:
+    if (front_left_q4 + front_right_q4) >> 1 < front_threshold_q4:
         flags |= WALL_FLAG_FRONT
-    if right_mm < side_threshold_mm:
+    if right_q4 < side_threshold_q4:
         flags |= WALL_FLAG_RIGHT
     return flags
 
 
 class WallSensor:
     def __init__(self) -> None:
-        self.distance_mm = [0.0] * IR_SENSOR_COUNT  # this tick
-        self.mean_distance_mm = [0.0] * IR_SENSOR_COUNT  # mean of the history ring
-        self.history_mm = [[0.0] * WALL_AVERAGE_TICKS for _ in range(IR_SENSOR_COUNT)]
+        self.history_raw = [[0] * IR_SENSOR_COUNT for _ in range(WALL_AVERAGE_TICKS)]
         self.history_next = 0
         self.history_count = 0
+        self.last_slot = 0
+        self.params = None  # the parameters of the conversion (those of the last update)
         self.flags = 0
-        self.side_threshold_mm = 0.0
-        self.front_threshold_mm = 0.0
 
     def update(self, ir_raw, params) -> int:
-        """Convert this tick's readings and return the wall flags (bit0 L, bit1 F, bit2 R)."""
-        slot = self.history_next
+        """Record this tick's readings; returns this tick's wall flags (bit0 L, bit1 F, bit2 R)."""
+        self.params = params
+        self.last_slot = self.history_next
         if self.history_count < WALL_AVERAGE_TICKS:
             self.history_count += 1
-        count = self.history_count
-        for i in range(IR_SENSOR_COUNT):
-            names = CAL_PARAM_NAMES[i]
-            d = ir_distance_mm(ir_raw[i], params[names[0]], params[names[1]], params[names[2]])
-            self.distance_mm[i] = d
-            ring = self.history_mm[i]
-            ring[slot] = d
-            total = 0.0
-            for k in range(count):
-                total += ring[k]
-            self.mean_distance_mm[i] = total / count
-        self.history_next = (slot + 1) % WALL_AVERAGE_TICKS
-        self.side_threshold_mm = params["wall_side_threshold_mm"]
-        self.front_threshold_mm = params["wall_front_threshold_mm"]
-        d = self.distance_mm
-        self.flags = wall_flags_from_distances(d[0], d[1], d[2], d[3], self.side_threshold_mm,
-                                               self.front_threshold_mm)
+        self.history_raw[self.last_slot] = [int(r) for r in ir_raw[:IR_SENSOR_COUNT]]
+        self.history_next = 0 if self.last_slot + 1 == WALL_AVERAGE_TICKS else self.last_slot + 1
+        self.flags = self._verdict(False)
         return self.flags
+
+    def _convert(self, raw: int, sensor: int) -> int:
+        a, b, c = CAL_PARAM_NAMES[sensor]
+        params = self.params
+        return ir_distance_q4(raw, fixed_param(params, a), fixed_param(params, b),
+                              fixed_param(params, c))
+
+    def distance_q4(self, sensor: int) -> int:
+        """This tick's distance of `sensor`, Q4 mm (0 before the first update)."""
+        if self.history_count == 0:
+            return 0
+        return self._convert(self.history_raw[self.last_slot][sensor], sensor)
+
+    def mean_distance_q4(self, sensor: int) -> int:
+        if self.history_count == 0:
+            return 0
+        total = 0
+        for k in range(self.history_count):
+            total += self._convert(self.history_raw[k][sensor], sensor)
+        return total // self.history_count
+
+    def side_threshold_q4(self) -> int:
+        return fixed_param(self.params, "wall_side_threshold_mm")
+
+    def front_threshold_q4(self) -> int:
+        return fixed_param(self.params, "wall_front_threshold_mm")
+
+    def _verdict(self, averaged: bool) -> int:
+        if self.history_count == 0:
+            return 0
+        read = self.mean_distance_q4 if averaged else self.distance_q4
+        d = [read(i) for i in range(IR_SENSOR_COUNT)]
+        return wall_flags_from_distances(d[0], d[1], d[2], d[3], self.side_threshold_q4(),
+                                         self.front_threshold_q4())
 
     def sensed_walls(self) -> int:
         """Wall flags from the averaged readings (what SENSE_UPDATE records)."""
-        m = self.mean_distance_mm
-        return wall_flags_from_distances(m[0], m[1], m[2], m[3], self.side_threshold_mm,
-                                         self.front_threshold_mm)
+        return self._verdict(True)
 
     def front_wall_seen(self) -> bool:
         return bool(self.sensed_walls() & WALL_FLAG_FRONT)
