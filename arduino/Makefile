@@ -40,8 +40,17 @@ INCLUDES := -I$(CORE_DIR) -I$(VARIANT_DIR) -I$(SKETCH_DIR)
 #   -mcall-prologues            save/restore registers through shared prologue code (smaller)
 #   -mrelax                     let the linker shorten calls and jumps whose target is near
 #   -fno-jump-tables            a switch as compares, not a table (the tables cost more flash here)
+# SIZE_FLAGS: optimisations -Os keeps that cost the AVR (few registers, 2-byte stack slots) more
+# than they save, each measured on the whole sketch (docs/FIRMWARE.md, build flags):
+#   -fno-tree-loop-optimize -fno-move-loop-invariants  no loop rewrites and hoisting (register
+#                               pressure: pushes and stack slots)
+#   -fno-gcse                   no global common-subexpression motion (the same, across branches)
+#   -fno-inline-small-functions inline only what is marked inline or called once
+#   -fno-tree-vrp               no value-range specialisation (duplicated code paths)
+SIZE_FLAGS := -fno-tree-loop-optimize -fno-move-loop-invariants -fno-gcse -fno-inline-small-functions \
+	-fno-tree-vrp
 COMMON := -g -Os -Wall -Wextra -ffunction-sections -fdata-sections -MMD -flto -mcall-prologues -mrelax \
-	-fno-jump-tables
+	-fno-jump-tables $(SIZE_FLAGS)
 CFLAGS := $(COMMON) -std=gnu11 -fno-fat-lto-objects
 # C++ as the Arduino IDE compiles it: no exceptions, no thread-safe statics, narrowing a warning.
 CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics \
@@ -50,7 +59,7 @@ CXXFLAGS := $(COMMON) -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-
 CORE_WARNINGS := -w
 #   -fuse-linker-plugin         LTO at the link;  -Wl,--gc-sections  drop unused sections
 LDFLAGS := -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections -mcall-prologues -mrelax -fno-jump-tables \
-	-mmcu=$(MCU)
+	$(SIZE_FLAGS) -mmcu=$(MCU)
 
 SKETCH_SOURCES := $(wildcard $(SKETCH_DIR)/*.cpp)
 SKETCH_HEADERS := $(wildcard $(SKETCH_DIR)/*.h)

@@ -100,9 +100,11 @@ class NativeFirmware:
         keys = ("state", "phase", "cell_x", "cell_y", "heading", "estop", "mode", "motion_active")
         return dict(zip(keys, out))
 
-    def param(self, index: int) -> int:
-        """The board's integer for parameter `index` (round(value * 2**frac_bits))."""
-        return self.lib.mm_param(index)
+    def param(self, index: int) -> float:
+        """Parameter `index` in its unit: the board's integer round(value * 2**frac_bits) over
+        2**frac_bits (exact)."""
+        from protocol.schema import PARAMS
+        return self.lib.mm_param(index) / 2 ** PARAMS[index].frac_bits
 
     # -- pure modules --------------------------------------------------------------------
     def queue_capacity(self) -> int:

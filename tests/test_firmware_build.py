@@ -35,6 +35,22 @@ def test_flash_budget(elf):
     assert report["flash_bytes"] <= firmware.FLASH_BUDGET_BYTES, report
 
 
+def test_no_floating_point_routine_in_the_elf(elf):
+    """The firmware computes in integers: no soft-float arithmetic, conversion, comparison or
+    math function is linked (avr-nm, groundstation.commands.firmware.FLOAT_ROUTINE)."""
+    assert firmware.float_routines(elf) == []
+
+
+def test_the_float_routine_pattern_knows_the_soft_float_library():
+    names = ["__addsf3", "__subsf3", "__mulsf3", "__divsf3", "__fixsfsi", "__fixunssfsi",
+             "__floatsisf", "__floatunsisf", "__cmpsf2", "__gesf2", "__fp_round", "__addsf3x",
+             "sinf", "cosf", "sin", "powf", "ldexp", "lrint"]
+    assert [n for n in names if not firmware.FLOAT_ROUTINE.match(n)] == []
+    integer = ["__mulsi3", "__udivmodsi4", "__divmodhi4", "__do_copy_data", "__vector_21",
+               "main", "_Z8sine_q14m", "__muldi3", "__ashrdi3"]
+    assert [n for n in integer if firmware.FLOAT_ROUTINE.match(n)] == []
+
+
 def test_static_ram_budget(elf):
     report = firmware.budget_report(elf)
     assert report["static_ram_bytes"] <= firmware.RAM_BUDGET_BYTES, report
@@ -70,7 +86,6 @@ def test_sketch_opens_in_the_arduino_layout():
         assert (sketch / line.split('"')[1]).exists(), line
 
 
-ARDUINO_BUILDER_BUDGET_BYTES = 30_720  # a Nano with the old bootloader: the IDE's upload limit
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +111,8 @@ def test_sketch_builds_in_the_arduino_ide_builder_and_fits_the_nano(ide_elf):
     sizes = subprocess.run(["avr-size", str(ide_elf)], capture_output=True, text=True,
                            check=True).stdout.split("\n")[1].split()
     text, data = int(sizes[0]), int(sizes[1])
-    assert text + data <= ARDUINO_BUILDER_BUDGET_BYTES, (text, data)
+    assert text + data <= firmware.IDE_FLASH_BUDGET_BYTES, (text, data)
+    assert firmware.float_routines(ide_elf) == []
 
 
 def test_the_ide_built_firmware_boots_and_answers_in_simavr(ide_elf):

@@ -1,16 +1,16 @@
-"""Differential test: the firmware's IR conversion (walls.cpp, the table-driven power function
-behind ir_distance_mm, native build) against the Python model's raw_to_distance_mm
-(emulator/physics/ir_model.py, the one conversion both sides share), over every ADC count and
-calibrations across the parameter ranges; and the generated tables are current."""
+"""The IR conversion in integers: the firmware's (walls.cpp, native build) equals the Python
+controller's (emulator/controller/ir_conversion.py) for every ADC count and calibrations across
+the parameter ranges, and both stay close to the float model they stand for
+(emulator/physics/ir_model.py raw_to_distance_mm); and the generated tables are current."""
 from __future__ import annotations
 
 import importlib.util
-import struct
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
+from emulator.controller.ir_conversion import ir_distance_q4
 from emulator.physics.ir_model import FIRMWARE_DEFAULT_CALIBRATION, raw_to_distance_mm
 
 from tests.conftest import require_tools
@@ -18,9 +18,11 @@ from tests.conftest import examples
 
 pytestmark = pytest.mark.timeout(120)
 ARDUINO = Path(__file__).resolve().parent.parent / "arduino"
-# the firmware's power function is accurate to 2e-5 relative; f32 adds 1e-7
-TOLERANCE_RELATIVE = 3e-5
-TOLERANCE_MM = 1e-3
+Q4, Q12 = 16, 4096
+# Against the float model with the same (quantized) a, b, c: the result's step (1/16 mm), and
+# the power term's relative error (the Q16 exponent and the tables' 2^-16)
+TOLERANCE_MM = 1 / 16
+TOLERANCE_RELATIVE = 2e-4
 
 
 @pytest.fixture(scope="module")
@@ -30,27 +32,34 @@ def fw():
     return firmware_native.load()
 
 
-def close(got: float, want: float, c: float = 0.0) -> bool:
-    # the relative error is the power term's, a * raw**-b = want - c: after the offset c cancels
-    # most of it, what is left may be far smaller than that error
-    return abs(got - want) <= TOLERANCE_MM + TOLERANCE_RELATIVE * (abs(want) + abs(c))
+def quantized(a: float, b: float, c: float) -> tuple[int, int, int]:
+    return round(a * Q4), round(b * Q12), round(c * Q4)
+
+
+def close_to_model(got_q4: int, raw: int, a_q4: int, b_q12: int, c_q4: int) -> bool:
+    a, b, c = a_q4 / Q4, b_q12 / Q12, c_q4 / Q4
+    want = raw_to_distance_mm(raw, a, b, c)
+    power_term = a * raw ** -b if raw > 0 else 0.0
+    return abs(got_q4 / Q4 - want) <= TOLERANCE_MM + TOLERANCE_RELATIVE * power_term
 
 
 def test_default_calibration_every_count(fw):
     cal = FIRMWARE_DEFAULT_CALIBRATION
+    a, b, c = quantized(cal.a, cal.b, cal.c)
     for raw in range(0, 1024):
-        want = raw_to_distance_mm(raw, cal.a, cal.b, cal.c)
-        got = fw.ir_distance_mm(raw, cal.a, cal.b, cal.c)
-        assert close(got, want, cal.c), f"raw {raw}: firmware {got} mm, Python {want} mm"
+        got = fw.ir_distance_q4(raw, a, b, c)
+        assert got == ir_distance_q4(raw, a, b, c), f"raw {raw}: firmware {got}, Python differs"
+        assert close_to_model(got, raw, a, b, c), f"raw {raw}: {got / Q4} mm"
 
 
 @settings(max_examples=examples(300), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(raw=st.integers(0, 1023), a=st.floats(0.0, 1e5), b=st.floats(0.01, 5.0), c=st.floats(-500.0, 500.0))
+@given(raw=st.integers(0, 65535), a=st.integers(0, 10_000_000 * Q4), b=st.integers(41, 5 * Q12),
+       c=st.integers(-500 * Q4, 500 * Q4))
 def test_any_calibration_equals_python(fw, raw, a, b, c):
-    a, b, c = (struct.unpack("<f", struct.pack("<f", v))[0] for v in (a, b, c))  # the board's f32
-    want = raw_to_distance_mm(raw, a, b, c)
-    got = fw.ir_distance_mm(raw, a, b, c)
-    assert close(got, want, c), f"raw {raw} a {a} b {b} c {c}: firmware {got} mm, Python {want} mm"
+    """Any reading a HIL frame can carry (uint16), any calibration the parameters allow."""
+    got = fw.ir_distance_q4(raw, a, b, c)
+    assert got == ir_distance_q4(raw, a, b, c), f"raw {raw} a {a} b {b} c {c}"
+    assert close_to_model(got, raw, a, b, c), f"raw {raw} a {a} b {b} c {c}: {got / Q4} mm"
 
 
 def test_generated_tables_are_current():

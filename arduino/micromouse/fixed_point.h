@@ -49,6 +49,15 @@ static inline int32_t round_shift(int32_t value, uint8_t shift) {
   return (value + ((int32_t)1 << (shift - 1))) >> shift;
 }
 
+/* value / 2^shift rounded to the nearest integer, halves to the even one (Python's round). */
+static inline int32_t round_half_even_shift(int32_t value, uint8_t shift) {
+  int32_t whole = value >> shift;
+  uint32_t rest = (uint32_t)value & ((1UL << shift) - 1);
+  uint32_t half = 1UL << (shift - 1);
+  if (rest > half || (rest == half && (whole & 1))) whole++;
+  return whole;
+}
+
 /* round(f * 2^frac_bits), halves to even, of the finite f32 whose bits these are; the result
  * must fit an int32 (the parameters' ranges do, protocol/schema.py checks it). */
 int32_t fixed_from_f32_bits(uint32_t bits, uint8_t frac_bits);

@@ -18,15 +18,12 @@ uint32_t turn_fraction_q32(uint32_t mm_per_count_q16, uint32_t two_pi_wheel_base
 }
 
 void RobotGeometry::load() {
+  uint16_t now = params_generation();
+  if (mm_per_count_q16 != 0 && loaded_generation == now) return; /* 0: never loaded */
+  loaded_generation = now;
   int32_t diameter_q10 = param_value(PARAM_WHEEL_DIAMETER_MM);
   uint16_t counts_per_rev = param_whole(PARAM_ENCODER_COUNTS_PER_REV);
   int32_t base_q10 = param_value(PARAM_WHEEL_BASE_MM);
-  if (mm_per_count_q16 != 0 && diameter_q10 == loaded_diameter_q10 && base_q10 == loaded_base_q10 &&
-      counts_per_rev == loaded_counts_per_rev)
-    return;
-  loaded_diameter_q10 = diameter_q10;
-  loaded_base_q10 = base_q10;
-  loaded_counts_per_rev = counts_per_rev;
   uint32_t circumference_q10 = ((uint32_t)diameter_q10 * PI_Q13 + (1UL << 12)) >> 13;
   mm_per_count_q16 = (int32_t)((circumference_q10 << 6) / counts_per_rev);
   cell_counts_q4 = (int32_t)(((uint32_t)CELL_MM << 20) / (uint32_t)mm_per_count_q16);

@@ -1,8 +1,8 @@
 /* geometry.h: wheel and encoder geometry from the board parameters, in integers (mirror of
  * emulator/controller/geometry.py): mm per count (Q16), counts per cell and per quarter turn
  * (Q4), the heading change per count of wheel difference (2^-32 turns). Loaded when a motion
- * starts, so parameters may change between motions; computed again only when one of the three
- * parameters it comes from changed (the result is the same, the divisions are saved). */
+ * starts, so parameters may change between motions; computed again only when a parameter
+ * changed since (params_generation: the result is the same, the divisions are saved). */
 #ifndef MICROMOUSE_GEOMETRY_H
 #define MICROMOUSE_GEOMETRY_H
 
@@ -16,9 +16,7 @@ struct RobotGeometry {
   int32_t cell_counts_q4;         /* encoder counts per cell */
   int32_t quarter_turn_counts_q4; /* counts each wheel travels in a 90-degree turn in place */
   uint32_t turn_per_count_q32;    /* heading change per count of (right - left) */
-  /* the parameters of the values above (wheel_diameter_mm, encoder_counts_per_rev, wheel_base_mm) */
-  int32_t loaded_diameter_q10, loaded_base_q10;
-  uint16_t loaded_counts_per_rev;
+  uint16_t loaded_generation; /* params_generation() of the values above */
 
   void load();
 };

@@ -6,7 +6,7 @@
 #include "params.h"
 
 int16_t clamp_pwm(int32_t value_q10) {
-  return (int16_t)clamp_i32(round_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT);
+  return (int16_t)clamp_i32(round_half_even_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT);
 }
 
 /* |value| clamped to limit and a non-zero |value| raised to floor, the sign kept (Python's
@@ -183,7 +183,7 @@ void Motion::align(const WallSensor &walls) {
   align_rotation_error_q4 = smoothed(align_rotation_error_q4, rotation_error_q4);
   int32_t distance_q4 = align_distance_error_q4;
   int32_t rotation_q4 = align_squaring ? align_rotation_error_q4 : 0;
-  pd.error_q4 = rotation_q4;
+  pd.error_q4 = (int16_t)rotation_q4; /* a filtered difference of two distances: |.| <= 16,000 */
   bool distance_ok = distance_q4 >= -ALIGN_TOLERANCE_Q4 && distance_q4 <= ALIGN_TOLERANCE_Q4;
   bool rotation_ok = rotation_q4 >= -ALIGN_TOLERANCE_Q4 && rotation_q4 <= ALIGN_TOLERANCE_Q4;
   if (distance_ok && rotation_ok) {

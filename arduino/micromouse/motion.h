@@ -50,7 +50,7 @@
 /* The profile's speed input is held to this (2,048 counts per tick). */
 #define SPEED_LIMIT_Q4 ((int32_t)(1L << 15) - 1)
 
-/* A Q10 PWM as the motor's whole PWM: rounded (halves up), clamped to +-PWM_LIMIT. */
+/* A Q10 PWM as the motor's whole PWM: rounded (halves to even), clamped to +-PWM_LIMIT. */
 int16_t clamp_pwm(int32_t value_q10);
 /* A sum of encoder counts times 2^shift (the Q4 of counts, or of half their sum), wrapping. */
 static inline int32_t counts_q4(int32_t counts_sum, uint8_t shift) { return wrap_shl(counts_sum, shift); }

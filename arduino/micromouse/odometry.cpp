@@ -25,19 +25,19 @@ int16_t sine_q14(uint32_t angle_q32) {
 }
 
 int32_t wheel_speed_mm_s(int32_t delta_counts, int32_t mm_per_count_q16, uint16_t dt_ms) {
-  uint32_t magnitude = delta_counts < 0 ? 0UL - (uint32_t)delta_counts : (uint32_t)delta_counts;
-  if (magnitude > (uint32_t)ODOMETRY_DELTA_LIMIT_COUNTS) magnitude = ODOMETRY_DELTA_LIMIT_COUNTS;
-  uint64_t mm_q6_wide = ((uint64_t)magnitude * (uint32_t)mm_per_count_q16) >> 10;
-  uint32_t mm_q6 = mm_q6_wide > SPEED_MM_Q6_LIMIT ? SPEED_MM_Q6_LIMIT : (uint32_t)mm_q6_wide;
+  int32_t clamped = clamp_i32(delta_counts, -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
+  uint32_t magnitude = (uint32_t)(clamped < 0 ? -clamped : clamped);
+  uint32_t mm_q6 = (magnitude * (uint32_t)clamp_i32(mm_per_count_q16, 0, ODOMETRY_MM_PER_COUNT_LIMIT_Q16)) >> 10;
   int32_t speed = (int32_t)(((mm_q6 * 1000UL) / dt_ms + 32) >> 6);
   return delta_counts < 0 ? -speed : speed;
 }
 
-#define PI_Q29 1686629713LL /* round(pi * 2^29) */
+#define PI_Q14 51472L /* round(pi * 2^14) */
 
 uint32_t theta_rad_f32_bits(uint32_t theta_q32) {
-  int64_t rad_q29 = ((int64_t)(int32_t)theta_q32 * PI_Q29) >> 31; /* the signed turn_q32 is +-pi */
-  return f32_bits_from_fixed((int32_t)rad_q29, 29);
+  /* the signed turn is +-2^31 for +-pi: its top 16 bits are 2^-15 half turns, times pi in Q14 */
+  int32_t half_turns_q15 = (int16_t)(uint16_t)(theta_q32 >> 16);
+  return f32_bits_from_fixed(half_turns_q15 * PI_Q14, 29);
 }
 
 void Odometry::init() {
@@ -71,13 +71,18 @@ void Odometry::update_pose(uint16_t dt_ms, int32_t mm_per_count_q16, uint32_t tu
     speed_right_mm_s = wheel_speed_mm_s(right, mm_per_count_q16, dt_ms);
   }
   if (left == 0 && right == 0) return;
-  int64_t sum = clamp_i32(wrap_add(left, right), -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
-  int64_t difference = clamp_i32(wrap_sub(right, left), -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
-  int64_t distance_q16 = (sum * mm_per_count_q16) >> 1;
-  int64_t dtheta_q32 = difference * (int64_t)turn_per_count_q32;
+  int32_t limit = ODOMETRY_DELTA_LIMIT_COUNTS;
+  int32_t sum = clamp_i32(wrap_add(left, right), -limit, limit);
+  int32_t difference = clamp_i32(wrap_sub(right, left), -limit, limit);
+  int32_t mm_per_count = clamp_i32(mm_per_count_q16, 0, ODOMETRY_MM_PER_COUNT_LIMIT_Q16);
+  uint32_t turn_per_count = turn_per_count_q32 > ODOMETRY_TURN_PER_COUNT_LIMIT_Q32 ? ODOMETRY_TURN_PER_COUNT_LIMIT_Q32
+                                                                                   : turn_per_count_q32;
+  int32_t distance_q8 = (sum * mm_per_count) >> 9; /* half the sum, Q16 -> Q8: |.| < 2^17 */
+  int32_t dtheta_q32 = difference * (int32_t)turn_per_count;
   uint32_t mid_q32 = theta_q32 + (uint32_t)(dtheta_q32 >> 1);
-  x_q16 = (int32_t)(uint32_t)((int64_t)x_q16 + ((distance_q16 * cosine_q14(mid_q32)) >> 14));
-  y_q16 = (int32_t)(uint32_t)((int64_t)y_q16 + ((distance_q16 * sine_q14(mid_q32)) >> 14));
+  /* Q8 * Q14 = Q22 (< 2^31), to Q16 rounded */
+  x_q16 = wrap_add(x_q16, round_shift(distance_q8 * cosine_q14(mid_q32), 6));
+  y_q16 = wrap_add(y_q16, round_shift(distance_q8 * sine_q14(mid_q32), 6));
   theta_q32 += (uint32_t)dtheta_q32;
 }
 

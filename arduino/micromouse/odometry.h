@@ -13,8 +13,13 @@
 #include "geometry.h"
 
 #define QUARTER_TURN_Q32 0x40000000UL
-#define ODOMETRY_DELTA_LIMIT_COUNTS (1L << 20) /* the pose's input per tick (64-bit products) */
-#define SPEED_MM_Q6_LIMIT ((1UL << 21) - 1)     /* a wheel's mm per tick in Q6, before * 1000 / dt */
+/* The pose's inputs are held to what a robot can do, so every product fits 32 bits: counts per
+ * tick of a wheel, and of the sum and difference of the two, to +-511 (120 mm per tick at
+ * 0.24 mm per count); mm per count to 2 mm (Q16: 2^17); a heading change per count to 2^-10 of
+ * a turn. */
+#define ODOMETRY_DELTA_LIMIT_COUNTS 511
+#define ODOMETRY_MM_PER_COUNT_LIMIT_Q16 (1L << 17)
+#define ODOMETRY_TURN_PER_COUNT_LIMIT_Q32 ((1UL << 22) - 1)
 
 /* sin(angle) * 2^14 for an angle in 2^-32 turns (SINE_Q14, mirrored, interpolated). */
 int16_t sine_q14(uint32_t angle_q32);
@@ -26,7 +31,7 @@ int32_t wheel_speed_mm_s(int32_t delta_counts, int32_t mm_per_count_q16, uint16_
 uint32_t theta_rad_f32_bits(uint32_t theta_q32);
 
 struct Odometry {
-  int32_t x_q16, y_q16;
+  int32_t x_q16, y_q16; /* Q16 mm */
   uint32_t theta_q32;
   int32_t encoder_left, encoder_right;
   int32_t delta_left_counts, delta_right_counts; /* counts of the last update */
@@ -39,6 +44,7 @@ struct Odometry {
   void update(int32_t left, int32_t right, uint16_t dt_ms, const RobotGeometry &geometry);
   void update_counts(int32_t left, int32_t right);
   void update_pose(uint16_t dt_ms, int32_t mm_per_count_q16, uint32_t turn_per_count_q32);
+  /* the pose x and y in Q16 mm */
 };
 
 #endif /* MICROMOUSE_ODOMETRY_H */

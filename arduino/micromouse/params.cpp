@@ -13,6 +13,9 @@
 #endif
 
 static uint8_t param_storage[PARAM_STORAGE_BYTES];
+static uint16_t generation;
+
+uint16_t params_generation() { return generation; }
 
 static uint8_t storage_offset(uint8_t index) { return pgm_read_byte(&PARAM_STORAGE_OFFSETS[index]); }
 
@@ -40,6 +43,7 @@ uint32_t param_value_f32_bits(uint8_t index) { return f32_bits_from_fixed(param_
 
 /* Store a value of the parameter's format (it is in its type's range). */
 static void store(uint8_t index, int32_t value) {
+  generation++;
   uint8_t offset = storage_offset(index);
   uint8_t *bytes = param_storage + offset;
   if (offset < PARAM_STORAGE_I16_START) {
@@ -140,6 +144,7 @@ uint8_t params_save() {
 bool params_load() {
   /* the header is checked before any value is stored; a bad CRC or value leaves RAM changed, and
    * params_init then restores the defaults */
+  generation++;
   if (!record_walk(RECORD_LOAD)) return false;
   for (uint8_t i = 0; i < PARAM_COUNT; i++) /* every value in range: the record can be used as it is */
     if (!value_in_range(i)) return false;

@@ -30,6 +30,9 @@ int32_t param_value(uint8_t index);
 uint16_t param_whole(uint8_t index);
 /* The f32 bits of the value in force (PARAM_VALUE.value). */
 uint32_t param_value_f32_bits(uint8_t index);
+/* A count of the changes to the values in RAM (a set, a reset, a load): what was computed from
+ * them is current while the count is the same (RobotGeometry). Wraps after 65,536 changes. */
+uint16_t params_generation();
 /* Load from EEPROM (PARAMS_FROM_EEPROM) or restore and save the defaults. */
 uint8_t params_init();
 void params_reset_defaults();

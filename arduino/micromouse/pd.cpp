@@ -15,7 +15,7 @@ void PdController::reset() {
 OUT_OF_LINE_THIS int32_t PdController::update(int32_t new_error_q4, int32_t kp_q10, int32_t kd_q10) {
   new_error_q4 = clamp_i32(new_error_q4, -PD_ERROR_LIMIT_Q4, PD_ERROR_LIMIT_Q4);
   int32_t derivative_q4 = primed ? new_error_q4 - error_q4 : 0;
-  error_q4 = new_error_q4;
+  error_q4 = (int16_t)new_error_q4;
   primed = true;
   return (kp_q10 * new_error_q4 + kd_q10 * derivative_q4) >> PD_CORRECTION_SHIFT;
 }

@@ -12,7 +12,7 @@
 #define PD_ERROR_LIMIT_Q4 ((int32_t)(1L << 14) - 1)
 
 struct PdController {
-  int32_t error_q4; /* the last input (TELEMETRY.pd_error) */
+  int16_t error_q4; /* the last input (TELEMETRY.pd_error), |.| < 2^14 */
   bool primed;      /* the first update after reset() has no derivative term */
 
   void reset();

@@ -26,7 +26,7 @@ ERROR_LIMIT_Q4 = (1 << 14) - 1
 SPEED_LIMIT_Q4 = (1 << 15) - 1  # the profile's speed input: 2,048 counts per tick at most
 
 __all__ = ["COUNTS_FRAC_BITS", "DISTANCE_FRAC_BITS", "GAIN_FRAC_BITS", "PWM_FRAC_BITS",
-           "WHEEL_MM_FRAC_BITS", "clamp", "fixed_param", "round_shift", "wrap_i32", "wrap_u32"]
+           "WHEEL_MM_FRAC_BITS", "clamp", "fixed_param", "round_half_even_shift", "round_shift", "wrap_i32", "wrap_u32"]
 
 
 def wrap_i32(value: int) -> int:
@@ -45,6 +45,16 @@ def clamp(value: int, low: int, high: int) -> int:
 def round_shift(value: int, shift: int) -> int:
     """value / 2**shift rounded to the nearest integer, halves up (towards +infinity)."""
     return (value + (1 << (shift - 1))) >> shift
+
+
+def round_half_even_shift(value: int, shift: int) -> int:
+    """value / 2**shift rounded to the nearest integer, halves to the even one (Python's round)."""
+    whole = value >> shift
+    rest = value & ((1 << shift) - 1)
+    half = 1 << (shift - 1)
+    if rest > half or (rest == half and whole & 1):
+        whole += 1
+    return whole
 
 
 def fixed_param(params, name: str) -> int:

@@ -16,7 +16,8 @@ one. A turn drops the distance reference (its error is now sideways); ALIGN_FRON
 from __future__ import annotations
 
 from emulator.controller.fixed_point import (COUNTS_FRAC_BITS, GAIN_FRAC_BITS, PWM_FRAC_BITS,
-                                             SPEED_LIMIT_Q4, clamp, fixed_param, round_shift,
+                                             SPEED_LIMIT_Q4, clamp, fixed_param,
+                                             round_half_even_shift,
                                              wrap_i32)
 from emulator.controller.pd import PdController
 from emulator.controller.profile import PROFILE_DONE, TrapezoidProfile
@@ -58,8 +59,9 @@ GAIN_DISTANCE_SHIFT = GAIN_FRAC_BITS + 4 - PWM_FRAC_BITS
 
 
 def clamp_pwm(value_q10: int) -> int:
-    """A Q10 PWM as the motor's whole PWM: rounded (halves up), clamped to +-PWM_LIMIT."""
-    return clamp(round_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT)
+    """A Q10 PWM as the motor's whole PWM: rounded (halves to even, as Python's round of the
+    paper's 30.5), clamped to +-PWM_LIMIT."""
+    return clamp(round_half_even_shift(value_q10, PWM_FRAC_BITS), -PWM_LIMIT, PWM_LIMIT)
 
 
 def _magnitude_floor(value: int, floor: int, limit: int) -> int:

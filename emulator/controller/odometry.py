@@ -11,12 +11,16 @@ from __future__ import annotations
 
 import math
 
-from emulator.controller.fixed_point import clamp, wrap_i32, wrap_u32
+from emulator.controller.fixed_point import clamp, round_shift, wrap_i32, wrap_u32
 from emulator.controller.fixed_tables import SINE_Q14
 
 QUARTER_TURN_Q32 = 1 << 30
-DELTA_LIMIT_COUNTS = 1 << 20  # the pose's input per tick is held to this (64-bit products)
-SPEED_MM_Q6_LIMIT = (1 << 21) - 1  # a wheel's mm per tick in Q6, before * 1000 / dt
+# The pose's inputs are held to what a robot can do, so every product fits 32 bits on the board:
+# counts per tick (a wheel, the sum and the difference) to +-511, mm per count to 2 mm, a heading
+# change per count to 2**-10 of a turn.
+DELTA_LIMIT_COUNTS = 511
+MM_PER_COUNT_LIMIT_Q16 = 1 << 17
+TURN_PER_COUNT_LIMIT_Q32 = (1 << 22) - 1
 HEADING_THETA_Q32 = (QUARTER_TURN_Q32, 0, 3 * QUARTER_TURN_Q32, 2 * QUARTER_TURN_Q32)  # N E S W
 
 
@@ -43,7 +47,7 @@ def cosine_q14(angle_q32: int) -> int:
 def wheel_speed_mm_s(delta_counts: int, mm_per_count_q16: int, dt_ms: int) -> int:
     """A wheel's speed in whole mm/s from its counts in dt_ms (rounded, halves away from 0)."""
     magnitude = min(abs(delta_counts), DELTA_LIMIT_COUNTS)
-    mm_q6 = min((magnitude * mm_per_count_q16) >> 10, SPEED_MM_Q6_LIMIT)
+    mm_q6 = (magnitude * min(mm_per_count_q16, MM_PER_COUNT_LIMIT_Q16)) >> 10
     speed = ((mm_q6 * 1000) // dt_ms + 32) >> 6
     return -speed if delta_counts < 0 else speed
 
@@ -113,11 +117,16 @@ class Odometry:
         if left == 0 and right == 0:
             return
         limit = DELTA_LIMIT_COUNTS
-        distance_q16 = (clamp(wrap_i32(left + right), -limit, limit) * mm_per_count_q16) >> 1
-        dtheta_q32 = clamp(wrap_i32(right - left), -limit, limit) * geometry.turn_per_count_q32
+        total = clamp(wrap_i32(left + right), -limit, limit)
+        difference = clamp(wrap_i32(right - left), -limit, limit)
+        mm_per_count = min(mm_per_count_q16, MM_PER_COUNT_LIMIT_Q16)
+        turn_per_count = min(geometry.turn_per_count_q32, TURN_PER_COUNT_LIMIT_Q32)
+        distance_q8 = (total * mm_per_count) >> 9  # half the sum, Q16 -> Q8
+        dtheta_q32 = difference * turn_per_count
         mid_q32 = wrap_u32(self.theta_q32 + (dtheta_q32 >> 1))
-        self.x_q16 = wrap_i32(self.x_q16 + ((distance_q16 * cosine_q14(mid_q32)) >> 14))
-        self.y_q16 = wrap_i32(self.y_q16 + ((distance_q16 * sine_q14(mid_q32)) >> 14))
+        # Q8 * Q14 = Q22, to Q16 rounded
+        self.x_q16 = wrap_i32(self.x_q16 + round_shift(distance_q8 * cosine_q14(mid_q32), 6))
+        self.y_q16 = wrap_i32(self.y_q16 + round_shift(distance_q8 * sine_q14(mid_q32), 6))
         self.theta_q32 = wrap_u32(self.theta_q32 + dtheta_q32)
 
     def update(self, encoder_left: int, encoder_right: int, dt_ms: int, geometry) -> None:

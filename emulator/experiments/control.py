@@ -198,7 +198,7 @@ def run_disturbance(maze, params: ParamStore, seed: int, config=None,
     straight = max((s for s in suite if s.kind == "forward"), key=lambda s: s.amount)
     rig = MoveRig(maze, params, config=config, seed=seed, left_pwm_scale=left_pwm_scale)
     rig.geometry.load(params)
-    disturbance = Disturbance(wheel="left", after_counts=rig.geometry.cell_counts / 2, ticks=1)
+    disturbance = Disturbance(wheel="left", after_counts=rig.geometry.cell_counts_q4 / 32, ticks=1)
     disturbed = rig.run(straight, params, "profile", disturbance=disturbance, record=True)
     reference = MoveRig(maze, params, config=config, seed=seed,
                         left_pwm_scale=left_pwm_scale).run(straight, params, "profile", record=True)

@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 
 from emulator.controller.geometry import CELL_MM, RobotGeometry
 from emulator.controller.motion import STAGE_RUN, Motion
-from emulator.controller.odometry import Odometry, wrap_angle_rad
+from emulator.controller.fixed_point import POSE_FRAC_BITS
+from emulator.controller.odometry import HEADING_THETA_Q32, Odometry, wrap_angle_rad
 from emulator.controller.walls import WallSensor
 from emulator.maze import Direction
 from emulator.params import ParamStore
@@ -176,9 +177,10 @@ class MoveRig:
         """The robot at rest in the centre of cell (x, y), square to the maze: as after an
         ALIGN_FRONT, the current encoder counts become the motion's references."""
         self.physics.reset_pose((x + 0.5) * CELL_MM, (y + 0.5) * CELL_MM, HEADING_THETA_RAD[heading])
-        self.odometry.reset((x + 0.5) * CELL_MM, (y + 0.5) * CELL_MM, HEADING_THETA_RAD[heading])
+        self.odometry.reset(((2 * x + 1) * (CELL_MM // 2)) << POSE_FRAC_BITS,
+                            ((2 * y + 1) * (CELL_MM // 2)) << POSE_FRAC_BITS, HEADING_THETA_Q32[heading])
         left, right = self.physics.encoder_counts()
-        self.odometry.update(left, right, self.period_ms, 1.0, 1.0)  # prime: no motion
+        self.odometry.update(left, right, self.period_ms, self.geometry)  # prime: no motion
         self.motion.set_references(left, right)
 
     def run(self, spec: MoveSpec, params: ParamStore | None = None, mode: str = "profile",
@@ -193,8 +195,8 @@ class MoveRig:
         geometry.load(params)
         left, right = physics.encoder_counts()
         if spec.kind == "forward":
-            self.motion.forward_init(spec.amount, params["profile_max_pwm"], left, right, params,
-                                     geometry)
+            self.motion.forward_init(spec.amount, int(params["profile_max_pwm"]), left, right,
+                                     params, geometry)
         elif spec.kind == "turn":
             self.motion.turn_init(spec.amount, left, right, params, geometry)
         else:
@@ -216,7 +218,7 @@ class MoveRig:
             actuators = [motion.pwm_left, motion.pwm_right, motion.mode_left, motion.mode_right]
             disturbed = False
             if disturbance is not None and disturbed_ticks < disturbance.ticks and \
-                    motion.progress_counts >= disturbance.after_counts and not motion.is_done():
+                    motion.progress_q4 >= disturbance.after_counts * 16 and not motion.is_done():
                 side = 0 if disturbance.wheel == "left" else 1
                 actuators[side], actuators[2 + side] = disturbance.pwm, disturbance.mode
                 disturbed_ticks += 1
@@ -240,8 +242,7 @@ class MoveRig:
         self.time_ms += dt_ms
         geometry = self.geometry
         odometry = self.odometry
-        odometry.update(frame.encoder_left, frame.encoder_right, dt_ms, geometry.mm_per_count,
-                        geometry.wheel_base_mm)
+        odometry.update(frame.encoder_left, frame.encoder_right, dt_ms, geometry)
         self.walls.update(frame.ir_raw, params)
         self.motion.update(frame.encoder_left, frame.encoder_right, odometry.delta_left_counts,
                            odometry.delta_right_counts, dt_ms, self.walls, params)
@@ -270,8 +271,8 @@ class MoveRig:
         trace.ground_speed_mm_s.append(physics.forward_speed_mm_s)
         trace.wheel_surface_mm_s.append(0.25 * physics.config.wheel_diameter_mm
                                         * (physics.left.speed_rad_s + physics.right.speed_rad_s))
-        trace.profile_pwm.append(motion.profile.pwm if motion.is_active() else 0.0)
-        trace.pd_error_counts.append(motion.pd.error if motion.is_active() else 0.0)
+        trace.profile_pwm.append(motion.profile.pwm_q10 / 1024 if motion.is_active() else 0.0)
+        trace.pd_error_counts.append(motion.pd.error_q4 / 16 if motion.is_active() else 0.0)
         trace.pwm_left.append(actuators[0])  # as applied (a disturbance overrides one wheel)
         trace.pwm_right.append(actuators[1])
         trace.ir_raw.append(tuple(frame.ir_raw))

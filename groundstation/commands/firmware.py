@@ -2,14 +2,17 @@
 budgets, and upload it with avrdude.
 
 - build: `make -C arduino` (Debian's gcc-avr, avr-libc and arduino-core-avr).
-- size: flash (.text + .data) <= 24,576 B and static RAM (.data + .bss + .noinit) <= 1,280 B;
-  exits 1 when a budget is broken, so CI fails.
+- size: flash (.text + .data) <= 21,504 B and static RAM (.data + .bss + .noinit) <= 1,280 B,
+  and no floating-point routine in the ELF (the firmware computes in integers); exits 1 when a
+  budget is broken, so CI fails. The Arduino IDE build (arduino-builder, its own flags) has a
+  budget of its own, IDE_FLASH_BUDGET_BYTES (tests/test_firmware_build.py).
 - flash: avrdude -c arduino -p m328p at 115200 baud (Optiboot, the new Nano bootloader), then at
   57600 (the old bootloader) when the first attempt fails.
 """
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -20,8 +23,14 @@ from groundstation.sim.build import build_lock
 ARDUINO_DIR = Path(__file__).resolve().parent.parent.parent / "arduino"
 ELF_PATH = ARDUINO_DIR / "build" / "micromouse.elf"
 HEX_PATH = ARDUINO_DIR / "build" / "micromouse.hex"
-FLASH_BUDGET_BYTES = 24_576
+FLASH_BUDGET_BYTES = 21_504          # the project build (arduino/Makefile)
+IDE_FLASH_BUDGET_BYTES = 24_576      # the Arduino IDE build (arduino-builder, arduino:avr:nano)
 RAM_BUDGET_BYTES = 1_280
+# the routines of the compiler's and avr-libc's floating point: soft-float arithmetic, conversions
+# and comparisons (__addsf3, __fixsfsi, __cmpsf2, __fp_round, ...) and the math functions
+FLOAT_ROUTINE = re.compile(r"^(__\w*[sd]f\w*|__fp_\w+|(sin|cos|tan|asin|acos|atan|atan2|pow|exp|log|"
+                           r"log10|sqrt|ldexp|frexp|lrint|lround|round|floor|ceil|fabs|fmod|modf|"
+                           r"trunc|hypot)f?)$")
 # issue 7's timing budgets, in 16 MHz cycles (simavr debug-pin regions, docs/SIM.md; DIAGNOSTICS)
 TICK_BUDGET_CYCLES = 8_000           # one control tick (region 1), NORMAL and HIL mode
 FLOOD_BUDGET_CYCLES = 48_000         # one full 16x16 flood fill (region 2)
@@ -29,7 +38,7 @@ STACK_UNUSED_BUDGET_BYTES = 256      # SRAM never used at the stack's deepest
 SRAM_BYTES = 2_048
 BOOTLOADER_BAUDS = (115_200, 57_600)
 
-TOOL_PACKAGES = {"make": "make", "avr-gcc": "gcc-avr", "avr-g++": "gcc-avr", "avr-size": "binutils-avr",
+TOOL_PACKAGES = {"make": "make", "avr-gcc": "gcc-avr", "avr-g++": "gcc-avr", "avr-size": "binutils-avr", "avr-nm": "binutils-avr",
                  "avr-objcopy": "binutils-avr", "avrdude": "avrdude"}
 
 
@@ -71,14 +80,23 @@ def section_sizes(elf: Path) -> dict[str, int]:
     return sizes
 
 
+def float_routines(elf: Path) -> list[str]:
+    """The floating-point routines linked into `elf` (FLOAT_ROUTINE), from its symbol table."""
+    out = subprocess.run([require("avr-nm"), str(elf)], capture_output=True, text=True,
+                         check=True).stdout
+    names = {line.split()[-1] for line in out.splitlines() if line.strip()}
+    return sorted(name for name in names if FLOAT_ROUTINE.match(name))
+
+
 def budget_report(elf: Path) -> dict:
     sizes = section_sizes(elf)
     flash = sizes.get(".text", 0) + sizes.get(".data", 0)
     ram = sizes.get(".data", 0) + sizes.get(".bss", 0) + sizes.get(".noinit", 0)
+    floats = float_routines(elf)
     return {"elf": str(elf), "flash_bytes": flash, "flash_budget_bytes": FLASH_BUDGET_BYTES,
             "static_ram_bytes": ram, "static_ram_budget_bytes": RAM_BUDGET_BYTES,
-            "sram_left_for_stack_bytes": SRAM_BYTES - ram,
-            "within_budget": flash <= FLASH_BUDGET_BYTES and ram <= RAM_BUDGET_BYTES}
+            "sram_left_for_stack_bytes": SRAM_BYTES - ram, "float_routines": floats,
+            "within_budget": flash <= FLASH_BUDGET_BYTES and ram <= RAM_BUDGET_BYTES and not floats}
 
 
 def _build_command(args) -> int:
@@ -99,6 +117,7 @@ def _size_command(args) -> int:
         print(f"static RAM   {report['static_ram_bytes']:6d} B of {RAM_BUDGET_BYTES} "
               f"({100 * report['static_ram_bytes'] / RAM_BUDGET_BYTES:.1f}%), "
               f"{report['sram_left_for_stack_bytes']} B of SRAM left for the stack")
+        print("floating point: " + (", ".join(report["float_routines"]) or "none"))
         print("within budget" if report["within_budget"] else "BUDGET BROKEN")
     return 0 if report["within_budget"] else 1
 
