@@ -17,6 +17,12 @@ from protocol.schema import PARAM_BY_NAME, PARAMS
 INTEGER_TYPES = ("U8", "U16", "I16")
 
 
+def held_default(param) -> float:
+    """The default as the board holds it (a whole number of 2**-frac_bits steps), in the unit:
+    what PARAM_VALUE.default says, so a value left at its default compares equal to it."""
+    return fixed_from_value(param, param.default) / 2 ** param.frac_bits
+
+
 def fixed_from_value(param, value: float) -> int:
     """The integer the board keeps for `value` of `param`: round(f32(value) * 2**frac_bits),
     halves to even (the firmware's fixed_from_f32_bits; integer types have frac_bits 0)."""
@@ -25,7 +31,7 @@ def fixed_from_value(param, value: float) -> int:
 
 class ParamStore:
     def __init__(self, overrides: dict[str, float] | None = None) -> None:
-        self._values = [fixed_from_value(p, p.default) / 2 ** p.frac_bits for p in PARAMS]
+        self._values = [held_default(p) for p in PARAMS]
         self._index = {p.name: i for i, p in enumerate(PARAMS)}
         for name, value in (overrides or {}).items():
             result, _ = self.set(self.index_of(name), value)
@@ -72,7 +78,7 @@ class ParamStore:
         return "OK", index
 
     def reset(self) -> None:
-        self._values = [fixed_from_value(p, p.default) / 2 ** p.frac_bits for p in PARAMS]
+        self._values = [held_default(p) for p in PARAMS]
 
     def as_dict(self) -> dict[str, float]:
         return {p.name: v for p, v in zip(PARAMS, self._values)}

@@ -10,6 +10,7 @@ Field types are fixed-width and little-endian: u8 u16 u32 i8 i16 i32 f32 (never 
 """
 from __future__ import annotations
 
+import struct
 import zlib
 from dataclasses import dataclass, field
 
@@ -277,7 +278,8 @@ MESSAGES: tuple[Message, ...] = (
             "now in force) + ACK; out of range or NaN is refused and nothing changes.", (
                 _f("index", "u8"), _f("value", "f32"),
             ), acked=True),
-    Message(0x22, "PARAM_VALUE", "to_host", "One parameter with its metadata.", (
+    Message(0x22, "PARAM_VALUE", "to_host", "One parameter with its metadata: value and default as the board holds them (F32: "
+            "whole numbers of 2^-frac_bits steps of the unit), min and max as the schema gives them.", (
         _f("index", "u8"), _f("count", "u8", doc="number of parameters"),
         _f("type", "u8", enum="ParamType"),
         _f("value", "f32"), _f("min", "f32"), _f("max", "f32"), _f("default", "f32"),
@@ -362,6 +364,12 @@ class Param:
     def resolution(self) -> float:
         """The step between the values the board can hold, in the parameter's unit."""
         return 2.0 ** -self.frac_bits
+
+    def held(self, value: float) -> float:
+        """`value` as the board keeps it, in the unit: round(f32(value) * 2**frac_bits) over
+        2**frac_bits, halves to even (integer types: the whole number)."""
+        value32 = struct.unpack("<f", struct.pack("<f", value))[0]
+        return round(value32 * 2 ** self.frac_bits) / 2 ** self.frac_bits
 
 
 # The fixed-point formats of the F32 parameters (the controller's arithmetic uses the same ones,

@@ -18,7 +18,7 @@ import time
 import tty
 from collections import Counter
 
-from emulator.params import ParamStore
+from emulator.params import ParamStore, held_default
 from protocol import (
     PARAMS, PROTOCOL_VERSION, SCHEMA_HASH, Ack, Calibration, Command, Heartbeat, Hello, MapChunk,
     MapRequest, ParamGet, ParamList, ParamReset, ParamSave, ParamSet, ParamValue, Ping, Pong,
@@ -199,7 +199,7 @@ class FakeBoard:
         p = PARAMS[index]
         return ParamValue(index=index, count=len(PARAMS), type=enum_value("ParamType", p.type),
                           value=self.params.value(index), min=float(p.min), max=float(p.max),
-                          default=float(p.default), unit=p.unit, name=p.name)
+                          default=held_default(p), unit=p.unit, name=p.name)
 
     def _execute(self, message, seq: int) -> tuple[int, int]:
         if isinstance(message, (ParamGet, ParamSet)):

@@ -391,7 +391,7 @@ static NOINLINE bool send_param_value(uint8_t index) {
   m.value = param_value_f32_bits(index);
   m.min = info.min_bits;
   m.max = info.max_bits;
-  m.default_ = info.default_bits;
+  m.default_ = param_default_f32_bits(index); /* as held: a whole number of frac_bits steps */
   strncpy_P(m.unit, info.unit, sizeof m.unit);
   param_name(index, m.name);
   return send_message(MSG_PARAM_VALUE, m, param_value_pack);

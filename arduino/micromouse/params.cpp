@@ -59,6 +59,10 @@ static int32_t limit_value(uint8_t index, uint8_t which) {
   return fixed_from_f32_bits(param_number_bits(index, which), param_frac_bits(index));
 }
 
+uint32_t param_default_f32_bits(uint8_t index) {
+  return f32_bits_from_fixed(limit_value(index, PARAM_ROW_DEFAULT), param_frac_bits(index));
+}
+
 void params_reset_defaults() {
   for (uint8_t i = 0; i < PARAM_COUNT; i++) store(i, limit_value(i, PARAM_ROW_DEFAULT));
 }

@@ -28,8 +28,10 @@ int32_t param_value(uint8_t index);
 /* An integer parameter's value (U8 or U16; I16 as its 16-bit two's complement): the same as
  * (uint16_t)param_value(index), with a 16-bit load. Integer parameters only. */
 uint16_t param_whole(uint8_t index);
-/* The f32 bits of the value in force (PARAM_VALUE.value). */
+/* The f32 bits of the value in force (PARAM_VALUE.value), and of the default as it is held
+ * (PARAM_VALUE.default: a value left at its default reads back equal to it). */
 uint32_t param_value_f32_bits(uint8_t index);
+uint32_t param_default_f32_bits(uint8_t index);
 /* A count of the changes to the values in RAM (a set, a reset, a load): what was computed from
  * them is current while the count is the same (RobotGeometry). Wraps after 65,536 changes. */
 uint16_t params_generation();

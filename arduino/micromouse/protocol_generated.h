@@ -743,7 +743,7 @@ static_assert(offsetof(ParamSetMsg, index) == PARAM_SET_OFFSET_INDEX, "ParamSetM
 static_assert(offsetof(ParamSetMsg, value) == PARAM_SET_OFFSET_VALUE, "ParamSetMsg.value offset");
 #endif
 
-/* 0x22 PARAM_VALUE (to_host): One parameter with its metadata. */
+/* 0x22 PARAM_VALUE (to_host): One parameter with its metadata: value and default as the board holds them (F32: whole numbers of 2^-frac_bits steps of the unit), min and max as the schema gives them. */
 #define MSG_PARAM_VALUE 0x22
 #define MSG_PARAM_VALUE_PAYLOAD_BYTES 51
 #define PARAM_VALUE_OFFSET_INDEX 0

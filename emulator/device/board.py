@@ -19,7 +19,7 @@ from protocol.schema import ENUM_BY_NAME, PARAMS, PROTOCOL_VERSION, SCHEMA_HASH
 
 from emulator.device.eeprom import Eeprom
 from emulator.device.simulated_robot import BRAKED, SimulatedRobot, apply_maze_to_params
-from emulator.params import ParamStore
+from emulator.params import ParamStore, held_default
 from emulator.physics.frames import SensorFrame
 
 FIRMWARE_VERSION = (0, 1, 0)
@@ -405,7 +405,7 @@ class Board:
         param = PARAMS[index]
         return ParamValue(index, len(PARAMS), ENUM_BY_NAME["ParamType"].value(param.type),
                           self.params.value(index), float(param.min), float(param.max),
-                          float(param.default), param.unit[:8], param.name[:24])
+                          held_default(param), param.unit[:8], param.name[:24])
 
     def _on_param_get(self, packet, message) -> None:
         if not 0 <= message.index < len(PARAMS):

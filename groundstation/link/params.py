@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 from protocol import ParamGet, ParamList, ParamReset, ParamSave, ParamSet, ParamValue, as_f32
-from protocol.schema import ENUM_BY_NAME
+from protocol.schema import ENUM_BY_NAME, PARAM_BY_NAME
 from groundstation.link.errors import BoardRefused, ParamError
 
 INTEGER_TYPES = ("U8", "U16", "I16")
@@ -119,7 +119,8 @@ class Params:
         replies = [r for r in replies if r.index == info.index]
         now = ParamInfo.from_message(replies[-1]) if replies else self._get_index(info.index)
         self._table[name] = now
-        if now.value != as_f32(number):
+        # the board keeps whole steps of the parameter's resolution (protocol/schema.py frac_bits)
+        if now.value != as_f32(PARAM_BY_NAME[name].held(number)):
             raise ParamError(f"{name}: set to {value!r} but the board reads back "
                              f"{now.format_value()}")
         return now.value

@@ -10,7 +10,7 @@ import struct
 import pytest
 
 from protocol import PROTOCOL_VERSION, SCHEMA_HASH, ParamSet, codec, enum_value
-from protocol.schema import PARAMS
+from protocol.schema import PARAM_BY_NAME, PARAMS
 from groundstation.link import BoardRefused, RequestTimeout
 
 pytestmark = pytest.mark.timeout(120)
@@ -70,13 +70,14 @@ def test_parameter_round_trip_and_refusals(board):
 
 def test_every_parameter_takes_the_range_ends_the_board_reports(board):
     """PARAM_VALUE's min and max (f32 on the wire) are values the board accepts: 0.01 as f32 is
-    0.0099999998, below the schema's double 0.01, and must not be refused."""
+    0.0099999998, below the schema's double 0.01, and must not be refused; the board then holds
+    the nearest whole step of the parameter's resolution (0.01 in Q10: 10/1024)."""
     params = board.client.params
     try:
         for param in PARAMS:
             info = params.info(param.name)
             for end in (info.min, info.max):
-                assert params.set(param.name, end) == end, (param.name, end)
+                assert params.set(param.name, end) == codec.as_f32(param.held(end)), (param.name, end)
     finally:
         params.reset()
 
@@ -92,7 +93,7 @@ def test_saved_parameters_survive_a_reset_and_unsaved_ones_do_not(board):
         params = board.client.params
         assert board.client.hello.boot_count == (boot_before + 1) & 0xFFFF
         assert params.get("kd_straight") == 0.125
-        assert params.get("kd_rotation") == pytest.approx(0.05)   # the saved default came back
+        assert params.get("kd_rotation") == PARAM_BY_NAME["kd_rotation"].held(0.05)  # the default back
     finally:
         board.client.params.reset()
         board.client.params.save()
