@@ -30,7 +30,11 @@ uint32_t f32_bits_from_fixed(int32_t value, uint8_t frac_bits) {
   if (value == 0) return 0;
   uint32_t sign = value < 0 ? 0x80000000UL : 0;
   uint32_t magnitude = value < 0 ? 0UL - (uint32_t)value : (uint32_t)value;
-  int16_t top = 31; /* the highest set bit */
+  int16_t top = 31; /* the highest set bit: whole bytes first (a byte shift is moves on the AVR) */
+  while (!(magnitude & 0xFF000000UL)) {
+    magnitude <<= 8;
+    top -= 8;
+  }
   while (!(magnitude & 0x80000000UL)) {
     magnitude <<= 1;
     top--;

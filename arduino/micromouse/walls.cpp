@@ -37,7 +37,11 @@ int16_t ir_distance_q4(uint16_t raw, int32_t a_q4, int32_t b_q12, int32_t c_q4) 
   if (raw == 0) return IR_NO_REFLECTION_Q4;
   uint8_t e = 15;
   uint16_t m = raw;
-  while (!(m & 0x8000u)) { /* normalise: m = raw * 2^(15 - e) in [2^15, 2^16) */
+  if (!(m & 0xFF00u)) { /* normalise: m = raw * 2^(15 - e) in [2^15, 2^16), a whole byte first */
+    m = (uint16_t)(m << 8);
+    e = 7;
+  }
+  while (!(m & 0x8000u)) {
     m = (uint16_t)(m << 1);
     e--;
   }
