@@ -24,7 +24,8 @@ int16_t sine_q14(uint32_t angle_q32) {
   return (quadrant & 2) ? (int16_t)-value : value;
 }
 
-int32_t wheel_speed_mm_s(int32_t delta_counts, int32_t mm_per_count_q16, uint16_t dt_ms) {
+/* out of line: after_tick calls it for both wheels (-100 B) */
+__attribute__((noinline)) int32_t wheel_speed_mm_s(int32_t delta_counts, int32_t mm_per_count_q16, uint16_t dt_ms) {
   int32_t clamped = clamp_i32(delta_counts, -ODOMETRY_DELTA_LIMIT_COUNTS, ODOMETRY_DELTA_LIMIT_COUNTS);
   uint32_t magnitude = (uint32_t)(clamped < 0 ? -clamped : clamped);
   uint32_t mm_q6 = (magnitude * (uint32_t)clamp_i32(mm_per_count_q16, 0, ODOMETRY_MM_PER_COUNT_LIMIT_Q16)) >> 10;

@@ -6,12 +6,13 @@ until `is_done()`; the outputs of the tick are `pwm_left`, `pwm_right`, `mode_le
 short-braked until the wheels stood still for `BRAKE_STILL_TICKS`), `STAGE_DONE`.
 
 Two references carry each motion's residual error into the next one (beyond the paper, see
-docs/CONTROLLER.md): `heading_reference_counts` is the encoder difference (left - right) the
+docs/CONTROLLER.md): `heading_reference_q4` is the encoder difference (left - right) the
 robot should have if every turn had been exact, so the straight PD steers a turn's overshoot
-out and the next turn's target absorbs it; `distance_reference_counts` is the mean encoder
+out and the next turn's target absorbs it; `distance_reference_q4` is the mean encoder
 count where the current straight should end, so a forward move's overshoot shortens the next
 one. A turn drops the distance reference (its error is now sideways); ALIGN_FRONT resets both
-(the robot is square to a real wall). C++ mirror: `motion.h`.
+(the robot is square to a real wall). All in integers: counts Q4, PWM Q10, ALIGN_FRONT's
+distances Q4 mm (emulator/controller/fixed_point.py). C++ mirror: `motion.h`.
 """
 from __future__ import annotations
 
