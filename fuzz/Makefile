@@ -9,7 +9,7 @@
 ARDUINO ?= ../arduino
 CXX := clang++
 SANITIZE := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-CXXFLAGS := -std=gnu++11 -O1 -g -fno-omit-frame-pointer -fwrapv -I$(ARDUINO)/micromouse -I$(ARDUINO)/native \
+CXXFLAGS := -std=gnu++11 -O1 -g -fno-omit-frame-pointer -I$(ARDUINO)/micromouse -I$(ARDUINO)/native \
 	-DMICROMOUSE_NATIVE=1 -Wno-unused-function
 SKETCH_SOURCES := $(wildcard $(ARDUINO)/micromouse/*.cpp)
 SMOKE_S ?= 25
