@@ -168,6 +168,19 @@ def test_param_list_is_paced_and_complete(host):
     assert acks and acks[-1].result == result("OK")
 
 
+def test_param_values_are_held_in_whole_steps_and_match_the_emulator(lib, host):
+    """At the defaults every value reads back equal to its default (both as the board holds
+    them: whole 2^-frac_bits steps) and equal to what the emulator's ParamStore holds; the range
+    ends are the schema's f32s."""
+    host.send(protocol.ParamList())
+    host.pump(600)
+    store = ParamStore()
+    for v, p in zip(host.take(protocol.ParamValue), PARAMS):
+        assert v.value == v.default == protocol.as_f32(store[p.name]), p.name
+        assert (v.min, v.max) == (protocol.as_f32(p.min), protocol.as_f32(p.max)), p.name
+        assert v.value * 2 ** p.frac_bits == round(v.value * 2 ** p.frac_bits), p.name
+
+
 def test_unknown_type_bad_length_and_garbage_get_errors_and_change_nothing(lib, host):
     lib.send(protocol.encode_frame(0x7E, 5, b"abc"))
     assert host.ack_for(0x7E, 5).result == result("UNKNOWN_TYPE")
