@@ -54,6 +54,8 @@ def test_params_list_get_set_save_reset(capsys, emulator_pty):
     port = emulator_pty.port.path
     code, out, _ = gs(capsys, "params", port, "list")
     assert code == 0 and "control_period_ms" in out and "range 2..50 ms" in out
+    # an F32 parameter shows the step the board holds it in (protocol/schema.py frac_bits)
+    assert "range 0.01..50 pwm/tick, step 0.000976562" in out
     code, out, _ = gs(capsys, "params", port, "set", "kp_straight", "2.5")
     assert code == 0 and "kp_straight = 2.5" in out and "read back" in out
     assert emulator_pty.board.params["kp_straight"] == 2.5

@@ -6,6 +6,7 @@ set failed; `save` writes the parameters to EEPROM; `reset` restores the default
 from __future__ import annotations
 
 from groundstation.commands.board_session import add_port_arguments, connected_client
+from protocol.schema import PARAM_BY_NAME
 
 
 def register(subparsers) -> None:
@@ -29,8 +30,10 @@ def format_table(table) -> list[str]:
     lines = []
     for p in table:
         changed = "" if p.value == p.default else f"  (default {p.format_value(p.default)})"
+        schema = PARAM_BY_NAME.get(p.name)
+        step = f", step {schema.resolution:g}" if schema is not None and schema.frac_bits else ""
         lines.append(f"{p.name:<{width}}  {p.format_value():>10} {p.unit:<8} "
-                     f"range {p.range_text()}{changed}")
+                     f"range {p.range_text()}{step}{changed}")
     return lines
 
 
