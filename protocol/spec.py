@@ -100,11 +100,12 @@ def _enum_tables() -> list[str]:
 
 
 def _param_table() -> list[str]:
-    lines = ["| index | name | type | default | min | max | unit | meaning |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| index | name | type | default | min | max | unit | step (board) | meaning |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for index, p in enumerate(schema.PARAMS):
+        step = f"2^-{p.frac_bits}" if p.frac_bits else "1"
         lines.append(f"| {index} | `{p.name}` | {p.type} | {_number(p.default)} | "
-                     f"{_number(p.min)} | {_number(p.max)} | {p.unit or '-'} | {_cell(p.doc)} |")
+                     f"{_number(p.min)} | {_number(p.max)} | {p.unit or '-'} | {step} | {_cell(p.doc)} |")
     return lines
 
 
