@@ -13,6 +13,7 @@ from groundstation.link import BoardClient, Link
 from groundstation.tui import view_for_maze
 from groundstation.tui.app import GroundStationApp
 from groundstation.tui.source import ClientSource
+from protocol.schema import PARAM_BY_NAME
 from tests.tui_sources import wait_for
 
 pytestmark = pytest.mark.timeout(180)
@@ -62,8 +63,8 @@ async def test_calibration_session_reproduces_table1_then_calibrates(tmp_path, m
             await pilot.click("#cal-export")
             await pilot.pause(0.2)
         fitted = session.param_values()
-        for name, value in fitted.items():
-            assert client.params.get(name) == pytest.approx(value, rel=1e-6)
+        for name, value in fitted.items():  # the board holds whole steps (a, c 1/16 mm, b 1/4096)
+            assert client.params.get(name) == pytest.approx(PARAM_BY_NAME[name].held(value), rel=1e-6)
         saved = json.loads((tmp_path / "calibration.json").read_text())
         assert saved["params"] == pytest.approx(fitted)
         with open(tmp_path / "calibration.csv") as handle:
