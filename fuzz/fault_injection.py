@@ -275,6 +275,7 @@ def _workload(client, board, deadline: float, rng: random.Random, result: Emulat
               last_values: dict) -> None:
     from groundstation.link import ParamError, RequestTimeout
     from protocol import as_f32
+    from protocol.schema import PARAM_BY_NAME
 
     requests = Counter()
     step = 0
@@ -292,11 +293,12 @@ def _workload(client, board, deadline: float, rng: random.Random, result: Emulat
                         raise
                     result.param_values_lost += 1            # acknowledged, PARAM_VALUE lost
                     read_back = _read_back(client, name, result)
-                if read_back != as_f32(value) or _read_back(client, name, result) != as_f32(value):
+                held = as_f32(PARAM_BY_NAME[name].held(value))  # the board keeps whole steps
+                if read_back != held or _read_back(client, name, result) != held:
                     result.problems.append(f"{name} = {value} read back {read_back}")
                 else:
                     result.param_sets_verified += 1
-                last_values[name] = as_f32(value)
+                last_values[name] = held
                 requests["PARAM_SET"] += 1
             elif kind == 3:
                 client.reset_maze()
