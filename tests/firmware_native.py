@@ -45,18 +45,23 @@ def _buffer(data: bytes):
 class NativeFirmware:
     def __init__(self, lib: ctypes.CDLL) -> None:
         self.lib = lib
-        lib.mm_profile_update.restype = ctypes.c_float
-        lib.mm_profile_update.argtypes = [ctypes.c_float, ctypes.c_float, ctypes.c_float,
-                                          ctypes.POINTER(ctypes.c_int)]
-        lib.mm_profile_init.argtypes = [ctypes.c_float] * 6
-        lib.mm_stopping_counts.restype = ctypes.c_float
-        lib.mm_stopping_counts.argtypes = [ctypes.c_float] * 4
-        lib.mm_pd_update.restype = ctypes.c_float
-        lib.mm_pd_update.argtypes = [ctypes.c_float] * 3
-        lib.mm_param.restype = ctypes.c_float
+        # the firmware's integers (fixed point: counts Q4, PWM Q10, gains Q10, distances Q4 mm)
+        i32 = ctypes.c_int32
+        lib.mm_profile_update.restype = i32
+        lib.mm_profile_update.argtypes = [i32, i32, i32, ctypes.POINTER(ctypes.c_int)]
+        lib.mm_profile_init.argtypes = [i32] * 6
+        lib.mm_stopping_counts.restype = i32
+        lib.mm_stopping_counts.argtypes = [i32] * 4
+        lib.mm_pd_update.restype = i32
+        lib.mm_pd_update.argtypes = [i32] * 3
+        lib.mm_param.restype = i32
         lib.mm_time_ms.restype = ctypes.c_uint32
-        lib.mm_ir_distance.restype = ctypes.c_float
-        lib.mm_ir_distance.argtypes = [ctypes.c_int, ctypes.c_float, ctypes.c_float, ctypes.c_float]
+        lib.mm_ir_distance.restype = i32
+        lib.mm_ir_distance.argtypes = [ctypes.c_int, i32, i32, i32]
+        lib.mm_fixed_from_f32_bits.restype = i32
+        lib.mm_fixed_from_f32_bits.argtypes = [ctypes.c_uint32, ctypes.c_int]
+        lib.mm_f32_bits_from_fixed.restype = ctypes.c_uint32
+        lib.mm_f32_bits_from_fixed.argtypes = [i32, ctypes.c_int]
 
     # -- the whole firmware --------------------------------------------------------------
     def power_on(self, keep_eeprom: bool = False) -> None:
@@ -100,7 +105,10 @@ class NativeFirmware:
         return dict(zip(keys, out))
 
     def param(self, index: int) -> float:
-        return self.lib.mm_param(index)
+        """Parameter `index` in its unit: the board's integer round(value * 2**frac_bits) over
+        2**frac_bits (exact)."""
+        from protocol.schema import PARAMS
+        return self.lib.mm_param(index) / 2 ** PARAMS[index].frac_bits
 
     # -- pure modules --------------------------------------------------------------------
     def flood(self, cells: bytes, width: int, height: int, goal_rect, unknown_is_wall=False):
@@ -150,21 +158,27 @@ class NativeFirmware:
     def profile_init(self, total, start, max_pwm, accel, decel, decel_counts):
         self.lib.mm_profile_init(total, start, max_pwm, accel, decel, decel_counts)
 
-    def profile_update(self, travelled, speed, brake_lead=0.0):
+    def profile_update(self, travelled, speed, brake_lead=0):
         phase = ctypes.c_int()
         pwm = self.lib.mm_profile_update(travelled, speed, brake_lead, ctypes.byref(phase))
         return pwm, phase.value
 
-    def stopping_counts(self, pwm, floor_pwm, decel, speed) -> float:
+    def stopping_counts(self, pwm, floor_pwm, decel, speed) -> int:
         return self.lib.mm_stopping_counts(pwm, floor_pwm, decel, speed)
 
-    def ir_distance_mm(self, raw: int, a: float, b: float, c: float) -> float:
-        return self.lib.mm_ir_distance(raw, a, b, c)
+    def ir_distance_q4(self, raw: int, a_q4: int, b_q12: int, c_q4: int) -> int:
+        return self.lib.mm_ir_distance(raw, a_q4, b_q12, c_q4)
+
+    def fixed_from_f32_bits(self, bits: int, frac_bits: int) -> int:
+        return self.lib.mm_fixed_from_f32_bits(bits, frac_bits)
+
+    def f32_bits_from_fixed(self, value: int, frac_bits: int) -> int:
+        return self.lib.mm_f32_bits_from_fixed(value, frac_bits)
 
     def pd_reset(self):
         self.lib.mm_pd_reset()
 
-    def pd_update(self, error, kp, kd) -> float:
+    def pd_update(self, error, kp, kd) -> int:
         return self.lib.mm_pd_update(error, kp, kd)
 
     def frame_encode(self, type_id: int, seq: int, payload: bytes) -> bytes:

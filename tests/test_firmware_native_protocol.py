@@ -13,6 +13,7 @@ import pytest
 import protocol
 from protocol import enum_value
 from protocol.schema import PARAM_BY_NAME, PARAMS
+from emulator.params import ParamStore
 
 from tests.conftest import require_tools
 
@@ -154,7 +155,7 @@ def test_param_save_survives_reset_and_corrupt_eeprom_restores_defaults(lib, hos
     image[16 + 8 + 4 * i] ^= 0x01  # one bit of the saved record: the CRC no longer matches
     lib.write_eeprom(bytes(image))
     lib.power_on(keep_eeprom=True)
-    assert lib.param(i) == pytest.approx(PARAMS[i].default)
+    assert lib.param(i) == ParamStore()["kd_straight"]  # the default as the board holds it
     h = Host(lib)
     h.pump(30)
     assert any("defaults restored" in log.text for log in h.take(protocol.Log))
@@ -169,6 +170,19 @@ def test_param_list_is_paced_and_complete(host):
     assert [v.unit for v in values] == [p.unit for p in PARAMS]
     acks = [a for a in host.take(protocol.Ack) if a.acked_seq == seq]
     assert acks and acks[-1].result == result("OK")
+
+
+def test_param_values_are_held_in_whole_steps_and_match_the_emulator(lib, host):
+    """At the defaults every value reads back equal to its default (both as the board holds
+    them: whole 2^-frac_bits steps) and equal to what the emulator's ParamStore holds; the range
+    ends are the schema's f32s."""
+    host.send(protocol.ParamList())
+    host.pump(600)
+    store = ParamStore()
+    for v, p in zip(host.take(protocol.ParamValue), PARAMS):
+        assert v.value == v.default == protocol.as_f32(store[p.name]), p.name
+        assert (v.min, v.max) == (protocol.as_f32(p.min), protocol.as_f32(p.max)), p.name
+        assert v.value * 2 ** p.frac_bits == round(v.value * 2 ** p.frac_bits), p.name
 
 
 def test_unknown_type_bad_length_and_garbage_get_errors_and_change_nothing(lib, host):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from groundstation.commands.board_session import add_port_arguments, connected_client
 from groundstation.commands.emu_lifetime import after_param_set, after_save
+from protocol.schema import PARAM_BY_NAME
 
 
 def register(subparsers) -> None:
@@ -38,8 +39,10 @@ def format_table(table) -> list[str]:
     lines = []
     for p in table:
         changed = "" if p.value == p.default else f"  (default {p.format_value(p.default)})"
+        schema = PARAM_BY_NAME.get(p.name)
+        step = f", step {schema.resolution:g}" if schema is not None and schema.frac_bits else ""
         lines.append(f"{p.name:<{width}}  {p.format_value():>10} {p.unit:<8} "
-                     f"range {p.range_text()}{changed}")
+                     f"range {p.range_text()}{step}{changed}")
     return lines
 
 
