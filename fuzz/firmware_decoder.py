@@ -1,7 +1,7 @@
 """The firmware's FrameDecoder from Python: builds fuzz/firmware/decoder_probe.cpp with the
 sketch's frame_codec.cpp into fuzz/build/libdecoder_probe.so (g++ or clang++) and calls it.
 
-`decode(data)` returns the firmware's results in order as (outcome, raw frame or None), outcome
+`decode(data)` returns the firmware's results in order as (outcome, the kept first bytes of the frame or None, its length or None), outcome
 one of "ok", "cobs", "too_short", "oversize", "crc" (its FRAME_* codes), so a test can compare
 them with the Python decoder's reasons (which also has unknown_type and bad_length: the firmware
 checks those after the CRC, in its handler).
@@ -50,10 +50,18 @@ def _load():
     if _library is None:
         _library = ctypes.CDLL(str(build()))
         _library.probe_decode.restype = ctypes.c_int
+        _library.probe_kept_bytes.restype = ctypes.c_int
     return _library
 
 
-def decode(data: bytes) -> list[tuple[str, bytes | None]]:
+def kept_bytes() -> int:
+    """How many of a frame's first bytes the firmware's decoder keeps (DECODER_KEPT_BYTES)."""
+    return _load().probe_kept_bytes()
+
+
+def decode(data: bytes) -> list[tuple[str, bytes | None, int | None]]:
+    """(outcome, the frame's kept first bytes, its whole decoded length) per result; the last two
+    None unless the outcome is ok."""
     library = _load()
     capacity = len(data) + 1
     buffer = (ctypes.c_uint8 * max(1, len(data))).from_buffer_copy(data or b"\0")
@@ -63,6 +71,8 @@ def decode(data: bytes) -> list[tuple[str, bytes | None]]:
     count = library.probe_decode(buffer, len(data), results, raws, lengths, capacity)
     out = []
     for i in range(count):
-        raw = bytes(raws[i * MAX_RAW_FRAME_BYTES:i * MAX_RAW_FRAME_BYTES + lengths[i]])
-        out.append((OUTCOMES[results[i]], raw if results[i] == 1 else None))
+        kept = min(lengths[i], library.probe_kept_bytes())
+        raw = bytes(raws[i * MAX_RAW_FRAME_BYTES:i * MAX_RAW_FRAME_BYTES + kept])
+        ok = results[i] == 1
+        out.append((OUTCOMES[results[i]], raw if ok else None, lengths[i] if ok else None))
     return out

@@ -166,6 +166,12 @@ def cells_entered(ticks: list) -> int:
     return sum(1 for t in ticks if isinstance(t, Tick) for e in t.events if e[0] == CELL_ENTERED)
 
 
+def reference_physics(maze, seed):
+    from emulator.physics import RobotPhysics
+    from emulator.physics.config import RobotConfig
+    return RobotPhysics(maze, config=RobotConfig(), seed=seed)
+
+
 def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = None,
                       speed_run: bool = True, algorithm: int = 0,
                       target: tuple[int, int] | None = None) -> list:
@@ -177,7 +183,11 @@ def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = No
 
     params = dict(params or default_params())
     explore = bool(params.pop("explore_until_proven", 1))
-    robot = make_robot(maze, seed=0, explore_until_proven=explore, params=ParamStore(params))
+    # the reference physics (1 ms substeps, as the HIL plants), not the emulator's faster 4 ms
+    # step: this compares the controllers, and extreme random parameters are where the
+    # larger step's error shows (seed 13 on corpus-03 failed after 9 cells with it, 47 without)
+    robot = make_robot(maze, seed=0, explore_until_proven=explore, params=ParamStore(params),
+                       physics_factory=reference_physics)
     controller = robot.controller
     ticks: list = []
     starts = [("START_EXPLORE", lambda: controller.start_explore(algorithm, target))]

@@ -85,7 +85,12 @@ def test_every_encoder_edge_is_counted_while_the_motor_pins_are_written(rate):
         before = firmware_counts(telemetry, 200, stepper)
         generated_before = dict(sim.encoder_counts)
         stepper.feed(rate)
-        time.sleep(2.0)                  # about 5,000 simulated ms at 2-3x real time
+        # at least 1,000 edges, however fast simavr runs on this machine's load (2 s at 2-3x real
+        # time when idle; a loaded machine needs longer): wait for the count, not for a time
+        deadline = time.monotonic() + 60.0
+        while sim.encoder_counts["left"] - generated_before["left"] <= 1000 \
+                and time.monotonic() < deadline:
+            time.sleep(0.1)
         stepper.feed(0)
         after = firmware_counts(telemetry, 200, stepper)
         generated = {side: sim.encoder_counts[side] - generated_before[side]

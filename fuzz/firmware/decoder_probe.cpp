@@ -5,9 +5,13 @@
 
 #include "frame_codec.h"
 
+/* How many of a frame's first bytes the decoder keeps (the rest is only counted and CRC'd). */
+extern "C" __attribute__((visibility("default"))) int probe_kept_bytes() { return DECODER_KEPT_BYTES; }
+
 /* Feed `length` bytes to a fresh decoder. For each result (FRAME_*) in order: results[n] the
- * code, and for FRAME_OK the raw frame at raws[n * MAX_RAW_FRAME_BYTES] with its length in
- * raw_lengths[n]. Returns the number of results (at most capacity). */
+ * code, and for FRAME_OK the bytes the decoder kept (at most DECODER_KEPT_BYTES) at
+ * raws[n * MAX_RAW_FRAME_BYTES] and the frame's whole decoded length in raw_lengths[n].
+ * Returns the number of results (at most capacity). */
 extern "C" __attribute__((visibility("default"))) int probe_decode(
     const uint8_t *data, int length, uint8_t *results, uint8_t *raws, uint8_t *raw_lengths,
     int capacity) {
@@ -22,7 +26,8 @@ extern "C" __attribute__((visibility("default"))) int probe_decode(
     results[n] = result;
     raw_lengths[n] = 0;
     if (result == FRAME_OK) {
-      memcpy(raws + n * MAX_RAW_FRAME_BYTES, decoder.raw, decoder.length);
+      uint8_t kept = decoder.length < DECODER_KEPT_BYTES ? decoder.length : DECODER_KEPT_BYTES;
+      memcpy(raws + n * MAX_RAW_FRAME_BYTES, decoder.raw, kept);
       raw_lengths[n] = decoder.length;
     }
     n++;

@@ -161,8 +161,11 @@ def run_trials(spec: TuneSpec, executor, progress: bool = True, say=print) -> li
     def objective(trial) -> float:
         params = dict(spec.fixed)
         for name, (low, high, integer) in spec.search.items():
-            params[name] = float(trial.suggest_int(name, int(math.ceil(low)), int(high))
-                                 if integer else trial.suggest_float(name, low, high))
+            value = float(trial.suggest_int(name, int(math.ceil(low)), int(high))
+                          if integer else trial.suggest_float(name, low, high))
+            # as the board holds it (whole 2^-frac_bits steps): what the trial runs is what the
+            # result file says and what `gs params load` puts on the board
+            params[name] = PARAM_BY_NAME[name].held(value)
         label = f"trial-{trial.number:03d}"
         campaign = _with_settings(spec.training, {label: params})
         done = run_campaign(campaign, executor, spec.output, progress=progress)

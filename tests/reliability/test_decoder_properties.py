@@ -84,9 +84,10 @@ def firmware():
     return firmware_decoder
 
 
-def expected_firmware_results(stream: bytes) -> list[tuple[str, bytes | None]]:
+def expected_firmware_results(stream: bytes, kept: int) -> list[tuple[str, bytes | None, int | None]]:
     """What the firmware's decoder must report, from the spec: type and length are checked after
-    the decoder (in the handler), so unknown_type and bad_length frames are good frames to it."""
+    the decoder (in the handler), so unknown_type and bad_length frames are good frames to it; of
+    a good frame it keeps the first `kept` bytes and counts the whole length."""
     parts = stream.split(b"\x00")
     tail = parts.pop()
     expected = []
@@ -94,15 +95,15 @@ def expected_firmware_results(stream: bytes) -> list[tuple[str, bytes | None]]:
         if part:
             outcome, raw = decoder_diff.classify(part)
             if outcome in ("ok", "unknown_type", "bad_length"):
-                expected.append(("ok", raw))
+                expected.append(("ok", raw[:kept], len(raw)))
             else:
-                expected.append((outcome, None))
+                expected.append((outcome, None, None))
     if len(tail) > decoder_diff.MAX_ENCODED_FRAME_BYTES:
-        expected.append(("oversize", None))
+        expected.append(("oversize", None, None))
     return expected
 
 
 @settings(max_examples=examples(1500), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(damaged_streams())
 def test_the_firmware_decoder_agrees_with_the_python_one(firmware, stream):
-    assert firmware.decode(stream) == expected_firmware_results(stream)
+    assert firmware.decode(stream) == expected_firmware_results(stream, firmware.kept_bytes())
