@@ -365,8 +365,21 @@ class GroundStationApp(App):
     def action_ask_target(self) -> None:
         from groundstation.tui.screens.target import TargetDialog
 
-        def chosen(target) -> None:
-            self.target = target
-            self.status(f"target {target}" if target else "target: the maze goal")
+        self.push_screen(TargetDialog(self.view.width, self.view.height), self.set_target)
 
-        self.push_screen(TargetDialog(self.view.width, self.view.height), chosen)
+    def set_target(self, target: tuple[int, int] | None) -> None:
+        """The next exploration's target (`e`/`d` explore to it; None: the maze goal), marked T
+        in the maze; from `t`'s dialog, the maze editor's `t` and a click on the maze. Setting
+        it never starts a run."""
+        self.target = tuple(target) if target is not None else None
+        self._maze_view.chosen_target = self.target
+        self.status(f"target ({target[0]}, {target[1]}): e or d explores to it"
+                    if target is not None else "target: the maze goal")
+
+    def on_maze_view_cell_clicked(self, message: MazeView.CellClicked) -> None:
+        """A click on a cell of the live maze: that cell becomes the target, as `t` would set
+        it; a click on the chosen target again goes back to the maze goal."""
+        cell = (message.x, message.y)
+        if not self.check_action("ask_target", ()):
+            return
+        self.set_target(None if cell == self.target else cell)

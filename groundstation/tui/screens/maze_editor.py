@@ -256,9 +256,8 @@ class MazeEditorScreen(Screen):
         if not view.in_maze(x, y):
             self.say(f"({x},{y}) is outside the board's {view.width}x{view.height} maze")
             return
-        self.app.target = (x, y)
         self.app.pop_screen()
-        self.app.status(f"target ({x}, {y}): e or d explores to it")
+        self.app.set_target((x, y))
 
     def click_at(self, column: int, row: int) -> None:
         """A click on the grid's text: a wall segment toggles, a cell's inside moves the cursor."""

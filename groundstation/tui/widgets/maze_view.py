@@ -9,10 +9,17 @@ planned path (•), visited cells (shaded) and, when toggled, the flood values o
 
 A cell at scale k is 4k columns by 2k rows (k = 1: 16x16 takes 65x33); the largest k that fits
 is used, and when even k = 1 does not fit, a window of the maze that follows the robot.
+`cell_at(offset)` inverts that drawing (the scale and the window of the last render): a click
+on a cell's inside posts `MazeView.CellClicked` (the app makes the cell the exploration's
+target); a click on a wall or a post is no cell. The chosen target (`chosen_target`, not yet
+explored to) is marked T too.
 """
 from __future__ import annotations
 
 from rich.text import Text
+from textual.events import Click
+from textual.geometry import Offset
+from textual.message import Message
 from textual.reactive import reactive
 from textual.widget import Widget
 
@@ -46,16 +53,55 @@ def window_around(centre: int, count: int, visible: int) -> tuple[int, int]:
     return first, first + visible
 
 
+def cell_under(column: int, row: int, scale: int, xs: tuple[int, int],
+               ys: tuple[int, int]) -> tuple[int, int] | None:
+    """The maze cell drawn at (column, row) of `render_maze(..., scale, xs, ys)`'s text, None
+    on a wall line, a post or outside the drawn cells. Rows run north to south from the top
+    wall line; each cell is a wall column and 4*scale - 1 inner columns, a wall line and
+    2*scale - 1 inner rows."""
+    if column < 0 or row < 0:
+        return None
+    cell_column, inside_column = divmod(column, 4 * scale)
+    cell_row, inside_row = divmod(row, 2 * scale)
+    if inside_column == 0 or inside_row == 0:
+        return None
+    x, y = xs[0] + cell_column, ys[1] - 1 - cell_row
+    if not (xs[0] <= x < xs[1] and ys[0] <= y < ys[1]):
+        return None
+    return x, y
+
+
 class MazeView(Widget):
     DEFAULT_CSS = """
     MazeView { width: 1fr; height: 1fr; padding: 0 1; border: round $primary-darken-2; }
     """
     show_flood: reactive[bool] = reactive(False)
     show_truth: reactive[bool] = reactive(True)
+    chosen_target: reactive[tuple[int, int] | None] = reactive(None)
+
+    class CellClicked(Message):
+        """A click on the inside of maze cell (x, y)."""
+
+        def __init__(self, x: int, y: int) -> None:
+            super().__init__()
+            self.x, self.y = x, y
 
     def __init__(self, view: RobotView, **kwargs) -> None:
         super().__init__(**kwargs)
         self.view = view
+        self.drawn = (1, (0, view.width), (0, view.height))    # scale, xs, ys of the last render
+
+    def cell_at(self, offset: Offset) -> tuple[int, int] | None:
+        """The cell under `offset` (relative to the content area, as Click.get_content_offset
+        gives it), as last drawn; None on a wall, a post or outside the cells."""
+        scale, xs, ys = self.drawn
+        return cell_under(offset.x, offset.y, scale, xs, ys)
+
+    def on_click(self, event: Click) -> None:
+        offset = event.get_content_offset(self)
+        cell = self.cell_at(offset) if offset is not None else None
+        if cell is not None:
+            self.post_message(self.CellClicked(*cell))
 
     def render(self) -> Text:
         view = self.view
@@ -65,8 +111,10 @@ class MazeView(Widget):
         robot_x, robot_y = (robot.cell_x, robot.cell_y) if robot is not None else (0, 0)
         xs = window_around(robot_x, view.width, max(1, (columns - 1) // (4 * scale)))
         ys = window_around(robot_y, view.height, max(1, (rows - 1) // (2 * scale)))
+        self.drawn = (scale, xs, ys)
         self.border_title = self.title_text(xs, ys)
-        return render_maze(view, self.show_flood, self.show_truth, scale, xs, ys)
+        return render_maze(view, self.show_flood, self.show_truth, scale, xs, ys,
+                           self.chosen_target)
 
     def title_text(self, xs, ys) -> str:
         view = self.view
@@ -76,6 +124,9 @@ class MazeView(Widget):
         if view.plan is not None:
             title += f", flood to {view.plan.target.label}" if self.show_flood \
                 else f", path to {view.plan.target.label}"
+        chosen = self.chosen_target
+        if chosen is not None and (view.plan is None or {chosen} != set(view.plan.target.cells)):
+            title += f", T ({chosen[0]},{chosen[1]}) next"
         return title
 
 
@@ -150,7 +201,7 @@ def _cell(view: RobotView, x: int, y: int, robot, path: set, targets: frozenset,
 
 def render_maze(view: RobotView, show_flood: bool = False, show_truth: bool = True,
                 scale: int = 1, xs: tuple[int, int] | None = None,
-                ys: tuple[int, int] | None = None) -> Text:
+                ys: tuple[int, int] | None = None, chosen_target=None) -> Text:
     """The maze (or the window xs x ys of it) at `scale`: 4*scale columns, 2*scale rows a cell."""
     text = Text(no_wrap=True, overflow="crop")
     x_first, x_end = xs or (0, view.width)
@@ -163,6 +214,8 @@ def render_maze(view: RobotView, show_flood: bool = False, show_truth: bool = Tr
         robot = (telemetry.cell_x, telemetry.cell_y, telemetry.heading)
     path = set(view.path)
     targets = view.plan.target.cells if view.plan is not None else frozenset()
+    if chosen_target is not None:                 # chosen for the next exploration
+        targets = targets | {tuple(chosen_target)}
     flood = _flood_values(view) if show_flood else None
     for y in range(y_end - 1, y_first - 2, -1):
         # the horizontal walls on the north side of row y (y = y_first - 1: the south edge)
