@@ -59,6 +59,7 @@ COMMANDS = (
 )
 
 
+TALL_ROWS = 36                # from this terminal height on, the Run tab's panels are boxed whole
 LINK_CHECK_EVERY = 5          # refreshes between two looks at the link state (4 a second)
 
 
@@ -93,11 +94,16 @@ MOVING_ACTIONS = frozenset({"explore", "return_to_start", "speed_run", "reset_ma
 class GroundStationApp(App):
     TITLE = "micromouse ground station"
     COMMANDS = {PaletteCommands}
+    # On a short terminal (under TALL_ROWS rows: 100x30) the Run tab's right-hand panels keep
+    # only their top border line (the title on it), so that the Events panel keeps a few lines.
+    # 44 columns hold the telemetry's widest value line (pose) whole.
+    VERTICAL_BREAKPOINTS = [(0, "-short"), (TALL_ROWS, "-tall")]
     CSS = """
     Screen { overflow: hidden; }
     TabbedContent { height: 1fr; }
-    #run-right { width: 40%; min-width: 40; max-width: 60; }
-    #events { height: 1fr; border: round $primary; }
+    #run-right { width: 40%; min-width: 44; max-width: 60; }
+    #events { height: 1fr; min-height: 4; border: round $primary; }
+    Screen.-short #run-right > * { border: none; border-top: round $primary; }
     #plots Plot { height: 1fr; }
     """
     BINDINGS = [

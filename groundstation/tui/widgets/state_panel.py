@@ -1,7 +1,7 @@
 """The paper's six-state machine, the current state highlighted, and the run phase.
 
-The states flow over as many lines as the panel's width needs (three at 40 columns), so the
-panels below keep their room on a small terminal."""
+The states flow over as many lines as the panel's width needs (three at 40 columns), and the
+phase is in the panel's title, so that the panels below keep their room on a small terminal."""
 from __future__ import annotations
 
 from rich.text import Text
@@ -48,8 +48,9 @@ class StatePanel(Widget):
                 else:
                     text.append(f"  {name}", "grey58")
             text.append("\n")
-        text.append(f"phase {self.view.phase_name()}", "bold")
+        text.rstrip()
+        self.border_title = f"State machine · phase {self.view.phase_name()}"
         return text
 
     def get_content_height(self, container, viewport, width) -> int:
-        return len(state_lines(max(1, width))) + 1
+        return len(state_lines(max(1, width)))

@@ -24,7 +24,7 @@ class TelemetryPanel(Widget):
         self.border_title = "Telemetry"
 
     def get_content_height(self, container, viewport, width) -> int:
-        return 11
+        return 10
 
     def render(self) -> Table:
         table = Table.grid(padding=(0, 1))
@@ -53,9 +53,8 @@ class TelemetryPanel(Widget):
         table.add_row("speed", f"L {m.speed_left_mm_s:>5} R {m.speed_right_mm_s:>5} mm/s")
         table.add_row("pwm", f"L {m.pwm_left:>4} R {m.pwm_right:>4}")
         table.add_row("profile", f"{m.profile_pwm:>4} pwm, PD error {m.pd_error:>4} counts")
-        battery = Text(f"{m.battery_mv / 1000:.2f} V")
-        table.add_row("battery", battery)
-        table.add_row("loop", f"{m.loop_time_us} us   t {m.time_ms / 1000:.2f} s")
+        table.add_row("battery", f"{m.battery_mv / 1000:.2f} V  loop {m.loop_time_us} us  "
+                                 f"t {m.time_ms / 1000:.2f} s")
         flags = m.flags
         table.add_row("flags", " ".join(name for bit, name in enumerate(
             ("wall-L", "wall-F", "wall-R", "ESTOP", "HIL", "moving")) if flags & (1 << bit)) or "-")

@@ -1,0 +1,57 @@
+"""The Run tab's panels fit the terminal (issue 20, layout): at 100x30 the Events panel was off
+screen and telemetry values were cut ("θ    0", "cou"). At 100x30, 120x40 and 200x60 the Events
+panel lies inside the screen with at least 3 lines, every panel of the right-hand column is on
+screen, and each telemetry line, with wide values, is drawn whole (no ellipsis). Pilot test."""
+from __future__ import annotations
+
+import math
+
+import pytest
+from rich.console import Console
+
+import protocol
+from groundstation.tui.app import GroundStationApp
+from tests.test_tui_app import four_by_four_view, settle
+from tests.tui_sources import ScriptedSource
+
+pytestmark = pytest.mark.timeout(60)
+
+WIDE_TELEMETRY = protocol.Telemetry(
+    time_ms=123456, cell_x=15, cell_y=15, heading=3, pose_x_mm=2879.9, pose_y_mm=-1234.5,
+    pose_theta_rad=math.radians(-179.9), encoder_left=-1234567, encoder_right=1234567,
+    speed_left_mm_s=-1234, speed_right_mm_s=1234, pwm_left=-255, pwm_right=255,
+    profile_pwm=-255, pd_error=-999, battery_mv=8400, loop_time_us=1600, flags=0b111)
+WHOLE_VALUES = ("-179.9°", "1234567 counts", "-999 counts", "1234 mm/s", "R  255",
+                "t 123.46 s", "wall-L wall-F wall-R")
+
+
+def panel_lines(panel) -> list[str]:
+    """The panel's content as drawn at its content width."""
+    console = Console(width=panel.content_size.width, record=True, color_system=None)
+    console.print(panel.render())
+    return console.export_text().splitlines()
+
+
+@pytest.mark.parametrize("size", [(100, 30), (120, 40), (200, 60)], ids=lambda s: f"{s[0]}x{s[1]}")
+async def test_run_tab_panels_fit_the_terminal(size):
+    source = ScriptedSource()
+    app = GroundStationApp(source, four_by_four_view())
+    async with app.run_test(size=size) as pilot:
+        source.deliver(WIDE_TELEMETRY)
+        await settle(pilot, app, lambda: app.view.telemetry is not None)
+        await pilot.pause(0.2)
+        screen = app.screen.region
+        events = app.query_one("#events")
+        assert screen.contains_region(events.region), (events.region, screen)
+        assert events.content_region.height >= 3, events.content_region
+        for panel_id in ("#state", "#telemetry", "#ir", "#maze"):
+            region = app.query_one(panel_id).region
+            assert screen.contains_region(region) and region.height > 0, (panel_id, region)
+            assert not region.overlaps(events.region) or panel_id == "#maze", (panel_id, region)
+        telemetry = app.query_one("#telemetry")
+        lines = panel_lines(telemetry)
+        text = "\n".join(lines)
+        assert "…" not in text, text
+        for value in WHOLE_VALUES:
+            assert value in text, (value, text)
+        assert len(lines) <= telemetry.content_region.height, (lines, telemetry.content_region)
