@@ -73,3 +73,48 @@ async def test_the_editor_puts_a_solvable_maze_in_the_running_emulator(emulated_
         assert view.true_walls == [five_by_five().cell_walls(i % 5, i // 5) for i in range(25)]
         assert sum(1 for b in view.walls if b & 0xF0) <= 1      # what was learned is forgotten
         assert source.true_maze == five_by_five()
+
+
+async def test_the_editor_switches_the_maze_of_an_emu_url_board():
+    """`gs connect emu://paper-4x4`'s wiring: the link's own in-process emulator, not handed to
+    the TUI (connect.py builds ClientSource(client, true_maze=...)); E switches its maze too."""
+    paper = load_maze("paper-4x4")
+    link = Link("emu://paper-4x4?seed=4&speed=3")
+    link.open(wait=True)
+    client = BoardClient(link)
+    try:
+        emulator = link.in_process_emulator
+        assert emulator is not None
+        source = ClientSource(client, true_maze=paper)
+        app = GroundStationApp(source, view_for_maze(paper))
+        async with app.run_test(size=(120, 40)) as pilot:
+            view = app.view
+            await wait_for(pilot, lambda: view.telemetry is not None, 20, "telemetry")
+            boot_before = view.hello.boot_count
+            await pilot.press("ctrl+e")
+            await wait_for(pilot, lambda: isinstance(app.screen, MazeEditorScreen), 5, "editor")
+            editor = app.screen
+            editor.set_maze(five_by_five(), "a 5x5")
+            await pilot.press("E")
+            assert "now runs in edited-in-the-tui (5x5)" in editor.last_message, editor.last_message
+            assert link.in_process_emulator is emulator       # the same board, rebooted
+            assert emulator.board.robot.maze == five_by_five()
+            await wait_for(pilot, lambda: view.hello.boot_count > boot_before, 10, "new HELLO")
+            assert (view.hello.maze_width, view.hello.maze_height) == (5, 5)
+            assert (view.width, view.height) == (5, 5)
+    finally:
+        client.close()
+        link.close()
+
+
+async def test_without_an_emulator_the_editor_says_which_commands_have_one():
+    from tests.tui_sources import ScriptedSource
+
+    app = GroundStationApp(ScriptedSource(), view_for_maze(load_maze("paper-4x4")))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("ctrl+e")
+        await wait_for(pilot, lambda: isinstance(app.screen, MazeEditorScreen), 5, "the editor")
+        await pilot.press("E")
+        assert app.screen.last_message.startswith(
+            "no emulator to put it in: `gs emulate` and `gs connect emu://MAZE` run one"), \
+            app.screen.last_message

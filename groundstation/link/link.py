@@ -146,6 +146,12 @@ class Link:
     def connected(self) -> bool:
         return self._state is LinkState.CONNECTED
 
+    @property
+    def in_process_emulator(self):
+        """The emulator behind an `emu://` port (emulator.device.protocol_emu runs it in this
+        process), None for any other port: what lets the TUI switch its maze."""
+        return getattr(self._conn, "emulator", None)
+
     def _set_state(self, new: LinkState, reason: str = "") -> None:
         with self._state_lock:
             old = self._state

@@ -1,4 +1,5 @@
-"""Switch the maze of the emulator the TUI is attached to (`gs emulate`), from the maze editor.
+"""Switch the maze of the emulator the TUI is attached to, from the maze editor: `gs emulate`'s
+(handed to the TUI) or `gs connect emu://MAZE`'s (the link's in-process emulator).
 
 The emulator reboots its board in the new maze (`Emulator.switch_maze`); the TUI forgets what it
 had learned, draws the new maze's true walls, and reads the parameters again (the board's maze
@@ -21,8 +22,8 @@ def put_maze_in_emulator(app, maze) -> str:
     source = app.source
     emulator = getattr(source, "emulator", None)
     if emulator is None:
-        return ("no emulator to put it in: `gs emulate` runs one (a real board's maze is the "
-                "one it stands in)")
+        return ("no emulator to put it in: `gs emulate` and `gs connect emu://MAZE` run one in "
+                "this process; a real board (or another process's pty) stands in its own maze")
     problems = structure_problems(maze)
     if shortest_path_cells(maze) is None:
         problems.append("the goal cannot be reached from the start")

@@ -93,10 +93,11 @@ def _thresholds_adc(param_values: dict) -> tuple:
 class ClientSource(BoardSource):
     """A live board: a groundstation.link `BoardClient` over a `Link`."""
 
-    def __init__(self, client, true_maze=None) -> None:
+    def __init__(self, client, true_maze=None, emulator=None) -> None:
         super().__init__()
         self.client = client
         self.true_maze = true_maze
+        self._emulator = emulator
         self._subscription = None
         self._param_values: dict[str, float] = {}
         self._thresholds: tuple = (None,) * 4
@@ -119,6 +120,17 @@ class ClientSource(BoardSource):
         if self._subscription is not None:
             self._subscription.cancel()
             self._subscription = None
+
+    @property
+    def emulator(self):
+        """The emulator this board is, when the TUI can reach it (the maze editor's `E` switches
+        its maze): `gs emulate`'s own (given), else the one behind an `emu://` link; None for
+        a real board or a pty of another process."""
+        return self._emulator or getattr(self.client.link, "in_process_emulator", None)
+
+    @emulator.setter
+    def emulator(self, emulator) -> None:
+        self._emulator = emulator
 
     def link_status(self) -> tuple[str, dict]:
         return _link_status(self.client.link)

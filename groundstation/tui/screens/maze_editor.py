@@ -8,7 +8,8 @@ the goal; `c` checks the maze (`gs maze check`'s checks and the contest rules); 
 the robot has learned (sides never seen are open: the status line counts them), `T` the true
 maze (emulator, HIL), `N` a new empty maze of the view's size, `O` the maze file (or maze name)
 in the box; `ctrl+s` saves to the file named in the box; `t` makes the cursor's cell the exploration's target and closes; `E` puts the maze
-in `gs emulate`'s emulator (the board reboots in it, `emulator_maze.py`); Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
+in the emulator of `gs emulate` or `gs connect emu://MAZE` (the board reboots in it,
+`emulator_maze.py`); Esc closes. A click on a wall segment toggles it, a click in a cell moves the cursor.
 """
 from __future__ import annotations
 
