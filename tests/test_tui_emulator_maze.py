@@ -107,14 +107,16 @@ async def test_the_editor_switches_the_maze_of_an_emu_url_board():
         link.close()
 
 
-async def test_without_an_emulator_the_editor_says_which_commands_have_one():
+def test_without_an_emulator_e_says_which_commands_have_one():
+    """A source with no emulator (a real board, another process's pty): E names the commands
+    that run one, and the maze stays where it is."""
+    from types import SimpleNamespace
+
+    from groundstation.tui.emulator_maze import put_maze_in_emulator
     from tests.tui_sources import ScriptedSource
 
-    app = GroundStationApp(ScriptedSource(), view_for_maze(load_maze("paper-4x4")))
-    async with app.run_test(size=(120, 40)) as pilot:
-        await pilot.press("ctrl+e")
-        await wait_for(pilot, lambda: isinstance(app.screen, MazeEditorScreen), 5, "the editor")
-        await pilot.press("E")
-        assert app.screen.last_message.startswith(
-            "no emulator to put it in: `gs emulate` and `gs connect emu://MAZE` run one"), \
-            app.screen.last_message
+    view = view_for_maze(load_maze("paper-4x4"))
+    said = put_maze_in_emulator(SimpleNamespace(source=ScriptedSource(), view=view), five_by_five())
+    assert said.startswith("no emulator to put it in: `gs emulate` and `gs connect emu://MAZE` "
+                           "run one"), said
+    assert (view.width, view.height) == (4, 4)
