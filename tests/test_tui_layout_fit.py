@@ -1,7 +1,8 @@
 """The Run tab's panels fit the terminal (issue 20, layout): at 100x30 the Events panel was off
 screen and telemetry values were cut ("θ    0", "cou"). At 100x30, 120x40 and 200x60 the Events
-panel lies inside the screen with at least 3 lines, every panel of the right-hand column is on
-screen, and each telemetry line, with wide values, is drawn whole (no ellipsis). Pilot test."""
+panel lies inside the screen with at least 4 lines, every panel of the right-hand column is on
+screen, and each telemetry line, with wide values, is drawn whole (no ellipsis); `gs replay`'s
+app at 100x30 (a timeline bar under the tabs) keeps 3 Events lines above the bar. Pilot tests."""
 from __future__ import annotations
 
 import math
@@ -43,7 +44,7 @@ async def test_run_tab_panels_fit_the_terminal(size):
         screen = app.screen.region
         events = app.query_one("#events")
         assert screen.contains_region(events.region), (events.region, screen)
-        assert events.content_region.height >= 3, events.content_region
+        assert events.content_region.height >= 4, events.content_region
         for panel_id in ("#state", "#telemetry", "#ir", "#maze"):
             region = app.query_one(panel_id).region
             assert screen.contains_region(region) and region.height > 0, (panel_id, region)
@@ -55,3 +56,20 @@ async def test_run_tab_panels_fit_the_terminal(size):
         for value in WHOLE_VALUES:
             assert value in text, (value, text)
         assert len(lines) <= telemetry.content_region.height, (lines, telemetry.content_region)
+
+
+async def test_the_replay_keeps_the_events_above_its_timeline_at_100x30(tmp_path):
+    from emulator.maze import load_maze
+    from groundstation.tui.replay_app import build_replay_app
+    from tests.tui_recording import write_paper_4x4_recording
+
+    path = tmp_path / "paper-4x4.rec"
+    write_paper_4x4_recording(path)
+    app = build_replay_app(path, load_maze("paper-4x4"), paused=True)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await pilot.pause(0.3)
+        events, timeline = app.query_one("#events"), app.query_one("#timeline")
+        assert events.content_region.height >= 3, events.content_region
+        assert events.region.bottom <= timeline.region.y, (events.region, timeline.region)
+        ir = app.query_one("#ir")
+        assert ir.region.bottom <= events.region.y, (ir.region, events.region)

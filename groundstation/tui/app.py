@@ -103,7 +103,9 @@ class GroundStationApp(App):
     TabbedContent { height: 1fr; }
     #run-right { width: 40%; min-width: 44; max-width: 60; }
     #events { height: 1fr; min-height: 4; border: round $primary; }
-    Screen.-short #run-right > * { border: none; border-top: round $primary; }
+    Screen.-short #run-right > *, Screen.-short #timeline { border: none;
+                                                        border-top: round $primary; }
+    Screen.-short #timeline { height: 3; }
     #plots Plot { height: 1fr; }
     """
     BINDINGS = [

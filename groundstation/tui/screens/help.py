@@ -36,6 +36,8 @@ def help_table(bindings, commands) -> Table:
         table.add_row(binding.key, binding.description)
     table.add_row(PALETTE_KEY, "the command palette: every command below, by name")
     table.add_row("Esc", "close this help; on the Params tab, leave the editor")
+    table.add_row("click", "on a cell of the Run tab's maze: the next exploration's target "
+                  "(marked T; e or d explores to it, a second click goes back to the goal)")
     table.add_row("", "")
     table.add_row("[bold]palette command[/]", "[bold]does[/]")
     for text, help_text, _action in commands:
