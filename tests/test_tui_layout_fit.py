@@ -33,29 +33,37 @@ def panel_lines(panel) -> list[str]:
     return console.export_text().splitlines()
 
 
-@pytest.mark.parametrize("size", [(100, 30), (120, 40), (200, 60)], ids=lambda s: f"{s[0]}x{s[1]}")
-async def test_run_tab_panels_fit_the_terminal(size):
+async def test_run_tab_panels_fit_the_terminal():
+    """One app session, resized from 100x30 to 120x40 and 200x60 (the short layout, then the
+    boxed one)."""
     source = ScriptedSource()
     app = GroundStationApp(source, four_by_four_view())
-    async with app.run_test(size=size) as pilot:
+    async with app.run_test(size=(100, 30)) as pilot:
         source.deliver(WIDE_TELEMETRY)
         await settle(pilot, app, lambda: app.view.telemetry is not None)
-        await pilot.pause(0.2)
-        screen = app.screen.region
-        events = app.query_one("#events")
-        assert screen.contains_region(events.region), (events.region, screen)
-        assert events.content_region.height >= 4, events.content_region
-        for panel_id in ("#state", "#telemetry", "#ir", "#maze"):
-            region = app.query_one(panel_id).region
-            assert screen.contains_region(region) and region.height > 0, (panel_id, region)
-            assert not region.overlaps(events.region) or panel_id == "#maze", (panel_id, region)
-        telemetry = app.query_one("#telemetry")
-        lines = panel_lines(telemetry)
-        text = "\n".join(lines)
-        assert "…" not in text, text
-        for value in WHOLE_VALUES:
-            assert value in text, (value, text)
-        assert len(lines) <= telemetry.content_region.height, (lines, telemetry.content_region)
+        for size in ((100, 30), (120, 40), (200, 60)):
+            await pilot.resize_terminal(*size)
+            await pilot.pause(0.2)
+            check_fit(app, size)
+
+
+def check_fit(app, size) -> None:
+    screen = app.screen.region
+    assert screen.size == size, (screen, size)
+    events = app.query_one("#events")
+    assert screen.contains_region(events.region), (size, events.region, screen)
+    assert events.content_region.height >= 4, (size, events.content_region)
+    for panel_id in ("#state", "#telemetry", "#ir", "#maze"):
+        region = app.query_one(panel_id).region
+        assert screen.contains_region(region) and region.height > 0, (size, panel_id, region)
+        assert not region.overlaps(events.region) or panel_id == "#maze", (size, panel_id, region)
+    telemetry = app.query_one("#telemetry")
+    lines = panel_lines(telemetry)
+    text = "\n".join(lines)
+    assert "…" not in text, (size, text)
+    for value in WHOLE_VALUES:
+        assert value in text, (size, value, text)
+    assert len(lines) <= telemetry.content_region.height, (size, lines, telemetry.content_region)
 
 
 async def test_the_replay_keeps_the_events_above_its_timeline_at_100x30(tmp_path):
