@@ -59,6 +59,7 @@ COMMANDS = (
 )
 
 
+TALL_ROWS = 36                # from this terminal height on, the Run tab's panels are boxed whole
 LINK_CHECK_EVERY = 5          # refreshes between two looks at the link state (4 a second)
 
 
@@ -93,11 +94,18 @@ MOVING_ACTIONS = frozenset({"explore", "return_to_start", "speed_run", "reset_ma
 class GroundStationApp(App):
     TITLE = "micromouse ground station"
     COMMANDS = {PaletteCommands}
+    # On a short terminal (under TALL_ROWS rows: 100x30) the Run tab's right-hand panels keep
+    # only their top border line (the title on it), so that the Events panel keeps a few lines.
+    # 44 columns hold the telemetry's widest value line (pose) whole.
+    VERTICAL_BREAKPOINTS = [(0, "-short"), (TALL_ROWS, "-tall")]
     CSS = """
     Screen { overflow: hidden; }
     TabbedContent { height: 1fr; }
-    #run-right { width: 40%; min-width: 40; max-width: 60; }
-    #events { height: 1fr; border: round $primary; }
+    #run-right { width: 40%; min-width: 44; max-width: 60; }
+    #events { height: 1fr; min-height: 4; border: round $primary; }
+    Screen.-short #run-right > *, Screen.-short #timeline { border: none;
+                                                        border-top: round $primary; }
+    Screen.-short #timeline { height: 3; }
     #plots Plot { height: 1fr; }
     """
     BINDINGS = [
@@ -365,8 +373,21 @@ class GroundStationApp(App):
     def action_ask_target(self) -> None:
         from groundstation.tui.screens.target import TargetDialog
 
-        def chosen(target) -> None:
-            self.target = target
-            self.status(f"target {target}" if target else "target: the maze goal")
+        self.push_screen(TargetDialog(self.view.width, self.view.height), self.set_target)
 
-        self.push_screen(TargetDialog(self.view.width, self.view.height), chosen)
+    def set_target(self, target: tuple[int, int] | None) -> None:
+        """The next exploration's target (`e`/`d` explore to it; None: the maze goal), marked T
+        in the maze; from `t`'s dialog, the maze editor's `t` and a click on the maze. Setting
+        it never starts a run."""
+        self.target = tuple(target) if target is not None else None
+        self._maze_view.chosen_target = self.target
+        self.status(f"target ({target[0]}, {target[1]}): e or d explores to it"
+                    if target is not None else "target: the maze goal")
+
+    def on_maze_view_cell_clicked(self, message: MazeView.CellClicked) -> None:
+        """A click on a cell of the live maze: that cell becomes the target, as `t` would set
+        it; a click on the chosen target again goes back to the maze goal."""
+        cell = (message.x, message.y)
+        if not self.check_action("ask_target", ()):
+            return
+        self.set_target(None if cell == self.target else cell)
