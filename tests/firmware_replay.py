@@ -146,6 +146,7 @@ class Start:
     events: list
     args: tuple = ()
     result: str | None = None
+    immediate: bool = False              # STOP / ESTOP: ACK OK at once, no run of its own
 
 
 @dataclass
@@ -164,6 +165,17 @@ def event_tuples(events) -> list:
 
 def cells_entered(ticks: list) -> int:
     return sum(1 for t in ticks if isinstance(t, Tick) for e in t.events if e[0] == CELL_ENTERED)
+
+
+def recorded_tick(robot) -> Tick:
+    """One tick of the robot (controller and physics) as the replay feeds and compares it."""
+    controller = robot.controller
+    tick = robot.tick()
+    out = tick.actuators
+    return Tick(tick.sensors, (out.pwm_left, out.pwm_right),
+                (int(out.mode_left), int(out.mode_right)), controller.state,
+                (controller.cell_x, controller.cell_y, controller.heading),
+                event_tuples(tick.events))
 
 
 def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = None,
@@ -191,18 +203,87 @@ def record_python_run(maze, max_ticks: int, params: dict[str, float] | None = No
         ticks.append(run)
         ends: list[str] = []
         while len(ticks) < max_ticks:
-            tick = robot.tick()
-            out = tick.actuators
-            ticks.append(Tick(tick.sensors, (out.pwm_left, out.pwm_right),
-                              (int(out.mode_left), int(out.mode_right)), controller.state,
-                              (controller.cell_x, controller.cell_y, controller.heading),
-                              event_tuples(tick.events)))
+            ticks.append(recorded_tick(robot))
             ends += [RUN_ENDS[e[0]] for e in ticks[-1].events if e[0] in RUN_ENDS]
             if not robot.run_active:
                 run.result = ends[-1] if ends else None
                 break
         if run.result != "OK":           # no speed run after a failed exploration
             break
+    return ticks
+
+
+# record_interrupted_run's interruptions: (the robot state the move is in, the share of the
+# move's target done when the command comes); a forward before its cell boundary drives back to
+# the centre it left, past it on to the next centre; a turn before half is undone, past it
+# finished (docs/CONTROLLER.md, "A stop in the middle of a move")
+INTERRUPT_POINTS = {"forward-behind": ("EXECUTE_FORWARD", 0.3),
+                    "forward-past": ("EXECUTE_FORWARD", 0.75),
+                    "turn-undone": ("EXECUTE_TURN", 0.25),
+                    "turn-finished": ("EXECUTE_TURN", 0.75)}
+SETTLE_TICKS = 30                        # after the interruption: the braked robot stands still
+
+
+def record_interrupted_run(maze, max_ticks: int, params: dict[str, float] | None,
+                           interrupt: str, point: str) -> list:
+    """The Python controller in the physics (as record_python_run): a whole exploration with
+    flood fill, then a second one with DFS, cut short by `interrupt` ("STOP" or "ESTOP") in the
+    middle of its third move or later of the kind `point` names (INTERRUPT_POINTS); the robot
+    stands SETTLE_TICKS ticks, then STOP, RETURN_TO_START and the speed run. Every tick's sensor
+    frame and answer, the commands as Start entries."""
+    from emulator.controller import controller as controller_module
+    from emulator.device.maze_run import make_robot
+    from emulator.params import ParamStore
+
+    state_name, fraction = INTERRUPT_POINTS[point]
+    in_state = ROBOT_STATE.value(state_name)
+    params = dict(params or default_params())
+    explore = bool(params.pop("explore_until_proven", 1))
+    robot = make_robot(maze, seed=0, explore_until_proven=explore, params=ParamStore(params))
+    controller = robot.controller
+    motion = controller.motion
+    ticks: list = []
+
+    def command(name: str, call, args=(), immediate=False) -> Start:
+        result, _ = call()
+        assert result == "OK", f"Python's {name}: {result}"
+        start = Start(name, event_tuples(controller.drain_events()), args, "OK" if immediate
+                      else None, immediate)
+        ticks.append(start)
+        return start
+
+    def run_ticks(run: Start | None, count: int | None = None, until=None) -> None:
+        ends: list[str] = []
+        for _ in range(max_ticks if count is None else count):
+            assert len(ticks) < max_ticks, f"more than {max_ticks} ticks"
+            ticks.append(recorded_tick(robot))
+            ends += [RUN_ENDS[e[0]] for e in ticks[-1].events if e[0] in RUN_ENDS]
+            if until is not None and until():
+                return
+            if count is None and not robot.run_active:
+                assert until is None, f"the run ended before the {point} point: {ends}"
+                run.result = ends[-1] if ends else None
+                return
+
+    run = command("START_EXPLORE", lambda: controller.start_explore(0, None), (0, 255, 255))
+    run_ticks(run)
+    assert run.result == "OK", f"the first exploration ended {run.result}"
+    run = command("START_EXPLORE", lambda: controller.start_explore(1, None), (1, 255, 255))
+    run_ticks(run, until=lambda: controller.run_moves >= 2 and controller.state == in_state
+              and 0 < motion.target_q4 and motion.progress_q4 > fraction * motion.target_q4)
+    run.result = "FAILED"                # the link's final ACK of a run a stop cut short
+    command(interrupt, controller.estop if interrupt == "ESTOP" else controller.stop,
+            immediate=True)
+    expected = "RECENTRE_FORWARD" if state_name == "EXECUTE_FORWARD" else "RECENTRE_TURN"
+    assert controller.recentre == getattr(controller_module, expected), \
+        f"the {interrupt} at {point} left no move to recentre"
+    run_ticks(None, count=SETTLE_TICKS)
+    command("STOP", controller.stop, immediate=True)
+    for name, call in (("RETURN_TO_START", controller.return_to_start),
+                       ("SPEED_RUN", controller.speed_run)):
+        run = command(name, call)
+        run_ticks(run)
+        assert run.result == "OK", f"Python's {name} after the {interrupt} ended {run.result}"
     return ticks
 
 
@@ -426,6 +507,17 @@ def replay(board: HilBoard, maze, python_ticks: list, params: dict[str, float] |
     cells = 0
     running = None                       # the long command running and its first ACK
     for number, python in enumerate(python_ticks, start=1):
+        if isinstance(python, Start) and python.immediate:   # STOP / ESTOP before this tick
+            ack = board.command(python.command)
+            assert ack.result == RESULT_OK, f"{label}{python.command}: {ack}"
+            if running is not None:      # the run it ended: its final ACK
+                _check_final_ack(board, running, label)
+                running = None
+            board.drain()
+            events = event_tuples(board.take(protocol.Event))
+            assert events == python.events, \
+                f"{label}{python.command}: events {events}, Python {python.events}"
+            continue
         if isinstance(python, Start):    # the Python side started a run before this tick
             if running is not None:
                 _check_final_ack(board, running, label)

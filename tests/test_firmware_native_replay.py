@@ -23,8 +23,8 @@ import pytest
 
 from emulator.maze import load_maze
 from tests.conftest import require_tools
-from tests.firmware_replay import (NativeHil, check_coverage, draw_params, record_python_run,
-                                   replay, replay_seeds)
+from tests.firmware_replay import (INTERRUPT_POINTS, NativeHil, check_coverage, draw_params,
+                                   record_interrupted_run, record_python_run, replay, replay_seeds)
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -80,3 +80,21 @@ def test_corpus_maze_with_randomized_params_tick_by_tick(fw, seed, name):
     ticks = record_python_run(maze, 60_000, params)
     label = f"GS_REPLAY_SEED={seed}, {name}: "
     check_coverage(replay(NativeHil(fw), maze, ticks, params, label), ticks, min_cells=25)
+
+
+INTERRUPT_CASES = [(interrupt, point) for point in INTERRUPT_POINTS for interrupt in ("STOP", "ESTOP")]
+
+
+@pytest.mark.parametrize("interrupt, point", INTERRUPT_CASES,
+                         ids=[f"{interrupt.lower()}-{point}" for interrupt, point in INTERRUPT_CASES])
+def test_a_stop_mid_move_then_return_and_speed_run_tick_by_tick(fw, interrupt, point):
+    """Issue 20, defect 5: a STOP or ESTOP in the middle of a forward move (before or past its
+    cell boundary) or of a turn (before or past half), STOP, then RETURN_TO_START and the speed
+    run: the firmware recentres (note_interrupted_move, start_recentre) exactly as Python does,
+    tick by tick, with a randomized parameter set."""
+    maze = load_maze("paper-4x4")
+    seed = 21 + list(INTERRUPT_POINTS).index(point)
+    params = draw_params(seed)
+    ticks = record_interrupted_run(maze, 40_000, params, interrupt, point)
+    label = f"GS_REPLAY_SEED={seed}, paper-4x4, {interrupt} at {point}: "
+    check_coverage(replay(NativeHil(fw), maze, ticks, params, label), ticks, min_cells=5)

@@ -316,7 +316,43 @@ void Controller::begin_run(uint8_t new_phase) {
   references_stale = true; /* the robot stands square in a cell centre */
   motion.kind = MOTION_NONE;
   state = STATE_SENSE_UPDATE;
+  if (recentre != RECENTRE_NONE) start_recentre(); /* it does not: move there first */
   set_phase(new_phase);
+}
+
+/* A stop or an emergency stop in the middle of a move left the robot off the centre of the cell
+ * held, or between two headings: how the next run gets back there (issue 20, defect 5). */
+OUT_OF_LINE_THIS void Controller::note_interrupted_move() {
+  if (!motion.is_active()) return;
+  if (state == STATE_EXECUTE_FORWARD) {
+    /* the cells still ahead come off the distance reference: the centre of the cell held */
+    int32_t cells_ahead = (int32_t)pending_cells - cells_entered;
+    motion.distance_reference_q4 = wrap_sub(motion.distance_reference_q4, cells_ahead * geometry.cell_counts_q4);
+    recentre = RECENTRE_FORWARD;
+  } else if (state == STATE_EXECUTE_TURN) {
+    if (2 * motion.progress_q4 >= motion.target_q4) { /* mostly turned: finish it */
+      heading = (uint8_t)((heading + pending_turn) & 3);
+    } else { /* undo it: the reference goes back to the heading held */
+      motion.heading_reference_q4 =
+          wrap_sub(motion.heading_reference_q4, 2 * (int32_t)pending_turn * geometry.quarter_turn_counts_q4);
+    }
+    recentre = RECENTRE_TURN;
+  }
+}
+
+/* The first move of a run after an interrupted one, from the references kept. */
+OUT_OF_LINE_THIS void Controller::start_recentre() {
+  references_stale = false;
+  pending_cells = cells_entered = 0;
+  pending_turn = 0;
+  if (recentre == RECENTRE_FORWARD) {
+    motion.recentre_init(odometry.encoder_left, odometry.encoder_right);
+    state = STATE_EXECUTE_FORWARD;
+  } else {
+    motion.square_to_reference_init(odometry.encoder_left, odometry.encoder_right);
+    state = STATE_EXECUTE_TURN;
+  }
+  recentre = RECENTRE_NONE;
 }
 
 void Controller::finish_run() {
@@ -361,12 +397,14 @@ uint8_t Controller::start_explore(uint8_t algorithm, bool has_target, uint8_t ta
 }
 
 uint8_t Controller::stop() {
+  note_interrupted_move();
   estop_latched = false;
   end_run(RUN_PHASE_NONE);
   return RESULT_OK;
 }
 
 uint8_t Controller::estop() {
+  note_interrupted_move();
   estop_latched = true;
   navigator.end_run();
   motion.kind = MOTION_NONE;
@@ -394,8 +432,8 @@ uint8_t Controller::return_to_start() {
     if (navigator.mode == RUN_RETURN) return RESULT_OK;
     return RESULT_BUSY;
   }
-  if (cell_x == NAV_START_X && cell_y == NAV_START_Y) {
-    emit(EVENT_KIND_START_REACHED, 0, 0);
+  if (cell_x == NAV_START_X && cell_y == NAV_START_Y && recentre == RECENTRE_NONE) {
+    emit(EVENT_KIND_START_REACHED, 0, 0); /* (off its centre after a stop: a return run) */
     return RESULT_OK;
   }
   navigator.begin_return();
@@ -428,6 +466,7 @@ uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t 
   cell_x = x;
   cell_y = y;
   heading = new_heading;
+  recentre = RECENTRE_NONE; /* placed by hand: square in that centre */
   mark_visited(x, y);
   cell_centre_pose(x, y, heading);
   references_stale = true;

@@ -28,6 +28,11 @@
 #define STATE_ALIGN_FRONT 4
 #define STATE_REACHED_GOAL 5
 
+/* what the next run does first after a stop cut a move short (note_interrupted_move) */
+#define RECENTRE_NONE 0
+#define RECENTRE_FORWARD 1 /* drive back (or on) to the centre of the cell held */
+#define RECENTRE_TURN 2    /* finish or undo the turn, onto the heading held */
+
 #define EVENT_QUEUE_LENGTH 5
 #define DETAIL_NONE (-1)
 
@@ -63,6 +68,7 @@ class Controller {
   uint8_t pending_cells;
   uint8_t cells_entered;
   bool finish_at_goal, return_requested;
+  uint8_t recentre; /* RECENTRE_* */
   uint32_t run_start_ms;
   uint16_t run_moves, run_turns, run_floods_start;
   /* the firmware's split of the tick (see the file comment) */
@@ -119,6 +125,8 @@ class Controller {
   void enter_next_cell();
   void motion_finished();
   void begin_run(uint8_t new_phase);
+  void note_interrupted_move();
+  void start_recentre();
   void finish_run();
   void fail_run(uint8_t reason);
   void end_run(uint8_t new_phase);

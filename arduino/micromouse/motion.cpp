@@ -57,6 +57,7 @@ __attribute__((noinline)) void Motion::begin(uint8_t new_kind, int32_t encoder_l
 void Motion::forward_init(uint8_t cells, uint8_t max_pwm, int32_t encoder_left, int32_t encoder_right,
                           const RobotGeometry &geometry) {
   begin(MOTION_FORWARD, encoder_left, encoder_right);
+  drive_sign = 1;
   distance_reference_q4 = wrap_add(distance_reference_q4, (int32_t)cells * geometry.cell_counts_q4);
   target_q4 = wrap_sub(distance_reference_q4, counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1));
   init_profile(max_pwm);
@@ -78,6 +79,23 @@ void Motion::turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encod
   int32_t still_to_turn_q4 = wrap_sub(heading_reference_q4, difference_now_q4);
   if (turn_sign < 0) still_to_turn_q4 = wrap_neg(still_to_turn_q4);
   target_q4 = still_to_turn_q4 >> 1;
+  init_profile((uint8_t)param_whole(PARAM_TURN_MAX_PWM));
+}
+
+void Motion::recentre_init(int32_t encoder_left, int32_t encoder_right) {
+  begin(MOTION_FORWARD, encoder_left, encoder_right);
+  int32_t error_q4 = wrap_sub(distance_reference_q4, counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1));
+  drive_sign = error_q4 >= 0 ? 1 : -1;
+  target_q4 = error_q4 >= 0 ? error_q4 : wrap_neg(error_q4);
+  init_profile((uint8_t)param_whole(PARAM_PROFILE_START_PWM));
+}
+
+void Motion::square_to_reference_init(int32_t encoder_left, int32_t encoder_right) {
+  begin(MOTION_TURN, encoder_left, encoder_right);
+  int32_t error_q4 = wrap_sub(heading_reference_q4, counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS));
+  turn_sign = error_q4 >= 0 ? 1 : -1;
+  if (turn_sign < 0) error_q4 = wrap_neg(error_q4);
+  target_q4 = error_q4 >> 1;
   init_profile((uint8_t)param_whole(PARAM_TURN_MAX_PWM));
 }
 
@@ -113,12 +131,17 @@ void Motion::update(int32_t encoder_left, int32_t encoder_right, int32_t delta_l
 void Motion::forward(int32_t encoder_left, int32_t encoder_right, int32_t delta_left, int32_t delta_right,
                      const WallSensor &walls) {
   int32_t travelled = wrap_add(wrap_sub(encoder_left, start_left), wrap_sub(encoder_right, start_right));
-  if (profile_done(travelled, wrap_add(delta_left, delta_right))) return;
-  int32_t pwm_q10 = profile.pwm_q10;
+  int32_t speed_sum = wrap_add(delta_left, delta_right);
+  if (drive_sign < 0) { /* backwards (recentre_init): progress and speed count backwards */
+    travelled = wrap_neg(travelled);
+    speed_sum = wrap_neg(speed_sum);
+  }
+  if (profile_done(travelled, speed_sum)) return;
+  int32_t pwm_q10 = drive_sign > 0 ? profile.pwm_q10 : -profile.pwm_q10;
   int32_t error_q4 = wrap_sub(counts_q4(wrap_sub(encoder_left, encoder_right), COUNTS_FRAC_BITS), heading_reference_q4);
   int32_t correction_q10 = pd.update(error_q4, param_value(PARAM_KP_STRAIGHT), param_value(PARAM_KD_STRAIGHT));
   int32_t side_kp_q10 = param_value(PARAM_SIDE_KP);
-  if (side_kp_q10 > 0) { /* both side walls seen: steer to the middle */
+  if (side_kp_q10 > 0 && drive_sign > 0) { /* both side walls seen: steer to the middle */
     int16_t left_q4 = walls.distance_q4(IR_LEFT), right_q4 = walls.distance_q4(IR_RIGHT);
     int16_t threshold_q4 = walls.side_threshold_q4();
     if (left_q4 < threshold_q4 && right_q4 < threshold_q4)

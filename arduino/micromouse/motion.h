@@ -65,7 +65,10 @@ struct Motion {
   int32_t start_left, start_right;
   int32_t target_q4;     /* forward: mean counts to travel; turn: arc counts per wheel */
   int32_t progress_q4;
-  int8_t turn_sign;      /* +1 clockwise (right), -1 counter-clockwise (left) */
+  union { /* one byte: each is read only by its own kind of motion, after its *_init set it */
+    int8_t turn_sign;    /* +1 clockwise (right), -1 counter-clockwise (left) */
+    int8_t drive_sign;   /* forward: +1 ahead, -1 backwards (recentre_init only) */
+  };
   uint8_t brake_ticks, still_ticks, settled_ticks, align_measure_ticks;
   uint16_t stall_ms;
   uint32_t elapsed_ms;
@@ -83,6 +86,10 @@ struct Motion {
   /* quarter_turns: +1 right, -1 left, +2 about (clockwise). */
   void turn_init(int8_t quarter_turns, int32_t encoder_left, int32_t encoder_right,
                  const RobotGeometry &geometry);
+  /* after a stop mid-move (Controller::note_interrupted_move): drive straight, ahead or
+   * backwards, to the distance reference; turn in place to the heading reference */
+  void recentre_init(int32_t encoder_left, int32_t encoder_right);
+  void square_to_reference_init(int32_t encoder_left, int32_t encoder_right);
   void align_init(int32_t encoder_left, int32_t encoder_right);
   void brake_init(int32_t encoder_left, int32_t encoder_right);
   bool is_done() const { return stage == STAGE_DONE; }

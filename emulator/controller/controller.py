@@ -17,7 +17,8 @@ from emulator.controller.navigator import (
     RUN_PHASE_FINISHED, RUN_PHASE_NONE, RUN_PHASE_RETURN, RUN_PHASE_SEARCH, RUN_PHASE_SPEED_RUN,
     RUN_RETURN, RUN_SPEED, RUN_STRATEGY, START_X, START_Y, Navigator,
 )
-from emulator.controller.fixed_point import COUNTS_FRAC_BITS, POSE_FRAC_BITS, fixed_param, round_shift
+from emulator.controller.fixed_point import (COUNTS_FRAC_BITS, POSE_FRAC_BITS, fixed_param,
+                                             round_shift, wrap_i32)
 from emulator.controller.odometry import HEADING_THETA_Q32, Odometry
 from emulator.controller.walls import WALL_FLAG_FRONT, WALL_FLAG_LEFT, WALL_FLAG_RIGHT, WallSensor
 from emulator.physics.frames import ActuatorFrame
@@ -58,6 +59,10 @@ FIELD_ARG_C = 3
 U16_MAX = 0xFFFF
 U32_MAX = 0xFFFFFFFF
 ALL_SIDE_WALLS = WALL_FLAG_LEFT | WALL_FLAG_FRONT | WALL_FLAG_RIGHT
+# what the next run does first after a stop cut a move short (_note_interrupted_move)
+RECENTRE_NONE = 0
+RECENTRE_FORWARD = 1  # drive back (or on) to the centre of the cell the controller holds
+RECENTRE_TURN = 2  # finish or undo the turn, onto the heading the controller holds
 
 
 def goal_cells_from_params(params, width: int, height: int) -> frozenset[tuple[int, int]]:
@@ -116,6 +121,7 @@ class Controller:
         self.cells_entered = 0  # of the current forward motion
         self.finish_at_goal = False
         self.return_requested = False
+        self.recentre = RECENTRE_NONE
         self.run_start_ms = 0
         self.run_moves = 0
         self.run_turns = 0
@@ -376,7 +382,49 @@ class Controller:
         self.references_stale = True  # the robot stands square in a cell centre
         self.motion.kind = MOTION_NONE
         self.state = STATE_SENSE_UPDATE
+        if self.recentre != RECENTRE_NONE:  # it does not: move there first
+            self._start_recentre()
         self._set_phase(phase)
+
+    def _note_interrupted_move(self) -> None:
+        """A stop or an emergency stop in the middle of a move leaves the robot off the centre of
+        the cell the controller holds, or between two headings: remember how to get back, so the
+        next run first moves there (_start_recentre) instead of starting as if it stood square
+        in that centre (issue 20, defect 5)."""
+        motion = self.motion
+        if not motion.is_active():
+            return
+        if self.state == STATE_EXECUTE_FORWARD:
+            # the straight ended at the distance reference: the cells still ahead come off it,
+            # and the reference is the centre of the cell held
+            cells_ahead = self.pending_cells - self.cells_entered
+            motion.distance_reference_q4 = wrap_i32(motion.distance_reference_q4
+                                                    - cells_ahead * self.geometry.cell_counts_q4)
+            self.recentre = RECENTRE_FORWARD
+        elif self.state == STATE_EXECUTE_TURN:
+            if 2 * motion.progress_q4 >= motion.target_q4:  # mostly turned: finish it
+                self.heading = (self.heading + self.pending_turn) & 3
+            else:  # undo it: the reference goes back to the heading held
+                motion.heading_reference_q4 = wrap_i32(
+                    motion.heading_reference_q4
+                    - 2 * self.pending_turn * self.geometry.quarter_turn_counts_q4)
+            self.recentre = RECENTRE_TURN
+
+    def _start_recentre(self) -> None:
+        """The first move of a run after an interrupted one, from the references kept (not
+        reset from where the robot stands)."""
+        self.references_stale = False
+        self.pending_cells = 0
+        self.cells_entered = 0
+        self.pending_turn = 0
+        if self.recentre == RECENTRE_FORWARD:
+            self.motion.recentre_init(self.encoder_left, self.encoder_right, self.params)
+            self.state = STATE_EXECUTE_FORWARD
+        else:
+            self.motion.square_to_reference_init(self.encoder_left, self.encoder_right,
+                                                 self.params)
+            self.state = STATE_EXECUTE_TURN
+        self.recentre = RECENTRE_NONE
 
     def _finish_run(self) -> None:
         self._emit(EVENT_RUN_FINISHED, self.run_moves, self._run_duration_ms())
@@ -418,11 +466,13 @@ class Controller:
         return "OK", DETAIL_NONE
 
     def stop(self) -> tuple[str, int]:
+        self._note_interrupted_move()
         self.estop_latched = False
         self._end_run(RUN_PHASE_NONE)
         return "OK", DETAIL_NONE
 
     def estop(self) -> tuple[str, int]:
+        self._note_interrupted_move()
         self.estop_latched = True
         self.navigator.end_run()
         self.motion.kind = MOTION_NONE
@@ -444,8 +494,8 @@ class Controller:
             if navigator.mode == RUN_RETURN:
                 return "OK", DETAIL_NONE
             return "BUSY", DETAIL_NONE
-        if self.cell_x == START_X and self.cell_y == START_Y:
-            self._emit(EVENT_START_REACHED, 0, 0)
+        if self.cell_x == START_X and self.cell_y == START_Y and self.recentre == RECENTRE_NONE:
+            self._emit(EVENT_START_REACHED, 0, 0)  # (off its centre after a stop: a return run)
             return "OK", DETAIL_NONE
         navigator.begin_return()
         self._begin_run(RUN_PHASE_RETURN)
@@ -480,6 +530,7 @@ class Controller:
         if self._run_active():
             return "BUSY", DETAIL_NONE
         self.cell_x, self.cell_y, self.heading = x, y, heading
+        self.recentre = RECENTRE_NONE  # placed by hand: square in that centre
         self.visited[y * self.width + x] = 1
         self.odometry.reset(*self._cell_centre_pose(x, y, heading))
         self.references_stale = True

@@ -97,6 +97,9 @@ class Motion:
         self.target_q4 = 0  # forward: mean counts to travel; turn: arc counts per wheel
         self.progress_q4 = 0
         self.turn_sign = 1  # +1 clockwise (right), -1 counter-clockwise (left)
+        # forward motions: +1 ahead, -1 backwards (recentre_init only); the firmware keeps it in
+        # turn_sign's byte (each is read only by its own kind of motion)
+        self.drive_sign = 1
         self.brake_ticks = 0
         self.still_ticks = 0
         self.stall_ms = 0
@@ -144,6 +147,7 @@ class Motion:
                      params, geometry) -> None:
         """Drive `cells` cells straight ahead at up to `max_pwm` (the paper's forward init)."""
         self._begin(MOTION_FORWARD, encoder_left, encoder_right)
+        self.drive_sign = 1
         self.distance_reference_q4 = wrap_i32(self.distance_reference_q4
                                               + cells * geometry.cell_counts_q4)
         self.target_q4 = wrap_i32(self.distance_reference_q4
@@ -162,6 +166,29 @@ class Motion:
         if self.turn_sign < 0:
             still_to_turn_q4 = wrap_i32(-still_to_turn_q4)
         self.target_q4 = still_to_turn_q4 >> 1
+        self._init_profile(fixed_param(params, "turn_max_pwm"), params)
+
+    def recentre_init(self, encoder_left: int, encoder_right: int, params) -> None:
+        """Drive straight, ahead or backwards, at `profile_start_pwm` until the mean count is the
+        distance reference: back to the cell centre a stopped forward move left the robot behind
+        or past (the caller set the reference to that centre)."""
+        self._begin(MOTION_FORWARD, encoder_left, encoder_right)
+        error_q4 = wrap_i32(self.distance_reference_q4
+                            - counts_q4(encoder_left + encoder_right, COUNTS_FRAC_BITS - 1))
+        self.drive_sign = 1 if error_q4 >= 0 else -1
+        self.target_q4 = error_q4 if error_q4 >= 0 else wrap_i32(-error_q4)
+        self._init_profile(fixed_param(params, "profile_start_pwm"), params)
+
+    def square_to_reference_init(self, encoder_left: int, encoder_right: int, params) -> None:
+        """Turn in place, whichever way is shorter, until the encoder difference is the heading
+        reference: a turn a stop cut short, finished or undone (the caller set the reference)."""
+        self._begin(MOTION_TURN, encoder_left, encoder_right)
+        error_q4 = wrap_i32(self.heading_reference_q4
+                            - counts_q4(encoder_left - encoder_right, COUNTS_FRAC_BITS))
+        self.turn_sign = 1 if error_q4 >= 0 else -1
+        if self.turn_sign < 0:
+            error_q4 = wrap_i32(-error_q4)
+        self.target_q4 = error_q4 >> 1
         self._init_profile(fixed_param(params, "turn_max_pwm"), params)
 
     def align_init(self, encoder_left: int, encoder_right: int, params) -> None:
@@ -222,15 +249,19 @@ class Motion:
     def _forward(self, encoder_left, encoder_right, delta_left, delta_right, walls, params):
         travelled = wrap_i32(wrap_i32(encoder_left - self.start_left)
                              + wrap_i32(encoder_right - self.start_right))
-        if self._profile_done(travelled, wrap_i32(delta_left + delta_right)):
+        speed_sum = wrap_i32(delta_left + delta_right)
+        if self.drive_sign < 0:  # backwards (recentre_init): progress and speed count backwards
+            travelled = wrap_i32(-travelled)
+            speed_sum = wrap_i32(-speed_sum)
+        if self._profile_done(travelled, speed_sum):
             return
-        pwm_q10 = self.profile.pwm_q10
+        pwm_q10 = self.profile.pwm_q10 if self.drive_sign > 0 else -self.profile.pwm_q10
         error_q4 = wrap_i32(counts_q4(encoder_left - encoder_right, COUNTS_FRAC_BITS)
                             - self.heading_reference_q4)
         correction_q10 = self.pd.update(error_q4, fixed_param(params, "kp_straight"),
                                         fixed_param(params, "kd_straight"))
         side_kp_q10 = fixed_param(params, "side_kp")
-        if side_kp_q10 > 0:  # both side walls seen: steer to the middle
+        if side_kp_q10 > 0 and self.drive_sign > 0:  # both side walls seen: steer to the middle
             left_q4 = walls.distance_q4(IR_LEFT)
             right_q4 = walls.distance_q4(IR_RIGHT)
             threshold_q4 = walls.side_threshold_q4()
