@@ -69,7 +69,12 @@ struct Motion {
     int8_t turn_sign;    /* +1 clockwise (right), -1 counter-clockwise (left) */
     int8_t drive_sign;   /* forward: +1 ahead, -1 backwards (recentre_init only) */
   };
-  uint8_t brake_ticks, still_ticks, settled_ticks, align_measure_ticks;
+  union { /* one byte (pays for Controller::recentre): ALIGN_FRONT counts its settled ticks in
+           * its RUN stage, the BRAKE stage its ticks, and enter_brake zeroes it between them */
+    uint8_t brake_ticks;
+    uint8_t settled_ticks;
+  };
+  uint8_t still_ticks, align_measure_ticks;
   uint16_t stall_ms;
   uint32_t elapsed_ms;
   bool stalled;
