@@ -228,7 +228,8 @@ def record_interrupted_run(maze, max_ticks: int, params: dict[str, float] | None
                            interrupt: str, point: str) -> list:
     """The Python controller in the physics (as record_python_run): a whole exploration with
     flood fill, then a second one with DFS, cut short by `interrupt` ("STOP" or "ESTOP") in the
-    middle of its third move or later of the kind `point` names (INTERRUPT_POINTS); the robot
+    middle of the first move of the kind `point` names (INTERRUPT_POINTS) that begins after two
+    cells were entered; the robot
     stands SETTLE_TICKS ticks, then STOP, RETURN_TO_START and the speed run. Every tick's sensor
     frame and answer, the commands as Start entries."""
     from emulator.controller import controller as controller_module
@@ -269,8 +270,17 @@ def record_interrupted_run(maze, max_ticks: int, params: dict[str, float] | None
     run_ticks(run)
     assert run.result == "OK", f"the first exploration ended {run.result}"
     run = command("START_EXPLORE", lambda: controller.start_explore(1, None), (1, 255, 255))
-    run_ticks(run, until=lambda: controller.run_moves >= 2 and controller.state == in_state
-              and 0 < motion.target_q4 and motion.progress_q4 > fraction * motion.target_q4)
+    armed = []                           # two cells done, then a move of that kind begins
+
+    def at_point() -> bool:
+        if controller.state != in_state:
+            if controller.run_moves >= 2:
+                armed.append(True)
+            return False
+        return bool(armed) and 0 < motion.target_q4 and \
+            motion.progress_q4 > fraction * motion.target_q4
+
+    run_ticks(run, until=at_point)
     run.result = "FAILED"                # the link's final ACK of a run a stop cut short
     command(interrupt, controller.estop if interrupt == "ESTOP" else controller.stop,
             immediate=True)

@@ -15,13 +15,15 @@ from __future__ import annotations
 
 from contextlib import contextmanager
 
+import os
+
 import pytest
 import serial
 
 from emulator.maze import load_maze
 from tests.conftest import require_tools
-from tests.firmware_replay import (SimHil, check_coverage, draw_params, record_python_run,
-                                   replay, replay_seeds)
+from tests.firmware_replay import (SimHil, check_coverage, draw_params, record_interrupted_run,
+                                   record_python_run, replay, replay_seeds)
 from tests.sim_support import require_sim_tools
 
 pytestmark = [pytest.mark.firmware, pytest.mark.timeout(300)]
@@ -60,3 +62,25 @@ def test_avr_build_replays_a_python_run_tick_by_tick(firmware_elf, name, seed, m
     with sim_board(firmware_elf) as board:
         replayed = replay(board, maze, ticks, params, f"GS_REPLAY_SEED={seed}, {name} (AVR): ")
     check_coverage(replayed, ticks, min_cells)
+
+
+# The interrupted-move replay on the AVR build (issue 20, defect 5): some 3,100 ticks, about 35 s
+# here, over what the default run can spend, so its own command:
+#   GS_SIM_REPLAY_INTERRUPTED=1 python -m pytest tests/test_firmware_sim_replay.py -k interrupted
+# (the native build replays all eight interruptions in the default run).
+INTERRUPTED_CASES = [("STOP", "forward-behind", 21), ("STOP", "turn-undone", 23)]
+
+
+@pytest.mark.skipif(os.environ.get("GS_SIM_REPLAY_INTERRUPTED") != "1",
+                    reason="its own command: GS_SIM_REPLAY_INTERRUPTED=1 (about 35 s a case)")
+@pytest.mark.parametrize("interrupt, point, seed", INTERRUPTED_CASES,
+                         ids=[f"{i.lower()}-{p}" for i, p, _ in INTERRUPTED_CASES])
+def test_avr_build_replays_an_interrupted_move_then_return_and_speed_run(firmware_elf, interrupt,
+                                                                         point, seed):
+    maze = load_maze("paper-4x4")
+    params = draw_params(seed)
+    ticks = record_interrupted_run(maze, 40_000, params, interrupt, point)
+    with sim_board(firmware_elf) as board:
+        replayed = replay(board, maze, ticks, params,
+                          f"GS_REPLAY_SEED={seed}, paper-4x4, {interrupt} at {point} (AVR): ")
+    check_coverage(replayed, ticks, 5)
