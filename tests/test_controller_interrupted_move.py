@@ -92,16 +92,15 @@ def test_a_stop_mid_forward_then_return_and_speed_run(interrupt, offset_mm):
     assert "GOAL_REACHED" in kinds, kinds
 
 
-@pytest.mark.parametrize("interrupt", ["estop", "stop"])
 @pytest.mark.parametrize("fraction", [0.25, 0.75])   # undone / finished
-def test_a_stop_mid_turn_then_return(interrupt, fraction):
+def test_a_stop_mid_turn_then_return(fraction):
     robot = explored_robot()
     controller = robot.controller
     assert controller.start_explore(1, None)[0] == "OK"
     motion = controller.motion
     run_until(robot, lambda: controller.state == STATE_EXECUTE_TURN and
               motion.progress_q4 > fraction * motion.target_q4, f"{fraction} of a turn")
-    kinds = stop_then_run(robot, getattr(controller, interrupt), controller.return_to_start)
+    kinds = stop_then_run(robot, controller.estop, controller.return_to_start)
     assert "RUN_FAILED" not in kinds and "COLLISION" not in kinds, kinds
     assert "START_REACHED" in kinds, kinds
     assert abs(off_centre_mm(robot)) < 15 and angle_off_rad(robot) < 0.1

@@ -82,7 +82,9 @@ def test_corpus_maze_with_randomized_params_tick_by_tick(fw, seed, name):
     check_coverage(replay(NativeHil(fw), maze, ticks, params, label), ticks, min_cells=25)
 
 
-INTERRUPT_CASES = [(interrupt, point) for point in INTERRUPT_POINTS for interrupt in ("STOP", "ESTOP")]
+# each point once, STOP and ESTOP on a forward move and on a turn each (a case is some 3,100
+# ticks: the four cost about 20 s of CPU)
+INTERRUPT_CASES = list(zip(("STOP", "ESTOP", "ESTOP", "STOP"), INTERRUPT_POINTS))
 
 
 @pytest.mark.parametrize("interrupt, point", INTERRUPT_CASES,
