@@ -3,7 +3,8 @@ in the physics, tick by tick (deterministic): the robot was off the centre of th
 controller held, or between two headings, and the return or speed run that followed started as
 if it stood square in that centre, so it drove into walls and failed. The next run now first
 moves back to that centre (emulator/controller/controller.py: _note_interrupted_move,
-_start_recentre)."""
+_start_recentre; the firmware's mirror is compared tick by tick in
+tests/test_firmware_native_replay.py::test_a_stop_mid_move_then_return_and_speed_run_tick_by_tick)."""
 from __future__ import annotations
 
 import math
@@ -71,9 +72,9 @@ def stop_then_run(robot, interrupt, start) -> list:
                      "the run's end")
 
 
-@pytest.mark.parametrize("interrupt, offset_mm", [("estop", -45.0), ("stop", 45.0)])
+@pytest.mark.parametrize("interrupt", ["estop", "stop"])
+@pytest.mark.parametrize("offset_mm", [-45.0, 45.0])     # behind / past the centre held
 def test_a_stop_mid_forward_then_return_and_speed_run(interrupt, offset_mm):
-    """An emergency stop before the centre held, a stop (the link's failsafe too) past it."""
     robot = explored_robot()
     controller = robot.controller
     assert controller.start_explore(1, None)[0] == "OK"     # DFS: drive again
@@ -98,7 +99,7 @@ def test_a_stop_mid_turn_then_return(fraction):
     assert controller.start_explore(1, None)[0] == "OK"
     motion = controller.motion
     run_until(robot, lambda: controller.state == STATE_EXECUTE_TURN and
-              motion.progress_counts > fraction * motion.target_counts, f"{fraction} of a turn")
+              motion.progress_q4 > fraction * motion.target_q4, f"{fraction} of a turn")
     kinds = stop_then_run(robot, controller.estop, controller.return_to_start)
     assert "RUN_FAILED" not in kinds and "COLLISION" not in kinds, kinds
     assert "START_REACHED" in kinds, kinds
