@@ -196,7 +196,7 @@ def ratios(rows: list[dict]) -> list[dict]:
         out.append({"maze": row["maze"], "mode": row["mode"],
                     "firmware_sim_s_per_wall_s": row["sim_s_per_wall_s"],
                     "emulator_sim_s_per_wall_s": base,
-                    "ratio": round(row["sim_s_per_wall_s"] / base, 4) if base > 0 else None})
+                    "ratio": float(f"{row['sim_s_per_wall_s'] / base:.4g}") if base > 0 else None})  # 4 significant digits: the faster emulator makes it ~0.03
     return out
 
 
