@@ -41,12 +41,12 @@ static void record_tick_cycles(uint32_t start_cycles) {
 }
 
 static bool planning; /* after_tick() is in controller.plan() */
-static void plan_between_floods();
+static void on_flood_finished(uint32_t start_cycles);
 
 /* The pose update, and on entering a cell the plan (measured region 3, an inner region: its
  * floods are region 2 on the pin; the wall sensing, every flood and decision, the events). In
  * NORMAL mode a control tick that falls due during the plan runs between two of its floods
- * (plan_between_floods): region 3 is then measured in pieces, each up to the next tick. */
+ * (on_flood_finished): region 3 is then measured in pieces, each up to the next tick. */
 static void after_tick() {
   if (!controller.needs_plan()) {
     controller.after_tick();
@@ -63,8 +63,6 @@ static void after_tick() {
    * plan without ticks inside would have it) */
   if (controller.state != STATE_SENSE_UPDATE && controller.state != STATE_REACHED_GOAL) controller.plan_pending = false;
 }
-
-void measure_flood_done(uint32_t start_cycles) { board_stats.flood_cycles = board_cycles() - start_cycles; }
 
 /* NORMAL mode: the real sensors (acquired in the background) and motors. */
 static void normal_tick() {
@@ -151,7 +149,7 @@ void app_setup() {
   board_mode = BOARD_MODE_NORMAL;
   acquiring = false;
   link_init({set_mode, hil_sensor, estop});
-  between_floods = plan_between_floods;
+  flood_finished = on_flood_finished;
   link_send_hello();
   if (board_stats.params_status == PARAMS_DEFAULTS_RESTORED) link_report_defaults_restored();
   last_tick_ms = board_millis();
@@ -193,8 +191,11 @@ static void service_normal_mode(uint32_t now) {
   MEASURE_INNER_BEGIN(MEASURE_REGION_PLAN);
 }
 
-/* between_floods (floodfill.h): a control tick that fell due during a plan (NORMAL mode). */
-static void plan_between_floods() {
+/* flood_finished (floodfill.h): the firmware's own figure of region 2 for
+ * DIAGNOSTICS.flood_cycles (board clock, 4 us steps; interrupts during the flood included), then
+ * a control tick that fell due during a plan (NORMAL mode). */
+static void on_flood_finished(uint32_t start_cycles) {
+  board_stats.flood_cycles = board_cycles() - start_cycles;
   if (planning && board_mode == BOARD_MODE_NORMAL) service_normal_mode(board_millis());
 }
 

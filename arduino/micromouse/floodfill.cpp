@@ -17,7 +17,7 @@
 #include "board.h"
 #include "measure.h"
 
-void (*between_floods)();
+void (*flood_finished)(uint32_t start_cycles);
 
 static void fill_unreached(uint8_t *d);
 
@@ -193,9 +193,8 @@ void FloodFill::flood(const KnownMap &known_map, const GoalArea &goals, bool unk
     }
   }
   breadth_first(known_map.sides, d, queue, tail, unknown_is_wall);
-  measure_flood_done(start_cycles);
   MEASURE_END();
-  if (between_floods) between_floods();
+  if (flood_finished) flood_finished(start_cycles);
 }
 
 uint8_t choose_next_direction(const KnownMap &known_map, const uint8_t *dist, uint8_t x, uint8_t y,

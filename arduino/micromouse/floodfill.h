@@ -38,10 +38,12 @@ class FloodFill {
   uint8_t distance(uint8_t x, uint8_t y) const { return dist[map_coord(x, y)]; }
 };
 
-/* Called after every flood, outside its measured region, when set (the app sets it: in NORMAL
- * mode a control tick that fell due meanwhile runs there, so the planning on entering a cell,
- * which may flood several times, spreads over ticks instead of delaying them). */
-extern void (*between_floods)();
+/* Called after every flood, outside its measured region, with the board clock (board_cycles())
+ * at the flood's start, when set. The app sets it: it keeps the flood's cycles for DIAGNOSTICS,
+ * and in NORMAL mode a control tick that fell due meanwhile runs there, so the planning on
+ * entering a cell, which may flood several times, spreads over ticks instead of delaying them.
+ * A hook the app registers rather than a call into the app: the planner never names the app. */
+extern void (*flood_finished)(uint32_t start_cycles);
 
 /* The distance of (x, y) in a flood's array (indexed by map coordinate). */
 static inline uint8_t dist_at(const uint8_t *dist, uint8_t x, uint8_t y) { return dist[map_coord(x, y)]; }

@@ -23,10 +23,4 @@
 #define MEASURE_INNER_END() do { } while (0)
 #endif
 
-#include <stdint.h>
-/* The firmware's own figure of region 2: FloodFill::flood reads board_cycles() at its start and
- * hands it here at its end; app.cpp keeps the cycles of the last flood for
- * DIAGNOSTICS.flood_cycles (board clock, 4 us steps; interrupts during the flood included). */
-void measure_flood_done(uint32_t start_cycles);
-
 #endif /* MICROMOUSE_MEASURE_H */
