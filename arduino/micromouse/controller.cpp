@@ -436,10 +436,10 @@ uint8_t Controller::set_pose(uint8_t x, uint8_t y, uint8_t new_heading, int16_t 
 
 /* ---- observable state and events ---- */
 
-int16_t Controller::pd_error() const {
+OUT_OF_LINE_THIS int16_t Controller::pd_error() const {
   return motion.is_active() ? (int16_t)round_shift(motion.pd.error_q4, COUNTS_FRAC_BITS) : 0; /* |error| < 2^14 */
 }
-int16_t Controller::profile_pwm() const {
+OUT_OF_LINE_THIS int16_t Controller::profile_pwm() const {
   return motion.is_active() ? (int16_t)round_shift(motion.profile.pwm_q10, PWM_FRAC_BITS) : 0;
 }
 

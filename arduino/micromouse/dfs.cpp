@@ -2,7 +2,7 @@
 #include "dfs.h"
 #include <string.h>
 
-void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes) {
+OUT_OF_LINE_THIS void DfsExplorer::init(KnownMap *map, const GoalArea &goals, uint8_t *storage_bytes) {
   known_map = map;
   goal_cells = goals;
   storage = storage_bytes;

@@ -4,6 +4,16 @@
 #define F32_MANTISSA_BITS 23
 #define F32_EXPONENT_BIAS 127
 
+/* magnitude / 2^shift rounded to the nearest integer, halves to the even one (1 <= shift <= 31):
+ * one out-of-line copy for both conversions. kept is the quotient with the half's bit below it;
+ * sticky says whether any bit below the half's is set. */
+static __attribute__((noinline)) uint32_t shift_right_half_even(uint32_t magnitude, uint8_t shift) {
+  uint32_t kept = magnitude >> (shift - 1);
+  bool sticky = (kept << (shift - 1)) != magnitude;
+  if ((kept & 1) && (sticky || (kept & 2))) kept += 2; /* above the half, or a half with an odd quotient */
+  return kept >> 1;
+}
+
 int32_t fixed_from_f32_bits(uint32_t bits, uint8_t frac_bits) {
   uint8_t biased = (uint8_t)(bits >> F32_MANTISSA_BITS);
   uint32_t mantissa = bits & 0x7FFFFFUL;
@@ -17,11 +27,7 @@ int32_t fixed_from_f32_bits(uint32_t bits, uint8_t frac_bits) {
   } else if (shift < -25) {
     magnitude = 0; /* below a quarter of the last bit */
   } else {
-    uint8_t s = (uint8_t)-shift;
-    magnitude = mantissa >> s;
-    uint32_t rest = mantissa & ((1UL << s) - 1);
-    uint32_t half = 1UL << (s - 1);
-    if (rest > half || (rest == half && (magnitude & 1))) magnitude++;
+    magnitude = shift_right_half_even(mantissa, (uint8_t)-shift);
   }
   return (bits >> 31) ? wrap_neg((int32_t)magnitude) : (int32_t)magnitude;
 }
@@ -39,10 +45,8 @@ uint32_t f32_bits_from_fixed(int32_t value, uint8_t frac_bits) {
     magnitude <<= 1;
     top--;
   }
-  /* magnitude now has its top bit at 31: keep 24 bits, round the 8 below, halves to even */
-  uint32_t mantissa = magnitude >> 8;
-  uint8_t rest = (uint8_t)magnitude;
-  if (rest > 0x80 || (rest == 0x80 && (mantissa & 1))) mantissa++;
+  /* magnitude now has its top bit at 31: keep 24 bits, the 8 below rounded, halves to even */
+  uint32_t mantissa = shift_right_half_even(magnitude, 8);
   if (mantissa == 0x1000000UL) { /* rounded up to the next power of two */
     mantissa >>= 1;
     top++;

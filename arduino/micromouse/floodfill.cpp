@@ -21,7 +21,7 @@ void (*between_floods)();
 
 static void fill_unreached(uint8_t *d);
 
-void FloodFill::init(uint8_t *storage) {
+OUT_OF_LINE_THIS void FloodFill::init(uint8_t *storage) {
   dist = storage;
   flood_count = 0;
   fill_unreached(dist);

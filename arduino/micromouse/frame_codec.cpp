@@ -1,5 +1,6 @@
 /* frame_codec.cpp: see frame_codec.h. */
 #include "frame_codec.h"
+#include "config.h"
 #if defined(__AVR__)
 #include <util/crc16.h>
 #endif
@@ -68,7 +69,8 @@ uint8_t FrameDecoder::bad(uint8_t reason) {
   return reason;
 }
 
-uint8_t FrameDecoder::feed(uint8_t byte) {
+/* OUT_OF_LINE_THIS (config.h): the decoder's fields through this (-46 B, measured) */
+OUT_OF_LINE_THIS uint8_t FrameDecoder::feed(uint8_t byte) {
   if (byte == 0) {
     if (discarding) {
       reset();

@@ -44,7 +44,7 @@ void KnownMap::load_cells(const uint8_t *bytes) {
   }
 }
 
-bool KnownMap::write_side_bits(uint8_t c, uint8_t mask, uint8_t value) {
+OUT_OF_LINE_THIS bool KnownMap::write_side_bits(uint8_t c, uint8_t mask, uint8_t value) {
   uint8_t shift = (uint8_t)((c & 1) ? 2 : 0);
   uint8_t *pair = &sides[MAP_GUARD_BYTES + (c >> 1)];
   uint8_t before = *pair;

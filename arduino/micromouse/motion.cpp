@@ -237,7 +237,7 @@ void Motion::brake(int32_t encoder_left, int32_t encoder_right, int32_t delta_le
   if (still_ticks >= BRAKE_STILL_TICKS || brake_ticks >= BRAKE_MAX_TICKS) finish(encoder_left, encoder_right);
 }
 
-void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
+OUT_OF_LINE_THIS void Motion::finish(int32_t encoder_left, int32_t encoder_right) {
   stage = STAGE_DONE;
   if (kind == MOTION_TURN || kind == MOTION_ALIGN) {
     distance_reference_q4 = counts_q4(wrap_add(encoder_left, encoder_right), COUNTS_FRAC_BITS - 1);

@@ -65,7 +65,7 @@ OUT_OF_LINE_THIS void Odometry::update_counts(int32_t left, int32_t right) {
   encoder_right = right;
 }
 
-void Odometry::update_pose(uint16_t dt_ms, int32_t mm_per_count_q16, uint32_t turn_per_count_q32) {
+OUT_OF_LINE_THIS void Odometry::update_pose(uint16_t dt_ms, int32_t mm_per_count_q16, uint32_t turn_per_count_q32) {
   int32_t left = delta_left_counts, right = delta_right_counts;
   if (dt_ms > 0) {
     speed_left_mm_s = wheel_speed_mm_s(left, mm_per_count_q16, dt_ms);

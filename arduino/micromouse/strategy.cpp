@@ -75,12 +75,12 @@ void ContestStrategy::enter(uint8_t new_phase) {
   explore_target = -1;
 }
 
-void ContestStrategy::after_goal() {
+OUT_OF_LINE_THIS void ContestStrategy::after_goal() {
   reached_goal = true;
   enter(explore ? PHASE_EXPLORE : PHASE_RETURN);
 }
 
-uint8_t ContestStrategy::search(uint8_t x, uint8_t y, uint8_t heading) {
+OUT_OF_LINE_THIS uint8_t ContestStrategy::search(uint8_t x, uint8_t y, uint8_t heading) {
   if (algorithm == ALGORITHM_DFS) {
     uint8_t direction = dfs.next_direction(x, y, heading);
     if (dfs.reached_target) {
