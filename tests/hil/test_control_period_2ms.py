@@ -29,12 +29,16 @@ def fast_period_runs(board_kind, firmware_elf, board_pool):
     return pin_runner(board_kind, firmware_elf, board_pool, {"control_period_ms": PERIOD_MS})
 
 
-@pytest.mark.parametrize("name", [pytest.param(m, marks=maze_group(f"{m}-2ms")) for m in MAZES])
-@pytest.mark.xfail(strict=True, reason="issue 15: solved with the shortest speed run at 2 ms, but the planning on "
-                   "entering a cell is 40,679-77,770 cycles a piece (the float wall sensing of part A's "
-                   "controller before the first flood cannot be split) and corpus-01/02 have a tick "
-                   "late by a whole period; strict: passes once part A's integer controller lands, "
-                   "then drop this mark")
+# paper-4x4 is solved at 2 ms within every budget with the integer controller (planning 31,934
+# cycles at most, no overrun, 2026-12-18); the
+# corpus mazes not yet: strict, so each passes the day it does
+TWO_MS_NOT_MET = pytest.mark.xfail(strict=True, reason="issue 15: at 2 ms the corpus mazes still have planning "
+                                   "on entering a cell over 32,000 cycles (62,625 and 63,065 at most on corpus-01 and -02) and corpus-01 one tick late by a whole period (2026-12-18); strict: passes once it "
+                                   "fits, then drop this mark")
+
+
+@pytest.mark.parametrize("name", [pytest.param(m, marks=[maze_group(f"{m}-2ms")] + (
+    [TWO_MS_NOT_MET] if m != "paper-4x4" else [])) for m in MAZES])
 def test_the_maze_is_solved_at_a_2_ms_control_period(fast_period_runs, name, record_property):
     outcome = fast_period_runs(name)
     report = "\n".join(outcome.lines())

@@ -11,7 +11,7 @@ import pytest
 
 from groundstation.commands.firmware import FLOOD_BUDGET_CYCLES, PLAN_BUDGET_CYCLES, TICK_BUDGET_CYCLES
 from groundstation.hil.expected import first_difference
-from hil.groups import per_maze
+from hil.groups import maze_group, per_maze
 from hil.mazes import HIL_MAZES
 from hil.test_maze_runs import assert_solved
 
@@ -50,11 +50,15 @@ def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_p
         f"flood fill over budget ({FLOOD_BUDGET_CYCLES} cycles): {flood}"
 
 
-@pytest.mark.parametrize("name", per_maze(HIL_MAZES))
-@pytest.mark.xfail(strict=True, reason="issue 15: the planning on entering a cell is 38,312-96,142 cycles "
-                   "(paper-4x4 to corpus-03), about 35,000 of it the float wall sensing of part A's "
-                   "controller and up to three 18,000-cycle floods a cell; strict: passes once it fits, "
-                   "then drop this mark")
+# paper-4x4 meets the planning budget with the integer controller (31,325 and 31,464 cycles at
+# most in two runs, 2026-12-18); the corpus mazes do not yet: strict, so each passes the day it fits
+PLAN_OVER_BUDGET = pytest.mark.xfail(strict=True, reason="issue 15: on the 16x16 corpus mazes the planning "
+                                     "on entering a cell is still over 32,000 cycles (84,473, 86,054, 86,786 at most on corpus-01, -02, -03, 2026-12-18); strict: passes "
+                                     "once it fits, then drop this mark")
+
+
+@pytest.mark.parametrize("name", [pytest.param(name, marks=[maze_group(name)] + (
+    [PLAN_OVER_BUDGET] if name != "paper-4x4" else [])) for name in HIL_MAZES])
 def test_pin_level_planning_on_entering_a_cell_within_budget(pin_runs, name, record_property):
     """Issue 15: the planning on entering a cell (region 3, the GPIOR1 channel: the pose update,
     the wall sensing, every flood and decision, the events) at most PLAN_BUDGET_CYCLES (2 ms)
