@@ -55,7 +55,8 @@ uint32_t f32_bits_from_fixed(int32_t value, uint8_t frac_bits) {
   return sign | (exponent << F32_MANTISSA_BITS) | (mantissa & 0x7FFFFFUL);
 }
 
-int32_t f32_bits_order(uint32_t bits) {
+/* out of line: param_set calls it three times (-14 B measured) */
+__attribute__((noinline)) int32_t f32_bits_order(uint32_t bits) {
   int32_t magnitude = (int32_t)(bits & 0x7FFFFFFFUL);
   return (bits >> 31) ? -magnitude : magnitude;
 }

@@ -343,7 +343,8 @@ static NOINLINE void send_calibration_sample() {
   }
 }
 
-void link_tick(const SensorFrame &) {
+/* out of line: both tick paths call it (-42 B measured) */
+__attribute__((noinline)) void link_tick(const SensorFrame &) {
   if (link_state.calibration.remaining) link_state.calibration_due = true;
 }
 

@@ -50,10 +50,10 @@ def test_pin_level_control_tick_and_flood_within_budget(pin_runs, name, record_p
         f"flood fill over budget ({FLOOD_BUDGET_CYCLES} cycles): {flood}"
 
 
-# paper-4x4 meets the planning budget with the integer controller (31,325 and 31,464 cycles at
-# most in two runs, 2026-12-18); the corpus mazes do not yet: strict, so each passes the day it fits
+# paper-4x4 meets the planning budget with the integer controller (31,302-31,464 cycles at most
+# in four runs, 2026-12-18); the corpus mazes do not yet: strict, so each passes the day it fits
 PLAN_OVER_BUDGET = pytest.mark.xfail(strict=True, reason="issue 15: on the 16x16 corpus mazes the planning "
-                                     "on entering a cell is still over 32,000 cycles (84,473, 86,054, 86,786 at most on corpus-01, -02, -03, 2026-12-18); strict: passes "
+                                     "on entering a cell is still over 32,000 cycles (84,452-86,786 at most on corpus-01, -02, -03, 2026-12-18); strict: passes "
                                      "once it fits, then drop this mark")
 
 
