@@ -8,6 +8,8 @@ measured in pieces when control ticks run between its floods) within its budget.
 only these runs change it. Slow: each run is a whole maze under simavr (about 1-2 minutes)."""
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from groundstation.commands.firmware import PLAN_BUDGET_CYCLES
@@ -17,7 +19,9 @@ from hil.runners import pin_runner
 from hil.test_maze_runs import assert_solved
 
 PERIOD_MS = 2
-MAZES = ("paper-4x4",) + tuple(CORPUS_MAZES[:2])
+# the corpus cases fail today (strict xfail below) and cost 1-2 minutes each under simavr: they
+# run with GS_HIL_2MS_CORPUS=1 (docs/HIL.md), paper-4x4 runs in the README's test command
+MAZES = ("paper-4x4",) + (tuple(CORPUS_MAZES[:2]) if os.environ.get("GS_HIL_2MS_CORPUS") else ())
 REGION_PLAN = 3
 
 pytestmark = [pytest.mark.firmware, pytest.mark.slow, pytest.mark.timeout(300)]
@@ -29,12 +33,12 @@ def fast_period_runs(board_kind, firmware_elf, board_pool):
     return pin_runner(board_kind, firmware_elf, board_pool, {"control_period_ms": PERIOD_MS})
 
 
-# paper-4x4 is solved at 2 ms with no overrun by the integer controller, but its planning on
-# entering a cell straddles the 32,000-cycle budget from run to run (31,934 and 32,662 cycles at
-# most in two runs of two builds 300 B apart, 2026-12-18): not strict until it has a
-# margin. The corpus mazes are well over: strict, so each passes the day it fits.
-PLAN_AT_THE_BUDGET = pytest.mark.xfail(strict=False, reason="issue 15: paper-4x4's planning on entering a cell "
-                                       "at 2 ms is at the budget (31,934-32,662 of 32,000 cycles in two runs)")
+# paper-4x4 is solved at 2 ms with no overrun by the integer controller (asserted), but its
+# planning on entering a cell is at the 32,000-cycle budget from run to run (31,934 and 32,662
+# cycles at most in two runs of two builds 300 B apart, 2026-12-18): for it the planning figure is
+# recorded, not asserted, until it has a margin (PLAN_AT_THE_BUDGET). The corpus mazes are well
+# over: strict xfail, so each turns red the day it fits and the mark must go.
+PLAN_AT_THE_BUDGET = ("paper-4x4",)
 TWO_MS_NOT_MET = pytest.mark.xfail(strict=True, reason="issue 15: at 2 ms the corpus mazes still have planning "
                                    "on entering a cell over 32,000 cycles (62,625-65,097 at most on corpus-01 "
                                    "and -02) and a tick late by a whole period (2026-12-18); strict: passes "
@@ -42,7 +46,7 @@ TWO_MS_NOT_MET = pytest.mark.xfail(strict=True, reason="issue 15: at 2 ms the co
 
 
 @pytest.mark.parametrize("name", [pytest.param(m, marks=[maze_group(f"{m}-2ms")] + (
-    [PLAN_AT_THE_BUDGET] if m == "paper-4x4" else [TWO_MS_NOT_MET])) for m in MAZES])
+    [] if m == "paper-4x4" else [TWO_MS_NOT_MET])) for m in MAZES])
 def test_the_maze_is_solved_at_a_2_ms_control_period(fast_period_runs, name, record_property):
     outcome = fast_period_runs(name)
     report = "\n".join(outcome.lines())
@@ -55,4 +59,6 @@ def test_the_maze_is_solved_at_a_2_ms_control_period(fast_period_runs, name, rec
     record_property("plan_cycles_max", plan["max_cycles"] if plan else None)
     assert_solved(outcome)
     assert overruns == 0, f"{overruns} ticks late by a whole period during the run\n{report}"
-    assert plan is not None and plan["max_cycles"] <= PLAN_BUDGET_CYCLES, report
+    assert plan is not None, f"the planning on entering a cell was not measured\n{report}"
+    if name not in PLAN_AT_THE_BUDGET:
+        assert plan["max_cycles"] <= PLAN_BUDGET_CYCLES, report
